@@ -1,0 +1,5 @@
+import sys
+
+from reactive_gest.cli import main
+
+sys.exit(main())

@@ -1,0 +1,31 @@
+"""What the subcommands share: file arguments and printing diagnostics."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from ..qsl.loading import Loaded, load_files
+
+
+def add_sources(parser: argparse.ArgumentParser, many: bool = True) -> None:
+    parser.add_argument("files", nargs="+" if many else None, metavar="FILE",
+                        help="QSL source file" + ("s" if many else ""))  # fmt: skip
+    parser.add_argument("--lexicon", action="append", default=[], metavar="DIR",
+                        help="a folder of QSL files whose descriptions the files may name "
+                             "(may be given more than once)")  # fmt: skip
+
+
+def load(args: argparse.Namespace) -> Loaded:
+    files = args.files if isinstance(args.files, list) else [args.files]
+    return load_files(files, args.lexicon)
+
+
+def report(loaded: Loaded, limit: int = 100) -> None:
+    """Print diagnostics to stderr, errors and warnings alike, at most ``limit``."""
+    shown = loaded.diagnostics[:limit]
+    for diagnostic in shown:
+        print(loaded.render(diagnostic), file=sys.stderr)
+    hidden = len(loaded.diagnostics) - len(shown)
+    if hidden > 0:
+        print(f"... and {hidden} more", file=sys.stderr)

@@ -1,0 +1,77 @@
+"""Reading QSL sources into one checked lexicon: what ``check`` and later stages use."""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from . import ast
+from .checks import check_lexicon
+from .diagnostics import Diagnostic, render
+from .lexicon import Lexicon
+from .parser import parse_source
+from .sources import SourceText, read_source
+
+QSL_SUFFIX = ".qsl"
+
+
+@dataclass
+class Loaded:
+    """Every source read, the lexicon they form, and all their diagnostics in order."""
+
+    lexicon: Lexicon
+    texts: dict[str, str] = field(default_factory=dict)
+    diagnostics: list[Diagnostic] = field(default_factory=list)
+    documents: dict[str, ast.Document] = field(default_factory=dict)
+
+    @property
+    def errors(self) -> list[Diagnostic]:
+        return [d for d in self.diagnostics if d.is_error]
+
+    @property
+    def ok(self) -> bool:
+        return not self.errors
+
+    def render(self, diagnostic: Diagnostic) -> str:
+        return render(diagnostic, self.texts.get(diagnostic.span.source))
+
+
+def lexicon_files(folder: str | Path) -> list[Path]:
+    """The QSL files of a lexicon folder, sub-folders included, in a stable order."""
+    return sorted(p for p in Path(folder).rglob(f"*{QSL_SUFFIX}") if p.is_file())
+
+
+def load_texts(sources: Iterable[SourceText]) -> Loaded:
+    """Parse and check sources that are already in memory."""
+    loaded = Loaded(Lexicon())
+    documents = []
+    for src in sources:
+        loaded.diagnostics += src.diagnostics
+        if src.text is None:
+            continue
+        loaded.texts[src.name] = src.text
+        result = parse_source(src.text, src.name)
+        loaded.diagnostics += result.diagnostics
+        if result.document is not None:
+            documents.append(result.document)
+            loaded.documents[src.name] = result.document
+    loaded.lexicon, duplicates = Lexicon.build(documents)
+    semantic = duplicates + check_lexicon(loaded.lexicon)
+    loaded.diagnostics += semantic
+    order = {name: i for i, name in enumerate(loaded.texts)}
+    loaded.diagnostics.sort(key=lambda d: (order.get(d.span.source, -1), d.span.start))
+    return loaded
+
+
+def load_files(files: Sequence[str | Path], lexicon_dirs: Sequence[str | Path] = ()) -> Loaded:
+    """Read the lexicon folders, then the files; a file given twice is read once."""
+    paths: list[Path] = [p for d in lexicon_dirs for p in lexicon_files(d)] + [Path(f) for f in files]
+    seen: set[Path] = set()
+    unique = []
+    for p in paths:
+        key = p.resolve()
+        if key not in seen:
+            seen.add(key)
+            unique.append(p)
+    return load_texts(read_source(p) for p in unique)
