@@ -272,6 +272,7 @@ class Comment:
     text: str
     line: int
     trailing: bool
+    blank_after: bool = False
 
 
 @dataclass(frozen=True)

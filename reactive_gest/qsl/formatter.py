@@ -14,11 +14,15 @@ from . import ast
 
 _INDENT = "  "
 _BARE_WORD = re.compile(r'[^\s(),"#%]+')
-#: Words that may end an id or start something else where ids are read.
+#: Words that end an id (an ident-body or a rule follows) or open a line as a keyword.
 _STOP_WORDS = frozenset(
     {"begin", "end", "parbegin", "parend", "parent", "left-arm", "right-arm", "synchro1",
-     "synchro2", "synchro-abs", "repeat", "pointing", "straight-line", "curve", "ellipse",
-     "wave", "zigzag", "spiral", "point", "configuration", "orientation"}
+     "synchro2", "synchro-abs", "repeat"}
+)
+#: Words that, first on a seq-gestem's header, would start its items.
+_ITEM_WORDS = frozenset(
+    {"pointing", "straight-line", "curve", "ellipse", "wave", "zigzag", "spiral", "point",
+     "configuration", "orientation"}
 )  # fmt: skip
 
 _Line = tuple[str, int | None]  # text, the source line it stands for
@@ -44,7 +48,8 @@ def format_description(desc: ast.Description) -> str:
 def format_id(name: str) -> str:
     """An id as a header or reference line writes it."""
     words = name.split(" ")
-    if all(_BARE_WORD.fullmatch(w) and w not in _STOP_WORDS for w in words):
+    bare = all(_BARE_WORD.fullmatch(w) and w not in _STOP_WORDS for w in words)
+    if bare and words[0] not in _ITEM_WORDS:
         return name
     return f'"{name}"'
 
@@ -147,6 +152,8 @@ def _with_comments(lines: list[_Line], comments: tuple[ast.Comment, ...]) -> str
             indent = text[: len(text) - len(text.lstrip())]
             while k < len(pending) and pending[k].line < source_line:
                 out.append(indent + pending[k].text)
+                if pending[k].blank_after and not pending[k].trailing:
+                    out.append("")
                 k += 1
             while k < len(pending) and pending[k].line == source_line and pending[k].trailing:
                 if not _later_line_on(lines, index, source_line):

@@ -111,7 +111,8 @@ def parse(text: str, source: str = "<string>") -> ast.Document:
 def _comments(text: str) -> list[ast.Comment]:
     """Every ``#`` comment with its line; quoted ids may hold a ``#``."""
     out = []
-    for number, line in enumerate(text.splitlines(), start=1):
+    lines = text.splitlines()
+    for number, line in enumerate(lines, start=1):
         if "#" not in line:
             continue
         quoted = False
@@ -120,6 +121,7 @@ def _comments(text: str) -> list[ast.Comment]:
                 quoted = not quoted
             elif ch == "#" and not quoted:
                 trailing = bool(line[:col].strip())
-                out.append(ast.Comment(line[col:].rstrip(), number, trailing))
+                blank = number < len(lines) and not lines[number].strip()
+                out.append(ast.Comment(line[col:].rstrip(), number, trailing, blank))
                 break
     return out
