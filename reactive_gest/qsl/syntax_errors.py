@@ -118,6 +118,12 @@ class Recovery:
     replacement: Token | None = None
 
 
+def _shown(value: str, limit: int = 40) -> str:
+    """A token as a message quotes it: escaped, and cut when long."""
+    cut = value if len(value) <= limit else value[:limit] + "..."
+    return "'" + repr(cut)[1:-1].replace("\\'", "'") + "'"
+
+
 def _token_span(source: str, tok: Token) -> Span:
     return point_span(source, tok.line or 1, tok.column or 1, len(str(tok)))
 
@@ -149,7 +155,7 @@ def _explain_token(exc: UnexpectedToken, source: str, text: str, names: Expectat
     slots = [n for n in expected if n in SLOTS]
     if slots and re.fullmatch(r"[\w-]+", str(tok)):
         hint = did_you_mean(str(tok), names.choices(slots))
-        diag = error(f"'{tok}' is not {names.describe(slots)}", span, hint=hint)
+        diag = error(f"{_shown(str(tok))} is not {names.describe(slots)}", span, hint=hint)
         if hint:
             slot = next(n for n in slots if hint.split("'")[1] in SLOTS[n].choices)
             replacement = Token.new_borrow_pos(slot, hint.split("'")[1], tok)
@@ -160,7 +166,7 @@ def _explain_token(exc: UnexpectedToken, source: str, text: str, names: Expectat
         word = history[-1]
         hint = did_you_mean(str(word), CALL_WORDS)
         return Recovery(error(f"unknown primitive '{word}'", _token_span(source, word), hint))
-    found = repr(str(tok)) if tok.type != "_NL" else "the end of the line"
+    found = _shown(str(tok)) if tok.type != "_NL" else "the end of the line"
     message = f"unexpected {found}; expected {names.describe(expected)}"
     hint = did_you_mean(str(tok), names.choices(expected)) if tok.type == "WORD" else None
     hint = hint or _arity_hint(text, tok)

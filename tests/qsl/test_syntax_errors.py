@@ -61,7 +61,7 @@ def test_bad_direction_combinations() -> None:
 
 def test_stray_characters_and_binary() -> None:
     assert messages("begin gesture G\n  )\nend gesture")[0].startswith("2:3: unexpected")
-    assert messages("\x00\x01 begin")[0].startswith("1:1: unexpected character U+0000")
+    assert messages("\x00\x01 begin")[0].startswith("1:1: unexpected '\\x00\\x01'")
 
 
 def test_an_id_then_items_on_the_same_line_is_an_error() -> None:
