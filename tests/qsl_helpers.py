@@ -14,7 +14,8 @@ def messages(*texts: str, severity: str = "error") -> list[str]:
     """``line:col: message`` of every diagnostic of one severity."""
     loaded = load(*texts)
     return [
-        f"{d.span.start.line}:{d.span.start.column}: {d.message}" + (f" [{d.hint}]" if d.hint else "")
+        f"{d.span.start.line}:{d.span.start.column}: {d.message}"
+        + (f" [{d.hint}]" if d.hint else "")
         for d in loaded.diagnostics
         if d.severity == severity
     ]

@@ -77,7 +77,11 @@ rules = st.one_of(
 _rules = st.lists(rules, max_size=2).map(tuple)
 _items = st.one_of(movements(), configurations, orientations)
 seq_gestems = st.builds(
-    ast.SeqGestem, st.none() | ids, st.lists(_items, min_size=1, max_size=4).map(tuple), arms, _rules
+    ast.SeqGestem,
+    st.none() | ids,
+    st.lists(_items, min_size=1, max_size=4).map(tuple),
+    arms,
+    _rules,
 )
 references = st.builds(ast.Reference, ids, arms)
 

@@ -10,9 +10,12 @@ from .common import add_sources, load, report
 
 
 def register(sub: Any) -> None:
-    parser = sub.add_parser("check", help="check QSL files",
-                            description="Check QSL files: exit 0 when all are valid, 1 on "
-                                        "errors (printed as path:line:col: error: ...).")  # fmt: skip
+    parser = sub.add_parser(
+        "check",
+        help="check QSL files",
+        description="Check QSL files: exit 0 when all are valid, 1 on "
+        "errors (printed as path:line:col: error: ...).",
+    )
     add_sources(parser)
     parser.set_defaults(run=run)
 
@@ -26,8 +29,10 @@ def run(args: argparse.Namespace) -> int:
     files = len(loaded.texts)
     summary = f"{files} file{'s' * (files != 1)}, {n_desc} descriptions"
     if n_err:
-        print(f"failed: {n_err} error{'s' * (n_err != 1)}, {n_warn} warnings in {summary}",
-              file=sys.stderr)  # fmt: skip
+        print(
+            f"failed: {n_err} error{'s' * (n_err != 1)}, {n_warn} warnings in {summary}",
+            file=sys.stderr,
+        )
         return 1
     print(f"ok: {summary}" + (f", {n_warn} warnings" if n_warn else ""))
     return 0

@@ -9,11 +9,20 @@ from ..qsl.loading import Loaded, load_files
 
 
 def add_sources(parser: argparse.ArgumentParser, many: bool = True) -> None:
-    parser.add_argument("files", nargs="+" if many else None, metavar="FILE",
-                        help="QSL source file" + ("s" if many else ""))  # fmt: skip
-    parser.add_argument("--lexicon", action="append", default=[], metavar="DIR",
-                        help="a folder of QSL files whose descriptions the files may name "
-                             "(may be given more than once)")  # fmt: skip
+    parser.add_argument(
+        "files",
+        nargs="+" if many else None,
+        metavar="FILE",
+        help="QSL source file" + ("s" if many else ""),
+    )
+    parser.add_argument(
+        "--lexicon",
+        action="append",
+        default=[],
+        metavar="DIR",
+        help="a folder of QSL files whose descriptions the files may name "
+        "(may be given more than once)",
+    )
 
 
 def load(args: argparse.Namespace) -> Loaded:

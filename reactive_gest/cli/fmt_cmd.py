@@ -14,9 +14,12 @@ from .common import add_sources, load, report
 
 
 def register(sub: Any) -> None:
-    parser = sub.add_parser("fmt", help="format QSL files canonically",
-                            description="Print QSL files in canonical form; --check lists "
-                                        "files that would change, --write rewrites them.")  # fmt: skip
+    parser = sub.add_parser(
+        "fmt",
+        help="format QSL files canonically",
+        description="Print QSL files in canonical form; --check lists "
+        "files that would change, --write rewrites them.",
+    )
     add_sources(parser)
     mode = parser.add_mutually_exclusive_group()
     mode.add_argument("--check", action="store_true", help="exit 1 if a file is not canonical")

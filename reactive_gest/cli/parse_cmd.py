@@ -7,16 +7,19 @@ import json
 import sys
 from typing import Any
 
+from ..qsl import ast
 from ..qsl.ast_json import to_json
 from ..qsl.formatter import format_id
-from ..qsl import ast
 from .common import add_sources, load, report
 
 
 def register(sub: Any) -> None:
-    parser = sub.add_parser("parse", help="print the syntax tree of a QSL file",
-                            description="Print the syntax tree of a QSL file: an outline, "
-                                        "or with --json the tree as JSON.")  # fmt: skip
+    parser = sub.add_parser(
+        "parse",
+        help="print the syntax tree of a QSL file",
+        description="Print the syntax tree of a QSL file: an outline, "
+        "or with --json the tree as JSON.",
+    )
     add_sources(parser, many=False)
     parser.add_argument("--json", action="store_true", help="print the tree as JSON")
     parser.set_defaults(run=run)

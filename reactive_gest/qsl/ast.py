@@ -12,7 +12,6 @@ from dataclasses import dataclass, field
 from typing import Literal, TypeAlias
 
 
-
 @dataclass(frozen=True, order=True)
 class Position:
     """A place in a source text: 1-based line and column."""
@@ -36,10 +35,6 @@ class Span:
 NO_SPAN = Span("<generated>", Position(1, 1), Position(1, 1))
 
 
-def _span() -> Span:
-    return field(default=NO_SPAN, compare=False, repr=False)  # type: ignore[no-any-return]
-
-
 # ---- space ----------------------------------------------------------------------------
 
 
@@ -50,7 +45,7 @@ class Direction:
     lateral: Literal["left", "right"] | None = None
     sagittal: Literal["forward", "backward"] | None = None
     vertical: Literal["up", "down"] | None = None
-    span: Span = _span()
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
 
     @property
     def words(self) -> tuple[str, ...]:
@@ -82,7 +77,7 @@ class SpacePoint:
 
     direction: Direction
     distance: Distance | None = None
-    span: Span = _span()
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
 
 
 @dataclass(frozen=True)
@@ -92,7 +87,7 @@ class BodyPoint:
     proximity: Proximity
     body_location: str
     direction: Direction | None = None
-    span: Span = _span()
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
 
 
 Location: TypeAlias = SpacePoint | BodyPoint
@@ -108,7 +103,7 @@ class Movement:
     primitive: str
     locations: tuple[Location, ...]
     count: int | None = None
-    span: Span = _span()
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
 
 
 @dataclass(frozen=True)
@@ -117,7 +112,7 @@ class Modifier:
 
     kind: str
     fingers: tuple[str, ...]
-    span: Span = _span()
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
 
 
 @dataclass(frozen=True)
@@ -126,7 +121,7 @@ class Configuration:
 
     basic: str
     modifiers: tuple[Modifier, ...] = ()
-    span: Span = _span()
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
 
 
 @dataclass(frozen=True)
@@ -136,7 +131,7 @@ class Orientation:
     palm: Direction
     metacarpus: Direction
     kind: Literal["relative", "absolute"] | None = None
-    span: Span = _span()
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
 
 
 Item: TypeAlias = Movement | Configuration | Orientation
@@ -164,7 +159,7 @@ class Synchro1:
     percent: float
     target: str
     reference: str
-    span: Span = _span()
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
 
 
 @dataclass(frozen=True)
@@ -174,7 +169,7 @@ class Synchro2:
     delay: Duration
     target: str
     reference: str
-    span: Span = _span()
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
 
 
 @dataclass(frozen=True)
@@ -183,7 +178,7 @@ class SynchroAbs:
 
     delay: Duration
     target: str
-    span: Span = _span()
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
 
 
 @dataclass(frozen=True)
@@ -192,7 +187,7 @@ class Repeat:
 
     count: int
     ids: tuple[str, ...]
-    span: Span = _span()
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
 
 
 Rule: TypeAlias = Synchro1 | Synchro2 | SynchroAbs | Repeat
@@ -207,7 +202,7 @@ class Reference:
 
     id: str
     arm: Arm | None = None
-    span: Span = _span()
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
 
 
 @dataclass(frozen=True)
@@ -218,7 +213,7 @@ class SeqGestem:
     items: tuple[Item, ...]
     arm: Arm | None = None
     rules: tuple[Rule, ...] = ()
-    span: Span = _span()
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
 
 
 @dataclass(frozen=True)
@@ -229,7 +224,7 @@ class ElementaryGesture:
     children: tuple[SeqGestem | Reference, ...]
     arm: Arm | None = None
     rules: tuple[Rule, ...] = ()
-    span: Span = _span()
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
 
 
 @dataclass(frozen=True)
@@ -240,7 +235,7 @@ class Gesture:
     children: tuple[ElementaryGesture | Reference, ...]
     arm: Arm | None = None
     rules: tuple[Rule, ...] = ()
-    span: Span = _span()
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
 
 
 @dataclass(frozen=True)
@@ -251,7 +246,7 @@ class Phrase:
     children: tuple[Gesture | Reference, ...]
     arm: Arm | None = None
     rules: tuple[Rule, ...] = ()
-    span: Span = _span()
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
 
 
 Description: TypeAlias = Phrase | Gesture | ElementaryGesture | SeqGestem

@@ -20,8 +20,12 @@ def _kind(obj: object) -> str:
 
 
 def _span(span: ast.Span) -> dict[str, int]:
-    return {"line": span.start.line, "column": span.start.column,
-            "end_line": span.end.line, "end_column": span.end.column}  # fmt: skip
+    return {
+        "line": span.start.line,
+        "column": span.start.column,
+        "end_line": span.end.line,
+        "end_column": span.end.column,
+    }
 
 
 def to_json(node: object) -> JsonValue:

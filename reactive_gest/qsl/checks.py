@@ -15,8 +15,11 @@ from .lexicon import CHILD_LEVEL, Lexicon
 from .sync_checks import check_rules
 from .vocabulary import MAX_PERIODS
 
-_ITEM_KIND = {ast.Movement: "movement", ast.Configuration: "configuration",
-              ast.Orientation: "orientation"}  # fmt: skip
+_ITEM_KIND = {
+    ast.Movement: "movement",
+    ast.Configuration: "configuration",
+    ast.Orientation: "orientation",
+}
 
 
 def check_lexicon(lexicon: Lexicon) -> list[Diagnostic]:
@@ -24,8 +27,12 @@ def check_lexicon(lexicon: Lexicon) -> list[Diagnostic]:
     out: list[Diagnostic] = []
     for doc in lexicon.documents:
         if not doc.descriptions:
-            out.append(error("nothing to perform: the file holds no description",
-                             ast.Span(doc.source, ast.Position(1, 1), ast.Position(1, 1))))  # fmt: skip
+            out.append(
+                error(
+                    "nothing to perform: the file holds no description",
+                    ast.Span(doc.source, ast.Position(1, 1), ast.Position(1, 1)),
+                )
+            )
         for desc in doc.descriptions:
             out += _check_ids(desc)
             out += _check_tree(desc, lexicon)
@@ -53,8 +60,13 @@ def _check_ids(top: ast.Description) -> list[Diagnostic]:
             continue
         if node.id in seen or node.id == top.id:
             first = seen.get(node.id, top.span)
-            out.append(error(f"duplicate id '{node.id}' in this {ast.LEVEL[type(top)]}",
-                             node.span, related=(("first defined", first),)))  # fmt: skip
+            out.append(
+                error(
+                    f"duplicate id '{node.id}' in this {ast.LEVEL[type(top)]}",
+                    node.span,
+                    related=(("first defined", first),),
+                )
+            )
         else:
             seen[node.id] = node.span
     return out
@@ -84,10 +96,14 @@ def _check_seq_gestem(sg: ast.SeqGestem) -> list[Diagnostic]:
     for item in sg.items[1:]:
         other = _ITEM_KIND[type(item)]
         if other != kind:
-            out.append(error(
-                f"this seq-gestem holds {kind}s; a {other} cannot follow them",
-                item.span, hint=f"put the {other} in a seq-gestem of its own",
-                related=((f"first {kind}", first.span),)))  # fmt: skip
+            out.append(
+                error(
+                    f"this seq-gestem holds {kind}s; a {other} cannot follow them",
+                    item.span,
+                    hint=f"put the {other} in a seq-gestem of its own",
+                    related=((f"first {kind}", first.span),),
+                )
+            )
     for item in sg.items:
         if isinstance(item, ast.Movement):
             out += _check_count(item)
@@ -99,17 +115,23 @@ def _check_seq_gestem(sg: ast.SeqGestem) -> list[Diagnostic]:
 def _check_count(m: ast.Movement) -> list[Diagnostic]:
     if m.count is None or 1 <= m.count <= MAX_PERIODS:
         return []
-    return [error(f"{m.primitive} needs between 1 and {MAX_PERIODS} periods, not {m.count}",
-                  m.span)]  # fmt: skip
+    return [
+        error(f"{m.primitive} needs between 1 and {MAX_PERIODS} periods, not {m.count}", m.span)
+    ]
 
 
 def _check_orientation(o: ast.Orientation) -> list[Diagnostic]:
     dot = sum(a * b for a, b in zip(o.palm.vector, o.metacarpus.vector, strict=True))
     if abs(dot) < 0.999:
         return []
-    return [error(f"palm '{o.palm.name}' and metacarpus '{o.metacarpus.name}' are parallel: "
-                  "they cannot give a hand orientation", o.span,
-                  hint="the metacarpus points along the hand, the palm out of it")]  # fmt: skip
+    return [
+        error(
+            f"palm '{o.palm.name}' and metacarpus '{o.metacarpus.name}' are parallel: "
+            "they cannot give a hand orientation",
+            o.span,
+            hint="the metacarpus points along the hand, the palm out of it",
+        )
+    ]
 
 
 def _explicit_arm(node: ast.SeqGestem | ast.Reference, lexicon: Lexicon) -> ast.Arm | None:
@@ -130,6 +152,11 @@ def _check_arms(eg: ast.ElementaryGesture, lexicon: Lexicon) -> list[Diagnostic]
         if arm is None:
             arm, where = child_arm, child.span
         elif child_arm != arm:
-            out.append(error(f"this seq-gestem is for {child_arm}, but its elementary gesture "
-                             f"is for {arm}", child.span, related=((arm, where),)))  # fmt: skip
+            out.append(
+                error(
+                    f"this seq-gestem is for {child_arm}, but its elementary gesture is for {arm}",
+                    child.span,
+                    related=((arm, where),),
+                )
+            )
     return out

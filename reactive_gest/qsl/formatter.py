@@ -16,14 +16,35 @@ _INDENT = "  "
 _BARE_WORD = re.compile(r'[^\s(),"#%]+')
 #: Words that end an id (an ident-body or a rule follows) or open a line as a keyword.
 _STOP_WORDS = frozenset(
-    {"begin", "end", "parbegin", "parend", "parent", "left-arm", "right-arm", "synchro1",
-     "synchro2", "synchro-abs", "repeat"}
+    {
+        "begin",
+        "end",
+        "parbegin",
+        "parend",
+        "parent",
+        "left-arm",
+        "right-arm",
+        "synchro1",
+        "synchro2",
+        "synchro-abs",
+        "repeat",
+    }
 )
 #: Words that, first on a seq-gestem's header, would start its items.
 _ITEM_WORDS = frozenset(
-    {"pointing", "straight-line", "curve", "ellipse", "wave", "zigzag", "spiral", "point",
-     "configuration", "orientation"}
-)  # fmt: skip
+    {
+        "pointing",
+        "straight-line",
+        "curve",
+        "ellipse",
+        "wave",
+        "zigzag",
+        "spiral",
+        "point",
+        "configuration",
+        "orientation",
+    }
+)
 
 _Line = tuple[str, int | None]  # text, the source line it stands for
 
@@ -169,4 +190,3 @@ def _with_comments(lines: list[_Line], comments: tuple[ast.Comment, ...]) -> str
 def _later_line_on(lines: list[_Line], index: int, source_line: int) -> bool:
     """Whether a later output line stands for the same source line (one-line blocks)."""
     return any(line == source_line for _, line in lines[index + 1 :])
-

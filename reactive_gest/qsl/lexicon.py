@@ -65,7 +65,9 @@ class Lexicon:
     def ids_of(self, level: type) -> list[str]:
         return [k for k, e in self.entries.items() if isinstance(e.description, level)]
 
-    def resolve(self, ref: ast.Reference, level: type) -> tuple[ast.Description | None, Diagnostic | None]:
+    def resolve(
+        self, ref: ast.Reference, level: type
+    ) -> tuple[ast.Description | None, Diagnostic | None]:
         """The description ``ref`` names, which must be of ``level``."""
         found = self.get(ref.id)
         wanted = ast.LEVEL[level]
@@ -74,7 +76,8 @@ class Lexicon:
             return None, error(f"unknown {wanted} '{ref.id}'", ref.span, hint=hint)
         if not isinstance(found, level):
             what = ast.LEVEL[type(found)]
-            message = f"'{ref.id}' is {_article(what)} {what}; a line here names {_article(wanted)} {wanted}"
+            here = f"a line here names {_article(wanted)} {wanted}"
+            message = f"'{ref.id}' is {_article(what)} {what}; {here}"
             return None, error(message, ref.span, related=(("defined", found.span),))
         return found, None
 

@@ -66,7 +66,9 @@ def load_texts(sources: Iterable[SourceText]) -> Loaded:
 
 def load_files(files: Sequence[str | Path], lexicon_dirs: Sequence[str | Path] = ()) -> Loaded:
     """Read the lexicon folders, then the files; a file given twice is read once."""
-    paths: list[Path] = [p for d in lexicon_dirs for p in lexicon_files(d)] + [Path(f) for f in files]
+    paths: list[Path] = [p for d in lexicon_dirs for p in lexicon_files(d)] + [
+        Path(f) for f in files
+    ]
     seen: set[Path] = set()
     unique = []
     for p in paths:

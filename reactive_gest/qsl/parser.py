@@ -63,7 +63,7 @@ def parse_source(text: str, source: str = "<string>") -> ParseResult:
         diagnostics.append(recovery.diagnostic)
         if recovery.replacement is None or len(diagnostics) >= MAX_ERRORS:
             return False
-        exc.interactive_parser.feed_token(recovery.replacement)  # type: ignore[attr-defined]
+        exc.interactive_parser.feed_token(recovery.replacement)
         return True
 
     try:

@@ -43,7 +43,9 @@ def read_source(path: str | Path) -> SourceText:
         size = p.stat().st_size
         if size > MAX_SOURCE_BYTES:
             limit = MAX_SOURCE_BYTES // (1024 * 1024)
-            return SourceText(name, None, (error(f"file too large ({size} bytes; limit {limit} MiB)", where),))
+            return SourceText(
+                name, None, (error(f"file too large ({size} bytes; limit {limit} MiB)", where),)
+            )
         data = p.read_bytes()
     except OSError as exc:
         return SourceText(name, None, (error(f"cannot read the file: {exc.strerror}", where),))

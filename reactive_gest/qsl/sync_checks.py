@@ -57,8 +57,9 @@ class _Scope:
             else:
                 self._add_children(child, ancestors)
 
-    def add_tree(self, desc: ast.Description, name: str, span: ast.Span,
-                 ancestors: frozenset[int]) -> None:  # fmt: skip
+    def add_tree(
+        self, desc: ast.Description, name: str, span: ast.Span, ancestors: frozenset[int]
+    ) -> None:
         index = self._add(name, type(desc), span, ancestors)
         self._add_children(desc, ancestors | {index})
 
@@ -82,8 +83,13 @@ def check_rules(desc: ast.Description, lexicon: Lexicon) -> list[Diagnostic]:
         if target is None:
             continue
         if target in starts:
-            out.append(error(f"the start of '{rule.target}' is already set", rule.span,
-                             related=(("set", starts[target]),)))  # fmt: skip
+            out.append(
+                error(
+                    f"the start of '{rule.target}' is already set",
+                    rule.span,
+                    related=(("set", starts[target]),),
+                )
+            )
         starts[target] = rule.span
         if isinstance(rule, ast.Synchro1 | ast.Synchro2):
             reference = _resolve(rule.reference, rule.span, scope, out, allow_self=False)
@@ -96,21 +102,28 @@ def check_rules(desc: ast.Description, lexicon: Lexicon) -> list[Diagnostic]:
 def _check_bounds(rule: ast.Synchro1 | ast.Synchro2 | ast.SynchroAbs) -> list[Diagnostic]:
     if isinstance(rule, ast.Synchro1):
         if not 0 <= rule.percent <= 100:
-            return [error(f"synchro1 takes a percentage from 0 to 100, not {rule.percent:g}",
-                          rule.span)]  # fmt: skip
+            return [
+                error(f"synchro1 takes a percentage from 0 to 100, not {rule.percent:g}", rule.span)
+            ]
         return []
     seconds = rule.delay.seconds
     if not 0 <= seconds <= MAX_DELAY_SECONDS:
-        return [error(f"a delay must be from 0 to {MAX_DELAY_SECONDS:g} sec, not "
-                      f"{rule.delay.value:g} {rule.delay.unit}", rule.span)]  # fmt: skip
+        return [
+            error(
+                f"a delay must be from 0 to {MAX_DELAY_SECONDS:g} sec, not "
+                f"{rule.delay.value:g} {rule.delay.unit}",
+                rule.span,
+            )
+        ]
     return []
 
 
 def _check_repeat(rule: ast.Repeat, scope: _Scope) -> list[Diagnostic]:
     out = []
     if not 1 <= rule.count <= MAX_REPEAT:
-        out.append(error(f"repeat takes a count from 1 to {MAX_REPEAT}, not {rule.count}",
-                         rule.span))  # fmt: skip
+        out.append(
+            error(f"repeat takes a count from 1 to {MAX_REPEAT}, not {rule.count}", rule.span)
+        )
     level = CHILD_LEVEL[type(scope.desc)]
     for name in rule.ids:
         if name in scope.by_name:
@@ -126,8 +139,9 @@ def _check_repeat(rule: ast.Repeat, scope: _Scope) -> list[Diagnostic]:
     return out
 
 
-def _resolve(name: str, span: ast.Span, scope: _Scope, out: list[Diagnostic],
-             allow_self: bool) -> int | None:  # fmt: skip
+def _resolve(
+    name: str, span: ast.Span, scope: _Scope, out: list[Diagnostic], allow_self: bool
+) -> int | None:
     found = scope.by_name.get(name, [])
     if len(found) == 1:
         return found[0]
@@ -136,8 +150,14 @@ def _resolve(name: str, span: ast.Span, scope: _Scope, out: list[Diagnostic],
     where = ast.LEVEL[type(scope.desc)]
     if found:
         related = tuple(("one is", scope.parts[i].span) for i in found)
-        out.append(error(f"'{name}' names {len(found)} parts of this {where}", span,
-                         hint="give the parts ids of their own", related=related))  # fmt: skip
+        out.append(
+            error(
+                f"'{name}' names {len(found)} parts of this {where}",
+                span,
+                hint="give the parts ids of their own",
+                related=related,
+            )
+        )
         return None
     hint = did_you_mean(name, list(scope.by_name))
     if hint is None and scope.lexicon.get(name) is not None:
@@ -146,8 +166,9 @@ def _resolve(name: str, span: ast.Span, scope: _Scope, out: list[Diagnostic],
     return None
 
 
-def _related(target: int, reference: int, scope: _Scope, rule: ast.Rule,
-             out: list[Diagnostic]) -> bool:  # fmt: skip
+def _related(
+    target: int, reference: int, scope: _Scope, rule: ast.Rule, out: list[Diagnostic]
+) -> bool:
     """A rule cannot tie a part to itself or to a part that holds it."""
     if target == _SELF:
         out.append(error("only synchro-abs may name the description it stands in", rule.span))
@@ -156,14 +177,14 @@ def _related(target: int, reference: int, scope: _Scope, rule: ast.Rule,
         out.append(error("a rule cannot synchronise a part with itself", rule.span))
         return False
     if reference in scope.parts[target].ancestors or target in scope.parts[reference].ancestors:
-        out.append(error("a rule cannot synchronise a part with a part that holds it",
-                         rule.span))  # fmt: skip
+        out.append(error("a rule cannot synchronise a part with a part that holds it", rule.span))
         return False
     return True
 
 
-def _check_cycles(after: dict[int, int], scope: _Scope,
-                  starts: dict[int, ast.Span]) -> list[Diagnostic]:  # fmt: skip
+def _check_cycles(
+    after: dict[int, int], scope: _Scope, starts: dict[int, ast.Span]
+) -> list[Diagnostic]:
     out = []
     reported: set[int] = set()
     for start in after:

@@ -69,12 +69,23 @@ _LABELS = {
 }
 #: Keywords that open or close blocks; a near miss of one is named as such.
 STRUCTURE_WORDS = (
-    "begin", "end", "parbegin", "parend", "phrase", "gesture", "elementary-gesture",
+    "begin",
+    "end",
+    "parbegin",
+    "parend",
+    "phrase",
+    "gesture",
+    "elementary-gesture",
     "seq-gestem",
-)  # fmt: skip
+)
 CALL_WORDS = (
-    *MOVEMENT_SIGNATURES, "point", "configuration", "orientation", "repeat", *MODIFIERS,
-)  # fmt: skip
+    *MOVEMENT_SIGNATURES,
+    "point",
+    "configuration",
+    "orientation",
+    "repeat",
+    *MODIFIERS,
+)
 
 
 class Expectation:
@@ -133,7 +144,8 @@ def explain(exc: UnexpectedInput, source: str, text: str, names: Expectation) ->
     if isinstance(exc, UnexpectedToken):
         return _explain_token(exc, source, text, names)
     if isinstance(exc, UnexpectedCharacters):
-        ch = text[exc.pos_in_stream] if exc.pos_in_stream < len(text) else ""
+        pos = exc.pos_in_stream or 0
+        ch = text[pos] if pos < len(text) else ""
         shown = repr(ch) if ch.isprintable() else f"U+{ord(ch):04X}" if ch else "end of file"
         expected = names.describe(exc.allowed or ())
         span = point_span(source, exc.line, exc.column)

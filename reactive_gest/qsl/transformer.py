@@ -233,7 +233,9 @@ class ToAst(Transformer[Token, list[ast.Description]]):
             c for c in children if not isinstance(c, (tuple, _Directive, Diagnostic, *_RULE_TYPES))
         )
         for extra in ids[1:]:
-            self.diagnostics.append(error(f"a {level} has one id; '{extra[0]}' is a second", extra[1]))
+            self.diagnostics.append(
+                error(f"a {level} has one id; '{extra[0]}' is a second", extra[1])
+            )
         for extra_arm in arms[1:]:
             self.diagnostics.append(error(f"a {level} names its arm once", extra_arm.span))
         return {
@@ -241,13 +243,18 @@ class ToAst(Transformer[Token, list[ast.Description]]):
             "arm": arms[0].arm if arms else None,
             "rules": rules,
             "body": body,
-        }  # fmt: skip
+        }
 
     def _build(self, cls: type, level: str, meta: Meta, children: list[Any]) -> Any:
         p = self._parts(level, children)
         field = "items" if cls is ast.SeqGestem else "children"
-        return cls(id=p["id"], arm=p["arm"], rules=p["rules"], span=self._meta_span(meta),
-                   **{field: p["body"]})  # fmt: skip
+        return cls(
+            id=p["id"],
+            arm=p["arm"],
+            rules=p["rules"],
+            span=self._meta_span(meta),
+            **{field: p["body"]},
+        )
 
     def seq_gestem(self, meta: Meta, children: list[Any]) -> ast.SeqGestem:
         return cast(ast.SeqGestem, self._build(ast.SeqGestem, "seq-gestem", meta, children))

@@ -14,8 +14,13 @@ EXAMPLES = sorted(str(p) for p in (ROOT / "examples").glob("*.qsl"))
 
 
 def run(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([sys.executable, "-m", "reactive_gest", *args], capture_output=True,
-                          text=True, cwd=cwd, timeout=60)  # fmt: skip
+    return subprocess.run(
+        [sys.executable, "-m", "reactive_gest", *args],
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        timeout=60,
+    )
 
 
 def test_check_passes_on_the_examples() -> None:
@@ -81,7 +86,10 @@ def test_fmt_check_and_write(tmp_path: Path) -> None:
     assert run("fmt", "--check", str(src)).returncode == 1
     assert src.read_text() == messy
     assert run("fmt", "--write", str(src)).returncode == 0
-    assert src.read_text() == "begin seq-gestem s  # keep me\n  pointing(point(right-up))\nend seq-gestem\n"
+    assert (
+        src.read_text()
+        == "begin seq-gestem s  # keep me\n  pointing(point(right-up))\nend seq-gestem\n"
+    )
     assert run("fmt", "--check", str(src)).returncode == 0
 
 
@@ -100,6 +108,8 @@ def test_parse_json_is_the_ast() -> None:
     kinds = [d["node"] for d in doc["descriptions"]]
     assert kinds == ["seq_gestem", "elementary_gesture"]
     assert doc["descriptions"][1]["rules"][0] == {
-        "node": "repeat", "count": 3, "ids": ["config-crowd"],
+        "node": "repeat",
+        "count": 3,
+        "ids": ["config-crowd"],
         "span": {"line": 13, "column": 3, "end_line": 13, "end_column": 25},
-    }  # fmt: skip
+    }

@@ -4,7 +4,11 @@ from __future__ import annotations
 
 from qsl_helpers import load, messages, seq
 
-EG_UP = "parbegin elementary-gesture {head}\n" + seq("pointing(point(up))") + "parend elementary-gesture\n"
+EG_UP = (
+    "parbegin elementary-gesture {head}\n"
+    + seq("pointing(point(up))")
+    + "parend elementary-gesture\n"
+)
 
 
 def gesture(name: str, head: str = "", rules: str = "", body: str = "") -> str:
@@ -56,12 +60,15 @@ def test_numbers_out_of_bounds() -> None:
     found = messages(
         gesture("A", rules="  repeat(0) H\n", body=EG_UP.format(head="H")),
         gesture("B", rules="  repeat(1000000000) H\n", body=EG_UP.format(head="H")),
-        gesture("C", rules="  synchro1 at (150) % from H K\n",
-                body=EG_UP.format(head="H") + EG_UP.format(head="K")),
+        gesture(
+            "C",
+            rules="  synchro1 at (150) % from H K\n",
+            body=EG_UP.format(head="H") + EG_UP.format(head="K"),
+        ),
         gesture("D", rules="  synchro-abs after (-5) ms H\n", body=EG_UP.format(head="H")),
         seq("wave(point(right), point(up), point(left), 0)"),
         seq("zigzag(point(right), point(up), point(left), 2.5)"),
-    )  # fmt: skip
+    )
     assert [m.split(": ", 1)[1] for m in found] == [
         "repeat takes a count from 1 to 100, not 0",
         "repeat takes a count from 1 to 100, not 1000000000",
@@ -74,9 +81,13 @@ def test_numbers_out_of_bounds() -> None:
 
 def test_rules_name_parts_of_their_description() -> None:
     body = EG_UP.format(head="Hand")
-    found = messages(gesture("Other", body=EG_UP.format(head="Far")),
-                     gesture("G", rules="  synchro2 at (1) sec from Hand Other\n", body=body))  # fmt: skip
-    assert found == ["2:3: 'Other' is not a part of this gesture [a rule names parts of the gesture it stands in]"]
+    found = messages(
+        gesture("Other", body=EG_UP.format(head="Far")),
+        gesture("G", rules="  synchro2 at (1) sec from Hand Other\n", body=body),
+    )
+    assert found == [
+        "2:3: 'Other' is not a part of this gesture [a rule names parts of the gesture it stands in]"
+    ]
 
 
 def test_rules_follow_references_and_may_be_ambiguous() -> None:
@@ -84,39 +95,61 @@ def test_rules_follow_references_and_may_be_ambiguous() -> None:
     ok = "begin phrase P\n  synchro1 at (50) % from B A\n  A\n  B\nend phrase\n"
     assert messages(lexicon, ok) == []
     twice = "begin phrase P\n  synchro1 at (50) % from B A\n  A\n  B\n  A\nend phrase\n"
-    assert messages(lexicon, twice) == ["2:3: 'A' names 2 parts of this phrase [give the parts ids of their own]"]
+    assert messages(lexicon, twice) == [
+        "2:3: 'A' names 2 parts of this phrase [give the parts ids of their own]"
+    ]
 
 
 def test_rules_cannot_nest_or_loop() -> None:
-    nested = gesture("G", rules="  synchro2 at (1) sec from Hand Move\n",
-                     body="parbegin elementary-gesture Hand\n" + seq("pointing(point(up))", header="Move")
-                     + "parend elementary-gesture\n")  # fmt: skip
+    nested = gesture(
+        "G",
+        rules="  synchro2 at (1) sec from Hand Move\n",
+        body="parbegin elementary-gesture Hand\n"
+        + seq("pointing(point(up))", header="Move")
+        + "parend elementary-gesture\n",
+    )
     assert messages(nested) == ["2:3: a rule cannot synchronise a part with a part that holds it"]
-    loop = gesture("L", rules="  synchro2 at (1) sec from H K\n  synchro1 at (10) % from K H\n",
-                   body=EG_UP.format(head="H") + EG_UP.format(head="K"))  # fmt: skip
+    loop = gesture(
+        "L",
+        rules="  synchro2 at (1) sec from H K\n  synchro1 at (10) % from K H\n",
+        body=EG_UP.format(head="H") + EG_UP.format(head="K"),
+    )
     assert messages(loop) == ["2:3: these rules wait on each other: H -> K -> H"]
 
 
 def test_a_start_is_set_once() -> None:
-    twice = gesture("T", rules="  synchro2 at (1) sec from H K\n  synchro-abs after (1) sec H\n",
-                    body=EG_UP.format(head="H") + EG_UP.format(head="K"))  # fmt: skip
+    twice = gesture(
+        "T",
+        rules="  synchro2 at (1) sec from H K\n  synchro-abs after (1) sec H\n",
+        body=EG_UP.format(head="H") + EG_UP.format(head="K"),
+    )
     assert messages(twice) == ["3:3: the start of 'H' is already set"]
 
 
 def test_repeat_may_add_a_lexicon_seq_gestem_to_an_elementary_gesture() -> None:
     shape = seq("configuration(stretched, f-angle(index))", header="shape")
-    eg = "parbegin elementary-gesture E right-arm\n  repeat(3) shape\n" + seq(
-        "pointing(point(up))") + "parend elementary-gesture\n"  # fmt: skip
+    eg = (
+        "parbegin elementary-gesture E right-arm\n  repeat(3) shape\n"
+        + seq("pointing(point(up))")
+        + "parend elementary-gesture\n"
+    )
     assert messages(shape, eg) == []
     assert messages(eg) == ["2:3: 'shape' is not a part of this elementary-gesture"]
 
 
 def test_arms_of_an_elementary_gesture_agree() -> None:
-    eg = "parbegin elementary-gesture right-arm\n" + seq("pointing(point(up))", header="left-arm") + (
-        "parend elementary-gesture\n")  # fmt: skip
-    assert messages(eg) == ["2:1: this seq-gestem is for left-arm, but its elementary gesture is for right-arm"]
+    eg = (
+        "parbegin elementary-gesture right-arm\n"
+        + seq("pointing(point(up))", header="left-arm")
+        + ("parend elementary-gesture\n")
+    )
+    assert messages(eg) == [
+        "2:1: this seq-gestem is for left-arm, but its elementary gesture is for right-arm"
+    ]
 
 
 def test_an_empty_file_has_nothing_to_perform() -> None:
     assert messages("") == ["1:1: nothing to perform: the file holds no description"]
-    assert messages("# only a comment\n\n") == ["1:1: nothing to perform: the file holds no description"]
+    assert messages("# only a comment\n\n") == [
+        "1:1: nothing to perform: the file holds no description"
+    ]

@@ -56,8 +56,9 @@ def test_formatting_is_stable_and_keeps_the_tree_and_comments() -> None:
 
 
 def test_ids_that_would_read_otherwise_are_quoted() -> None:
-    doc = ast.Document((ast.Gesture("Wave repeat", ()), ast.SeqGestem("point up", (
-        ast.Configuration("fist"),))))  # fmt: skip
+    doc = ast.Document(
+        (ast.Gesture("Wave repeat", ()), ast.SeqGestem("point up", (ast.Configuration("fist"),)))
+    )
     text = format_document(doc)
     assert 'begin gesture "Wave repeat"' in text and 'begin seq-gestem "point up"' in text
     assert parse(text) == doc

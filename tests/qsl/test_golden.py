@@ -23,7 +23,9 @@ def test_example_ast_matches_its_golden_json(path: Path) -> None:
     golden = GOLDEN / f"{path.stem}.json"
     if os.environ.get("REACTIVE_GEST_UPDATE_GOLDEN"):
         golden.write_text(actual)
-    assert golden.exists(), f"no golden file for {path.name}: run with REACTIVE_GEST_UPDATE_GOLDEN=1"
+    assert golden.exists(), (
+        f"no golden file for {path.name}: run with REACTIVE_GEST_UPDATE_GOLDEN=1"
+    )
     assert actual == golden.read_text()
 
 

@@ -59,7 +59,9 @@ def test_bare_point_means_pointing() -> None:
         ("spiral(point(up), point(forward), point(forward), 4)", 3, 4),
     ],
 )
-def test_movement_primitives_and_their_arities(call: str, n_locations: int, count: int | None) -> None:
+def test_movement_primitives_and_their_arities(
+    call: str, n_locations: int, count: int | None
+) -> None:
     item = first_item(f"begin seq-gestem\n {call}\nend seq-gestem")
     assert isinstance(item, ast.Movement)
     assert len(item.locations) == n_locations
@@ -81,7 +83,9 @@ def test_modifiers_with_and_without_prefix_and_separators() -> None:
 
 def test_orientation_kind_is_optional() -> None:
     item = first_item("begin seq-gestem\n orientation(down, left, absolute)\nend seq-gestem")
-    assert item == ast.Orientation(ast.Direction(vertical="down"), ast.Direction("left"), "absolute")
+    assert item == ast.Orientation(
+        ast.Direction(vertical="down"), ast.Direction("left"), "absolute"
+    )
     item = first_item("begin seq-gestem\n orientation(up, forward)\nend seq-gestem")
     assert isinstance(item, ast.Orientation) and item.kind is None
 

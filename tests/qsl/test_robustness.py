@@ -13,8 +13,28 @@ from reactive_gest.qsl.loading import load_texts
 from reactive_gest.qsl.sources import SourceText, decode
 
 EXAMPLES = [p.read_text() for p in sorted((Path(__file__).parents[2] / "examples").glob("*.qsl"))]
-_TOKENS = ["(", ")", ",", "%", '"', "#", "\n", " ", "begin", "end", "parend", "point", "up",
-           "\x00", "é", "-", "1e999", "99999999999999999999", "seq-gestem", "repeat(0)"]  # fmt: skip
+_TOKENS = [
+    "(",
+    ")",
+    ",",
+    "%",
+    '"',
+    "#",
+    "\n",
+    " ",
+    "begin",
+    "end",
+    "parend",
+    "point",
+    "up",
+    "\x00",
+    "é",
+    "-",
+    "1e999",
+    "99999999999999999999",
+    "seq-gestem",
+    "repeat(0)",
+]
 
 
 @st.composite

@@ -9,13 +9,31 @@ from qsl_helpers import messages, seq
 @pytest.mark.parametrize(
     ("item", "expected"),
     [
-        ("pointing(point(contact, chess))", "2:27: 'chess' is not a body location [did you mean 'chest'?]"),
-        ("pointing(point(rigth))", "2:18: 'rigth' is not 'near' or 'contact' or a direction [did you mean 'right'?]"),
-        ("pointing(point(up, medium))", "2:22: 'medium' is not a distance [did you mean 'medial'?]"),
+        (
+            "pointing(point(contact, chess))",
+            "2:27: 'chess' is not a body location [did you mean 'chest'?]",
+        ),
+        (
+            "pointing(point(rigth))",
+            "2:18: 'rigth' is not 'near' or 'contact' or a direction [did you mean 'right'?]",
+        ),
+        (
+            "pointing(point(up, medium))",
+            "2:22: 'medium' is not a distance [did you mean 'medial'?]",
+        ),
         ("configuration(fits)", "2:17: 'fits' is not a basic configuration [did you mean 'fist'?]"),
-        ("configuration(fist, f-sprad(index))", "2:23: 'f-sprad' is not a finger modifier [did you mean 'f-spread'?]"),
-        ("configuration(fist, f-spread(indx))", "2:32: 'indx' is not a finger [did you mean 'index'?]"),
-        ("orientation(up, forward, absolut)", "2:28: 'absolut' is not 'relative' or 'absolute' [did you mean 'absolute'?]"),
+        (
+            "configuration(fist, f-sprad(index))",
+            "2:23: 'f-sprad' is not a finger modifier [did you mean 'f-spread'?]",
+        ),
+        (
+            "configuration(fist, f-spread(indx))",
+            "2:32: 'indx' is not a finger [did you mean 'index'?]",
+        ),
+        (
+            "orientation(up, forward, absolut)",
+            "2:28: 'absolut' is not 'relative' or 'absolute' [did you mean 'absolute'?]",
+        ),
         ("poiting(point(up))", "2:3: unknown primitive 'poiting' [did you mean 'pointing'?]"),
     ],
 )
