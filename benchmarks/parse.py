@@ -106,8 +106,10 @@ def main() -> None:
     print(f"grammar build (once per process): {build * 1e3:.1f} ms")
     print(f"parse:  {parse_min * 1e3:8.1f} ms  ({lines / parse_min:,.0f} lines/s)")
     print(f"checks: {checks_min * 1e3:8.1f} ms")
-    print(f"check:  {check_min * 1e3:8.1f} ms  ({lines / check_min:,.0f} lines/s, best of "
-          f"{args.repeats}; median {lines / check_med:,.0f})")
+    print(
+        f"check:  {check_min * 1e3:8.1f} ms  ({lines / check_min:,.0f} lines/s, best of "
+        f"{args.repeats}; median {lines / check_med:,.0f})"
+    )
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(json.dumps(result, indent=2) + "\n")
     print(f"wrote {args.out}")

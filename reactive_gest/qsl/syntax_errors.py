@@ -173,9 +173,8 @@ def _explain_token(exc: UnexpectedToken, source: str, text: str, names: Expectat
             replacement = Token.new_borrow_pos(slot, hint.split("'")[1], tok)
             return Recovery(diag, replacement)
         return Recovery(diag)
-    history = list(getattr(exc, "token_history", None) or [])
-    if str(tok) == "(" and history and history[-1] is not None and history[-1].type == "WORD":
-        word = history[-1]
+    word = _previous_token(exc)
+    if str(tok) == "(" and word is not None and word.type == "WORD":
         hint = did_you_mean(str(word), CALL_WORDS)
         return Recovery(error(f"unknown primitive '{word}'", _token_span(source, word), hint))
     found = _shown(str(tok)) if tok.type != "_NL" else "the end of the line"
@@ -210,6 +209,14 @@ def _open_blocks(exc: UnexpectedInput) -> list[Token]:
         return []
     stack = parser.parser_state.value_stack
     return [v for v in stack if isinstance(v, Token) and str(v) in ("begin", "parbegin")]
+
+
+def _previous_token(exc: UnexpectedToken) -> Token | None:
+    """The token read just before the unexpected one."""
+    parser = getattr(exc, "interactive_parser", None)
+    stack = parser.parser_state.value_stack if parser is not None else []
+    last = stack[-1] if stack else None
+    return last if isinstance(last, Token) else None
 
 
 def _block_notes(exc: UnexpectedInput, source: str) -> tuple[tuple[str, Span], ...]:
