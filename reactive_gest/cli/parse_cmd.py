@@ -9,7 +9,7 @@ from typing import Any
 
 from ..qsl import ast
 from ..qsl.ast_json import to_json
-from ..qsl.formatter import format_id
+from ..qsl.formatter import format_id, format_item
 from .common import add_sources, load, report
 
 
@@ -49,8 +49,6 @@ def _outline(node: ast.Description | ast.Reference, depth: int) -> None:
     arm = f" ({node.arm})" if node.arm else ""
     print(f"{pad}{ast.LEVEL[type(node)]}{name}{arm}  [{node.span}]")
     if isinstance(node, ast.SeqGestem):
-        from ..qsl.formatter import format_item
-
         for item in node.items:
             print(f"{pad}  {format_item(item)}")
         return

@@ -46,8 +46,13 @@ class QslError(Exception):
         super().__init__(errors[0].headline() if errors else "QSL error")
 
 
-def error(message: str, span: Span, hint: str | None = None, **kw: object) -> Diagnostic:
-    return Diagnostic("error", message, span, hint, **kw)  # type: ignore[arg-type]
+def error(
+    message: str,
+    span: Span,
+    hint: str | None = None,
+    related: tuple[tuple[str, Span], ...] = (),
+) -> Diagnostic:
+    return Diagnostic("error", message, span, hint, related)
 
 
 def warning(message: str, span: Span, hint: str | None = None) -> Diagnostic:

@@ -59,10 +59,6 @@ def format_document(document: ast.Document) -> str:
     return _with_comments(lines, document.comments)
 
 
-def format_description(desc: ast.Description) -> str:
-    return "\n".join(text for text, _ in _description(desc, 0)) + "\n"
-
-
 # ---- words ------------------------------------------------------------------------------
 
 

@@ -5,7 +5,7 @@ Also says what a source performs when nothing is named (design decision 14).
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Iterator
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 
 from . import ast
@@ -80,10 +80,6 @@ class Lexicon:
             message = f"'{ref.id}' is {_article(what)} {what}; {here}"
             return None, error(message, ref.span, related=(("defined", found.span),))
         return found, None
-
-    def __iter__(self) -> Iterator[ast.Description]:
-        for doc in self.documents:
-            yield from doc.descriptions
 
 
 def _article(word: str) -> str:

@@ -69,24 +69,14 @@ def parse_source(text: str, source: str = "<string>") -> ParseResult:
     try:
         tree = _lark().parse(text, on_error=on_error)
     except UnexpectedInput as exc:
-        if not diagnostics or diagnostics[-1] is not _last_for(exc, diagnostics):
-            diagnostics.append(explain(exc, source, text, _expectation()).diagnostic)
+        # lark re-raises the error on_error declined (already explained, deduplicated
+        # below) or one it never passed to on_error (explained here).
+        diagnostics.append(explain(exc, source, text, _expectation()).diagnostic)
         return ParseResult(None, tuple(_dedupe(diagnostics)))
-    except RecursionError:  # pragma: no cover - the grammar nests a fixed number of levels
-        from .diagnostics import error, point_span
-
-        return ParseResult(None, (error("input nests too deeply", point_span(source, 1, 1)),))
     to_ast = ToAst(source)
     descriptions = to_ast.transform(tree)
     document = ast.Document(tuple(descriptions), source, tuple(_comments(text)))
     return ParseResult(document, tuple(_dedupe(diagnostics + to_ast.diagnostics)))
-
-
-def _last_for(exc: UnexpectedInput, diagnostics: list[Diagnostic]) -> Diagnostic | None:
-    """The diagnostic on_error already made for ``exc`` (lark re-raises it when we stop)."""
-    last = diagnostics[-1]
-    line = getattr(exc, "line", None)
-    return last if line is None or last.span.start.line <= line else None
 
 
 def _dedupe(diagnostics: list[Diagnostic]) -> list[Diagnostic]:
