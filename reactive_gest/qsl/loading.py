@@ -8,7 +8,7 @@ from pathlib import Path
 
 from . import ast
 from .checks import check_lexicon
-from .diagnostics import Diagnostic, render
+from .diagnostics import Diagnostic, error, point_span, render
 from .lexicon import Lexicon
 from .parser import parse_source
 from .sources import SourceText, read_source
@@ -66,9 +66,13 @@ def load_texts(sources: Iterable[SourceText]) -> Loaded:
 
 def load_files(files: Sequence[str | Path], lexicon_dirs: Sequence[str | Path] = ()) -> Loaded:
     """Read the lexicon folders, then the files; a file given twice is read once."""
-    paths: list[Path] = [p for d in lexicon_dirs for p in lexicon_files(d)] + [
-        Path(f) for f in files
+    missing = [
+        SourceText(str(d), None, (error("no such lexicon folder", point_span(str(d), 1, 1)),))
+        for d in lexicon_dirs
+        if not Path(d).is_dir()
     ]
+    paths: list[Path] = [p for d in lexicon_dirs for p in lexicon_files(d)]
+    paths += [Path(f) for f in files]
     seen: set[Path] = set()
     unique = []
     for p in paths:
@@ -76,4 +80,4 @@ def load_files(files: Sequence[str | Path], lexicon_dirs: Sequence[str | Path] =
         if key not in seen:
             seen.add(key)
             unique.append(p)
-    return load_texts(read_source(p) for p in unique)
+    return load_texts([*missing, *(read_source(p) for p in unique)])

@@ -160,6 +160,9 @@ def _resolve(
         )
         return None
     hint = did_you_mean(name, list(scope.by_name))
+    longer = [n for n in scope.by_name if n.startswith(name + " ")]
+    if longer:
+        hint = f'an id of several words is quoted in a rule: "{longer[0]}"'
     if hint is None and scope.lexicon.get(name) is not None:
         hint = f"a rule names parts of the {where} it stands in"
     out.append(error(f"'{name}' is not a part of this {where}", span, hint=hint))

@@ -69,6 +69,8 @@ def test_broken_files_exit_1_without_traceback(tmp_path: Path, content: bytes) -
 def test_missing_file_and_usage_errors(tmp_path: Path) -> None:
     missing = run("check", str(tmp_path / "nope.qsl"))
     assert missing.returncode == 1 and "cannot read the file" in missing.stderr
+    no_lexicon = run("check", EXAMPLES[0], "--lexicon", str(tmp_path / "none"))
+    assert no_lexicon.returncode == 1 and "no such lexicon folder" in no_lexicon.stderr
     assert run("check").returncode == 2
     assert run("frobnicate").returncode == 2
 

@@ -153,3 +153,13 @@ def test_an_empty_file_has_nothing_to_perform() -> None:
     assert messages("# only a comment\n\n") == [
         "1:1: nothing to perform: the file holds no description"
     ]
+
+
+def test_an_unquoted_id_of_several_words_in_a_rule_gets_a_quoting_hint() -> None:
+    lexicon = gesture("Wave back")
+    phrase = "begin phrase P\n  repeat(2) Wave back\n  Wave back\nend phrase\n"
+    found = messages(lexicon, phrase)
+    assert (
+        found[0]
+        == "2:3: 'Wave' is not a part of this phrase [an id of several words is quoted in a rule: \"Wave back\"]"
+    )
