@@ -9,6 +9,7 @@ from __future__ import annotations
 import difflib
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Literal
 
 from .ast import Position, Span
@@ -80,10 +81,16 @@ def render(diagnostic: Diagnostic, text: str | None) -> str:
     return "\n".join(out)
 
 
+@lru_cache(maxsize=2)
+def lines_of(text: str) -> tuple[str, ...]:
+    """A text's lines, split once however many diagnostics quote it."""
+    return tuple(text.splitlines())
+
+
 def _excerpt(span: Span, text: str | None) -> list[str]:
     if text is None:
         return []
-    lines = text.splitlines()
+    lines = lines_of(text)
     if not 1 <= span.start.line <= len(lines):
         return []
     line = lines[span.start.line - 1].expandtabs(1)

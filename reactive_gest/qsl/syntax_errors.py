@@ -15,7 +15,7 @@ from lark import Token
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 
 from .ast import Span
-from .diagnostics import Diagnostic, did_you_mean, error, point_span
+from .diagnostics import Diagnostic, did_you_mean, error, lines_of, point_span
 from .vocabulary import (
     BASIC_CONFIGURATIONS,
     BODY_LOCATIONS,
@@ -187,7 +187,7 @@ def _explain_token(exc: UnexpectedToken, source: str, text: str, names: Expectat
 def _eof(
     expected: Iterable[str], source: str, text: str, names: Expectation, stack: list[Token] | None
 ) -> Diagnostic:
-    lines = text.splitlines() or [""]
+    lines = lines_of(text) or ("",)
     span = point_span(source, len(lines), len(lines[-1]) + 1)
     if stack:
         opener = stack[-1]
@@ -234,7 +234,7 @@ def _level_after(text: str, opener: Token) -> str:
 
 def _misspelt_structure(exc: UnexpectedToken, source: str, text: str) -> Diagnostic | None:
     """A near miss of a block keyword at the start of the error's line or the two before."""
-    lines = text.splitlines()
+    lines = lines_of(text)
     line_no = exc.token.line or 1
     for number in range(line_no, max(0, line_no - 3), -1):
         if number > len(lines):
