@@ -1,0 +1,1 @@
+"""The avatar: body model (URDF package data), kinematics, hands, orientation, sign space."""

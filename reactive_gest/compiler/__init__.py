@@ -1,0 +1,1 @@
+"""From checked QSL to the Score, with timing estimates from the motion model."""

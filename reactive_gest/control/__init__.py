@@ -1,0 +1,1 @@
+"""Sensory-motor systems: pure, deterministic control loops and the laws experiments."""

@@ -1,0 +1,1 @@
+"""The reactive runtime: clocks, the ZeroMQ bus, the module base and the engine."""

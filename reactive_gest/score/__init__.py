@@ -1,0 +1,1 @@
+"""The quantitative command (Score): typed targets and timing, its text and JSON forms."""
