@@ -1,0 +1,199 @@
+"""The messages of protocol version 1, as msgspec Structs.
+
+Every message is a msgpack map with a ``type`` tag and the protocol version ``v``. Arrays
+travel outside the map: the map holds ``{"dtype": "<f8", "shape": [...]}`` in the array's
+field and the raw little-endian bytes follow as the payload frame (see `codec`). A message
+carries at most one array, so a frame triple ``[topic, header, payload]`` holds any message.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, ClassVar, Literal
+
+import msgspec
+import numpy as np
+from numpy.typing import NDArray
+
+PROTOCOL_VERSION = 1
+
+FloatArray = NDArray[np.float64]
+Text = Annotated[str, msgspec.Meta(max_length=1 << 20)]
+Name = Annotated[str, msgspec.Meta(max_length=256)]
+RequestId = Annotated[int, msgspec.Meta(ge=0, le=2**53)]
+Seconds = Annotated[float, msgspec.Meta(ge=0.0)]
+Ref = Annotated[str, msgspec.Meta(max_length=128)]
+
+Mode = Literal["queue", "now", "after"]
+EventKind = Literal["started", "ended", "reached", "unreachable", "error", "module-died"]
+TargetKind = Literal["position", "orientation", "configuration"]
+SystemKind = Literal[
+    "module-joined", "module-started", "module-stopped", "module-failed", "module-died", "overrun"
+]
+
+
+class Message(
+    msgspec.Struct, frozen=True, kw_only=True, tag_field="type", forbid_unknown_fields=True
+):
+    """Base of every message: the protocol version travels in each one."""
+
+    #: The name of the field that holds the message's array, if any (sent as the payload).
+    array_field: ClassVar[str | None] = None
+    v: int = PROTOCOL_VERSION
+
+
+# ---- commands (client -> gateway, request/reply) ---------------------------------------
+
+
+class Perform(Message, frozen=True, kw_only=True, tag="perform"):
+    """Perform QSL text, or an id from the loaded lexicon (exactly one of the two)."""
+
+    ref: Ref = ""
+    qsl: Text | None = None
+    id: Name | None = None
+    mode: Mode = "queue"
+    after: RequestId | None = None
+
+
+class Interrupt(Message, frozen=True, kw_only=True, tag="interrupt"):
+    """Stop what is playing and return smoothly to rest."""
+
+    ref: Ref = ""
+
+
+class EstimateRequest(Message, frozen=True, kw_only=True, tag="estimate"):
+    """Timing only, no motion: the same source fields as `Perform`."""
+
+    ref: Ref = ""
+    qsl: Text | None = None
+    id: Name | None = None
+
+
+class Load(Message, frozen=True, kw_only=True, tag="load"):
+    """Add lexicon text; ``name`` is what diagnostics call the text."""
+
+    ref: Ref = ""
+    text: Text
+    name: Name = "<load>"
+
+
+class Status(Message, frozen=True, kw_only=True, tag="status"):
+    """Ask for the engine's state."""
+
+    ref: Ref = ""
+
+
+Command = Perform | Interrupt | EstimateRequest | Load | Status
+
+
+# ---- replies (gateway -> client) -------------------------------------------------------
+
+
+class Estimate(msgspec.Struct, frozen=True, kw_only=True, forbid_unknown_fields=True):
+    """When one description starts and how long it lasts, on the engine's clock."""
+
+    description_id: Name
+    arm: Name | None = None
+    start: Seconds
+    duration: Seconds
+
+
+class Diagnostic(msgspec.Struct, frozen=True, kw_only=True, forbid_unknown_fields=True):
+    """One problem, positioned as ``check`` prints it (line and column from 1)."""
+
+    severity: Literal["error", "warning"] = "error"
+    message: Text
+    source: Name = ""
+    line: int = 0
+    column: int = 0
+    text: Text = ""
+
+
+class Accepted(Message, frozen=True, kw_only=True, tag="accepted"):
+    """The command was taken: its request id and the estimate of every description."""
+
+    ref: Ref = ""
+    request_id: RequestId
+    estimates: list[Estimate] = msgspec.field(default_factory=list)
+    loaded: list[Name] = msgspec.field(default_factory=list)
+
+
+class ErrorReply(Message, frozen=True, kw_only=True, tag="error"):
+    """The command was refused; nothing was started."""
+
+    ref: Ref = ""
+    reason: Literal["invalid", "qsl", "busy", "unknown-id", "protocol"] = "invalid"
+    diagnostics: list[Diagnostic] = msgspec.field(default_factory=list)
+
+
+class StatusReply(Message, frozen=True, kw_only=True, tag="status-reply"):
+    """The engine's clock, what is playing and queued, and the messages it dropped."""
+
+    ref: Ref = ""
+    t: Seconds
+    playing: list[RequestId] = msgspec.field(default_factory=list)
+    queued: list[RequestId] = msgspec.field(default_factory=list)
+    dropped: int = 0
+    modules: list[Name] = msgspec.field(default_factory=list)
+
+
+Reply = Accepted | ErrorReply | StatusReply
+
+
+# ---- streams (published on topics) -----------------------------------------------------
+
+
+class Event(Message, frozen=True, kw_only=True, tag="event"):
+    """Something happened to a description, at time ``t`` on the engine's clock."""
+
+    request_id: RequestId
+    description_id: Name
+    kind: EventKind
+    t: Seconds
+    arm: Name | None = None
+    detail: Text = ""
+
+
+class PoseFrame(Message, frozen=True, kw_only=True, tag="pose"):
+    """The whole body's joint angles (radians) at one tick."""
+
+    array_field: ClassVar[str | None] = "q"
+    t: Seconds
+    seq: int
+    q: FloatArray
+
+
+class Target(Message, frozen=True, kw_only=True, tag="target"):
+    """A target for one chain: a point (3), an orientation (palm 3 + metacarpus 3) or
+    joint angles (n), with the accuracy that says when it is reached."""
+
+    array_field: ClassVar[str | None] = "values"
+    chain: Name
+    kind: TargetKind
+    values: FloatArray
+    accuracy: float
+    t: Seconds
+    request_id: RequestId = 0
+    description_id: Name = ""
+    index: int = 0
+
+
+class ChainState(Message, frozen=True, kw_only=True, tag="state"):
+    """One chain's joint angles at one tick."""
+
+    array_field: ClassVar[str | None] = "q"
+    chain: Name
+    t: Seconds
+    seq: int
+    q: FloatArray
+
+
+class SystemEvent(Message, frozen=True, kw_only=True, tag="system"):
+    """The runtime's own news: modules joining, stopping, failing or going silent."""
+
+    kind: SystemKind
+    module: Name
+    t: Seconds = 0.0
+    detail: Text = ""
+
+
+Stream = Event | PoseFrame | Target | ChainState | SystemEvent

@@ -1,0 +1,129 @@
+"""One participant's sockets on the bus: a PUB into the broker and a SUB out of it.
+
+Every message goes out as ``[topic, header, payload, stamp]``: the first three frames are
+the protocol's (`reactive_gest.protocols.codec`), the stamp is ``[src, seq, tick]`` in
+msgpack: who published it, its number in that publisher's stream and the tick during
+which it was published. The tick barrier sorts on the stamp; other clients may ignore it.
+Publishing never blocks: at the high-water mark a message is dropped and counted.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from dataclasses import dataclass
+from typing import Any
+
+import msgspec
+import zmq
+import zmq.asyncio
+
+from reactive_gest.protocols import codec
+from reactive_gest.protocols.topics import check_topic
+
+from .address import BrokerAddress
+from .broker import DEFAULT_HWM
+
+MAX_DRAIN = 256
+_STAMP_ENC = msgspec.msgpack.Encoder()
+_STAMP_DEC = msgspec.msgpack.Decoder(tuple[str, int, int])
+
+
+@dataclass(frozen=True, slots=True)
+class Incoming:
+    """A received message with its stamp (``src`` is empty for unstamped messages)."""
+
+    topic: str
+    message: Any
+    src: str
+    seq: int
+    tick: int
+
+
+class Endpoint:
+    """Connect to a broker as ``name``; `publish` is synchronous, `receive` awaits."""
+
+    def __init__(
+        self,
+        context: zmq.asyncio.Context,
+        address: BrokerAddress,
+        name: str,
+        *,
+        hwm: int = DEFAULT_HWM,
+    ) -> None:
+        self.name = check_topic(name)
+        self._pub = context.socket(zmq.PUB)
+        self._sub = context.socket(zmq.SUB)
+        for s, opt in ((self._pub, zmq.SNDHWM), (self._sub, zmq.RCVHWM)):
+            s.setsockopt(zmq.LINGER, 0)
+            s.setsockopt(opt, hwm)
+        self._sub.setsockopt(zmq.MAXMSGSIZE, codec.MAX_MESSAGE_BYTES)
+        self._pub_sync: zmq.Socket[bytes] = zmq.Socket.shadow(self._pub.underlying)
+        self._sub_sync: zmq.Socket[bytes] = zmq.Socket.shadow(self._sub.underlying)
+        self._pub.connect(address.publish)
+        self._sub.connect(address.subscribe)
+        self.seq = 0
+        self.tick = -1
+        self.counts: Counter[str] = Counter()
+        self.dropped = 0
+        self.rejected = 0
+        self.last_error = ""
+
+    def subscribe(self, topic: str) -> None:
+        self._sub.setsockopt(zmq.SUBSCRIBE, topic.encode())
+
+    def publish(self, topic: str, message: Any, *, count: bool = True) -> bool:
+        """Send ``message`` on ``topic``; False if the high-water mark dropped it.
+
+        ``count=False`` is for the runtime's own control messages, which the barrier
+        does not count."""
+        frames = codec.encode_frames(topic, message)
+        frames.append(_STAMP_ENC.encode((self.name, self.seq, self.tick)))
+        try:
+            self._pub_sync.send_multipart(frames, flags=zmq.NOBLOCK, copy=False)
+        except zmq.Again:
+            self.dropped += 1
+            return False
+        self.seq += 1
+        if count:
+            self.counts[topic] += 1
+        return True
+
+    def take_counts(self) -> dict[str, int]:
+        """The per-topic counts published since the last call (for a tick's end)."""
+        out = dict(self.counts)
+        self.counts.clear()
+        return out
+
+    async def receive(self, timeout: float | None = None) -> list[Incoming]:
+        """Wait for at least one message (or ``timeout`` s), then take what is queued."""
+        if timeout is not None and not await self._sub.poll(int(timeout * 1000)):
+            return []
+        out: list[Incoming] = []
+        frames = await self._sub.recv_multipart(copy=False)
+        self._accept(frames, out)
+        for _ in range(MAX_DRAIN):
+            try:
+                frames = self._sub_sync.recv_multipart(flags=zmq.NOBLOCK, copy=False)
+            except zmq.Again:
+                break
+            self._accept(frames, out)
+        return out
+
+    def _accept(self, frames: list[zmq.Frame], out: list[Incoming]) -> None:
+        """Decode one message; a bad one is counted and remembered, never raised."""
+        try:
+            if len(frames) not in (3, 4):
+                raise codec.ProtocolError("framing", f"expected 3 or 4 frames, got {len(frames)}")
+            topic, message = codec.decode_frames([f.buffer for f in frames[:3]])
+            src, seq, tick = ("", 0, -1)
+            if len(frames) == 4:
+                src, seq, tick = _STAMP_DEC.decode(frames[3].buffer)
+        except (codec.ProtocolError, msgspec.DecodeError) as exc:
+            self.rejected += 1
+            self.last_error = str(exc)
+            return
+        out.append(Incoming(topic, message, src, seq, tick))
+
+    def close(self) -> None:
+        self._pub.close(linger=0)
+        self._sub.close(linger=0)

@@ -1,0 +1,173 @@
+"""The engine's side of the clock: membership, ticks and the barrier's counting.
+
+Under the virtual clock, tick k is announced only when every member has reported the
+end of tick k - 1, and the announcement carries how many messages each topic carried
+during tick k - 1, so each module knows how many to wait for. Under the real clock,
+ticks go out on time and the ends of ticks only serve as signs of life.
+"""
+
+from __future__ import annotations
+
+import time
+from collections import Counter
+
+from reactive_gest.protocols import control as ctl
+from reactive_gest.protocols import topics
+from reactive_gest.protocols.messages import SystemEvent, SystemKind
+
+from .bus import Endpoint, Incoming
+from .clock import Clock
+from .errors import JoinFailed, ModuleFailed, Stalled
+from .wiring import wire
+
+ENGINE = "engine"
+
+
+class Coordinator:
+    """Welcomes the ``members``, starts them, drives the clock and stops them."""
+
+    def __init__(
+        self,
+        endpoint: Endpoint,
+        clock: Clock,
+        members: set[str],
+        *,
+        where: str,
+        stall_timeout: float = 10.0,
+        liveness: float = 2.0,
+    ) -> None:
+        self.ep, self.clock, self.where = endpoint, clock, where
+        self.members = set(members)
+        self.stall_timeout, self.liveness = stall_timeout, liveness
+        self.virtual = clock.kind == "virtual"
+        self.next_index = 0
+        self.started = False
+        self.stopping = False
+        self._counts: Counter[str] = Counter()
+        self._ended: set[str] = set()
+        self._seen: dict[str, float] = {}
+        self._left: set[str] = set()
+        self.events: list[SystemEvent] = []
+
+    async def wire(self, timeout: float) -> None:
+        await wire(self.ep, (topics.JOIN, topics.TICK_END, topics.SYSTEM), timeout, self.where)
+
+    async def gather(self, timeout: float) -> None:
+        """Wait until every member has joined; `JoinFailed` names the missing ones."""
+        joined: set[str] = set()
+        deadline = time.monotonic() + timeout
+        while joined < self.members:
+            left = deadline - time.monotonic()
+            if left <= 0:
+                missing = ", ".join(sorted(self.members - joined))
+                raise JoinFailed(f"modules did not join within {timeout:g} s: {missing}")
+            for inc in await self.ep.receive(timeout=left):
+                if isinstance(inc.message, ctl.Join) and self._welcome(inc.message):
+                    joined.add(inc.message.src)
+                self._watch(inc)
+
+    async def start(self) -> None:
+        """Run every member's ``on_start``; their messages make up tick -1."""
+        self.ep.publish(topics.CLOCK, ctl.Start(), count=False)
+        self.started = True
+        await self._collect(-1)
+        self.clock.start()
+
+    async def run(self, ticks: int) -> None:
+        """Advance ``ticks`` ticks (as fast as allowed, or on time under the real clock)."""
+        for _ in range(ticks):
+            index = await self.clock.wait(self.next_index)
+            self._counts.update(self.ep.take_counts())
+            tick = ctl.Tick(index=index, t=index / self.clock.rate_hz, counts=dict(self._counts))
+            self._counts.clear()
+            self.ep.publish(topics.CLOCK, tick, count=False)
+            self.ep.tick = index
+            self.next_index = index + 1
+            if self.virtual:
+                await self._collect(index)
+            else:
+                await self._drain()
+
+    async def stop(self, timeout: float = 5.0) -> None:
+        """Ask every member to stop and wait until they have left (or ``timeout`` s)."""
+        self.ep.publish(topics.CLOCK, ctl.Stop(), count=False)
+        self.stopping = True
+        waiting = set(self.members)
+        deadline = time.monotonic() + timeout
+        while not waiting <= self._left and time.monotonic() < deadline:
+            for inc in await self.ep.receive(timeout=max(deadline - time.monotonic(), 0.0)):
+                self._watch(inc)
+
+    def _welcome(self, join: ctl.Join) -> bool:
+        accepted = join.src in self.members or not self.virtual
+        reason = "" if accepted else "not a member of this virtual-clock engine"
+        if accepted and join.src not in self.members:
+            self.members.add(join.src)
+        welcome = ctl.Welcome(
+            src=join.src,
+            accepted=accepted,
+            clock=self.clock.kind,
+            rate_hz=self.clock.rate_hz,
+            stall_timeout=self.stall_timeout,
+            started=self.started,
+            reason=reason,
+        )
+        self.ep.publish(topics.control(join.src), welcome, count=False)
+        if accepted:
+            self._seen[join.src] = time.monotonic()
+            self._left.discard(join.src)
+        return accepted
+
+    async def _collect(self, index: int) -> None:
+        """Wait for every member's end of tick ``index``, adding up their counts."""
+        self._ended.clear()
+        while self._ended < self.members:
+            batch = await self.ep.receive(timeout=self.stall_timeout)
+            if not batch:
+                missing = ", ".join(sorted(self.members - self._ended))
+                raise Stalled(
+                    f"tick {index}: no end of tick from {missing} within {self.stall_timeout:g} s"
+                )
+            for inc in batch:
+                self._watch(inc, index)
+
+    async def _drain(self) -> None:
+        """Real clock: take what has arrived without waiting, and notice silent members."""
+        while batch := await self.ep.receive(timeout=0):
+            for inc in batch:
+                self._watch(inc)
+        now = time.monotonic()
+        for name in sorted(self.members):
+            if now - self._seen.get(name, now) > self.liveness:
+                self.members.discard(name)
+                self._report("module-died", name, f"silent for more than {self.liveness:g} s")
+
+    def _watch(self, inc: Incoming, index: int | None = None) -> None:
+        msg = inc.message
+        if isinstance(msg, ctl.TickEnd) and msg.src in self.members:
+            self._seen[msg.src] = time.monotonic()
+            if index is not None and msg.index == index:
+                self._ended.add(msg.src)
+                self._counts.update(msg.counts)
+        elif isinstance(msg, ctl.Join) and self.started:
+            self._welcome(msg)
+        elif isinstance(msg, ctl.Left):
+            self._left.add(msg.src)
+            if not self.stopping and msg.src in self.members:
+                self.members.discard(msg.src)
+                self._report("module-stopped", msg.src, msg.error)
+        elif isinstance(msg, SystemEvent) and msg.kind == "module-failed":
+            if msg.module in self.members and self.virtual:
+                raise ModuleFailed(msg.module, msg.detail)
+            self.members.discard(msg.module)
+            self.events.append(msg)
+
+    def _report(self, kind: SystemKind, module: str, detail: str) -> None:
+        event = SystemEvent(
+            kind=kind,
+            module=module,
+            detail=detail,
+            t=max(self.next_index - 1, 0) / self.clock.rate_hz,
+        )
+        self.events.append(event)
+        self.ep.publish(topics.SYSTEM, event, count=False)

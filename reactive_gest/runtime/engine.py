@@ -1,0 +1,174 @@
+"""The engine: a broker, a clock and modules, assembled in one process.
+
+The embedded default needs nothing started by hand: the broker listens on a private
+inproc address and every local module runs as a task of one task group. Give a broker
+address (ipc:// or tcp://) and ``remote`` names, and modules in other processes
+(`run_module_process`) join the same bus and, under the virtual clock, the same barrier.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import uuid
+from collections.abc import Sequence
+from types import TracebackType
+from typing import Any
+
+import zmq
+import zmq.asyncio
+
+from .address import BrokerAddress
+from .broker import DEFAULT_HWM, Broker
+from .bus import Endpoint
+from .clock import Clock
+from .coordinator import ENGINE, Coordinator
+from .errors import ModuleFailed, RuntimeFailure
+from .module import Module
+from .runner import ModuleRunner
+
+
+class Engine:
+    """``async with Engine(modules, clock) as engine: await engine.run(ticks)``."""
+
+    def __init__(
+        self,
+        modules: Sequence[Module],
+        clock: Clock,
+        *,
+        broker: str | None = None,
+        remote: Sequence[str] = (),
+        stall_timeout: float = 10.0,
+        join_timeout: float = 10.0,
+        hwm: int = DEFAULT_HWM,
+    ) -> None:
+        names = [m.name for m in modules] + list(remote)
+        duplicates = sorted({n for n in names if names.count(n) > 1})
+        if duplicates:
+            raise ValueError(f"module names must be unique: {', '.join(duplicates)}")
+        self.modules, self.clock = list(modules), clock
+        self._base = broker or f"inproc://bus-{uuid.uuid4().hex}"
+        self._members = set(names)
+        self._stall, self._join, self._hwm = stall_timeout, join_timeout, hwm
+        self._ctx: zmq.asyncio.Context | None = None
+        self._broker: Broker | None = None
+        self._endpoints: list[Endpoint] = []
+        self._tg: asyncio.TaskGroup | None = None
+        self._coordinator: Coordinator | None = None
+        self.runners: list[ModuleRunner] = []
+
+    @property
+    def address(self) -> BrokerAddress:
+        """Where the broker listens (after entering), for modules in other processes."""
+        if self._broker is None:
+            raise RuntimeError("the engine has not started")
+        return self._broker.address
+
+    @property
+    def coordinator(self) -> Coordinator:
+        if self._coordinator is None:
+            raise RuntimeError("the engine has not started")
+        return self._coordinator
+
+    @property
+    def tick(self) -> int:
+        """The index of the next tick to run."""
+        return self.coordinator.next_index
+
+    async def __aenter__(self) -> Engine:
+        self._ctx = zmq.asyncio.Context()
+        try:
+            sync_ctx: zmq.Context[zmq.Socket[bytes]] = zmq.Context.shadow(self._ctx.underlying)
+            self._broker = Broker(sync_ctx, BrokerAddress.parse(self._base), hwm=self._hwm)
+            where = str(self._broker.address)
+            self._coordinator = Coordinator(
+                self._endpoint(ENGINE),
+                self.clock,
+                self._members,
+                where=where,
+                stall_timeout=self._stall,
+            )
+            await self._coordinator.wire(self._join)
+            self._tg = asyncio.TaskGroup()
+            await self._tg.__aenter__()
+        except BaseException:
+            self._close()
+            raise
+        try:
+            for module in self.modules:
+                runner = ModuleRunner(
+                    module, self._endpoint(module.name), where=where, join_timeout=self._join
+                )
+                self.runners.append(runner)
+                self._tg.create_task(runner.run(), name=f"module {module.name}")
+            await self._coordinator.gather(self._join)
+            await self._coordinator.start()
+        except BaseException as exc:
+            await self.__aexit__(type(exc), exc, exc.__traceback__)
+            raise
+        return self
+
+    async def run(self, ticks: int) -> None:
+        """Run ``ticks`` more ticks."""
+        if ticks < 0:
+            raise ValueError(f"cannot run {ticks} ticks")
+        await self.coordinator.run(ticks)
+
+    async def run_for(self, seconds: float) -> None:
+        """Run for ``seconds`` of engine time (rounded to whole ticks)."""
+        await self.run(round(seconds * self.clock.rate_hz))
+
+    def publish(self, topic: str, message: Any) -> bool:
+        """Publish from the engine itself (e.g. a command from the embedding program)."""
+        return self.coordinator.ep.publish(topic, message)
+
+    async def __aexit__(
+        self, et: type[BaseException] | None, ev: BaseException | None, tb: TracebackType | None
+    ) -> None:
+        try:
+            if self._coordinator is not None:
+                await self._shutdown(et is None)
+            if self._tg is not None:
+                tg, self._tg = self._tg, None
+                await tg.__aexit__(et, ev, tb)
+        except BaseExceptionGroup as group:
+            raise _first_failure(group) from None
+        finally:
+            self._close()
+
+    async def _shutdown(self, graceful: bool) -> None:
+        try:
+            await self.coordinator.stop(timeout=5.0 if graceful else 0.05)
+        except RuntimeFailure:
+            if graceful:
+                raise
+
+    def _endpoint(self, name: str) -> Endpoint:
+        assert self._ctx is not None and self._broker is not None
+        ep = Endpoint(self._ctx, self._broker.address, name, hwm=self._hwm)
+        self._endpoints.append(ep)
+        return ep
+
+    def _close(self) -> None:
+        for ep in self._endpoints:
+            ep.close()
+        self._endpoints.clear()
+        if self._broker is not None:
+            self._broker.stop()
+            self._broker = None
+        if self._ctx is not None:
+            self._ctx.term()
+            self._ctx = None
+
+
+def _first_failure(group: BaseExceptionGroup[BaseException]) -> BaseException:
+    """The most telling error of a task group: a module's failure if there is one."""
+    failures = group.subgroup(ModuleFailed)
+    if failures is not None:
+        return _leaf(failures)
+    runtime = group.subgroup(RuntimeFailure)
+    return _leaf(runtime if runtime is not None else group)
+
+
+def _leaf(group: BaseExceptionGroup[Any]) -> BaseException:
+    first: BaseException = group.exceptions[0]
+    return _leaf(first) if isinstance(first, BaseExceptionGroup) else first

@@ -1,0 +1,212 @@
+"""Runs one module on the bus: wire, join, start, the tick loop, stop.
+
+The same runner serves a module in the engine's process and one in its own process.
+Under the virtual clock it holds the barrier's module side: tick k waits until every
+message published during tick k - 1 on its topics has arrived (the engine's `Tick`
+message says how many per topic), then hands them over sorted by (publisher, seq).
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Awaitable
+from typing import Any
+
+from reactive_gest.protocols import control as ctl
+from reactive_gest.protocols import topics
+from reactive_gest.protocols.messages import SystemEvent
+
+from .bus import Endpoint, Incoming
+from .clock import Tick
+from .errors import JoinFailed, ModuleFailed, Stalled
+from .module import Module
+from .wiring import wire
+
+JOIN_INTERVAL = 0.05
+MAX_PER_TICK = 1000
+
+
+class ModuleRunner:
+    """Drive ``module`` through its life cycle on ``endpoint``."""
+
+    def __init__(
+        self,
+        module: Module,
+        endpoint: Endpoint,
+        *,
+        where: str,
+        join_timeout: float = 10.0,
+        idle_timeout: float | None = None,
+        max_per_tick: int = MAX_PER_TICK,
+    ) -> None:
+        self.module, self.ep = module, endpoint
+        self._where, self._join_timeout, self._idle = where, join_timeout, idle_timeout
+        self._max_per_tick = max_per_tick
+        self._subs = tuple(topics.check_topic(t) if t else t for t in module.topics())
+        self._virtual = True
+        self._rate = 1.0
+        self._stall = 10.0
+        self._inbox: dict[int, list[Incoming]] = {}
+        self._pending: list[ctl.Tick] = []
+        self._stopping = False
+        self._backlog: list[Incoming] = []
+        self.skipped = 0
+
+    async def run(self) -> None:
+        """The whole life; raises `ModuleFailed`, `JoinFailed` or `Stalled`."""
+        try:
+            await wire(
+                self.ep,
+                (*self._subs, topics.CLOCK, topics.control(self.module.name)),
+                self._join_timeout,
+                self._where,
+            )
+            welcome = await self._join()
+            if not welcome.started:
+                await self._until_start()
+            self.module.attach(self._publish)
+            self.module.tick = Tick(-1, self._rate)
+            await self._call("on_start", self.module.on_start())
+            self._end_tick(-1)
+            await self._loop()
+            await self._call("on_stop", self.module.on_stop())
+            self.ep.publish(topics.JOIN, ctl.Left(src=self.module.name), count=False)
+        finally:
+            self.module.attach(None)
+
+    def _publish(self, topic: str, message: Any) -> bool:
+        if topic.startswith(topics.CONTROL_PREFIX):
+            raise ValueError(f"topic {topic!r} is reserved for the runtime")
+        if self._virtual and sum(self.ep.counts.values()) >= self._max_per_tick:
+            raise RuntimeError(f"more than {self._max_per_tick} messages in one tick")
+        return self.ep.publish(topic, message)
+
+    async def _call(self, hook: str, work: Awaitable[None]) -> None:
+        """Run a hook; a failure is published on ``system`` and raised naming the module."""
+        try:
+            await work
+        except Exception as exc:
+            detail = f"{hook}: {type(exc).__name__}: {exc}"
+            event = SystemEvent(
+                kind="module-failed",
+                module=self.module.name,
+                t=max(self.module.tick.t, 0.0),
+                detail=detail[:4000],
+            )
+            self.ep.publish(topics.SYSTEM, event, count=False)
+            raise ModuleFailed(self.module.name, detail) from exc
+
+    async def _join(self) -> ctl.Welcome:
+        mine = topics.control(self.module.name)
+        deadline = time.monotonic() + self._join_timeout
+        join = ctl.Join(src=self.module.name, subscriptions=list(self._subs))
+        while time.monotonic() < deadline:
+            self.ep.publish(topics.JOIN, join, count=False)
+            batch = await self.ep.receive(timeout=JOIN_INTERVAL)
+            for i, inc in enumerate(batch):
+                if inc.topic == mine and isinstance(inc.message, ctl.Welcome):
+                    self._backlog = batch[i + 1 :]
+                    return self._welcomed(inc.message)
+        raise JoinFailed(
+            f"module {self.module.name!r}: no engine answered at {self._where} "
+            f"within {self._join_timeout:g} s"
+        )
+
+    def _welcomed(self, w: ctl.Welcome) -> ctl.Welcome:
+        if not w.accepted:
+            raise JoinFailed(f"module {self.module.name!r} was refused: {w.reason}")
+        self._virtual, self._rate, self._stall = w.clock == "virtual", w.rate_hz, w.stall_timeout
+        return w
+
+    async def _until_start(self) -> None:
+        while True:
+            batch = await self._receive(None)
+            for i, inc in enumerate(batch):
+                if inc.topic == topics.CLOCK and isinstance(inc.message, ctl.Start):
+                    self._backlog = batch[i + 1 :]
+                    return
+                if inc.topic == topics.CLOCK and isinstance(inc.message, ctl.Stop):
+                    raise JoinFailed(f"module {self.module.name!r}: engine stopped first")
+
+    async def _receive(self, wait: float | None) -> list[Incoming]:
+        if self._backlog:
+            batch, self._backlog = self._backlog, []
+            return batch
+        timeout = self._idle if wait is None else wait
+        batch = await self.ep.receive(timeout=timeout)
+        if not batch and timeout is not None:
+            raise Stalled(self._silence(timeout))
+        return batch
+
+    def _silence(self, waited: float) -> str:
+        name = self.module.name
+        if not self._pending:
+            return f"module {name!r}: no word from the engine for {waited:g} s"
+        k = self._pending[0].index
+        have, want = len(self._inbox.get(k - 1, [])), self._expected(self._pending[0])
+        return (
+            f"module {name!r}: tick {k} still lacks messages from tick {k - 1} after "
+            f"{waited:g} s ({have} of {want} arrived; a queue overflowed or a module died)"
+        )
+
+    async def _loop(self) -> None:
+        while not self._stopping:
+            wait = self._stall if self._pending else None
+            for inc in await self._receive(wait):
+                await self._take(inc)
+            if self._virtual:
+                while self._pending and self._ready(self._pending[0]):
+                    await self._virtual_tick(self._pending.pop(0))
+            elif self._pending:
+                self.skipped += len(self._pending) - 1
+                await self._run_tick(self._pending[-1].index)
+                self._pending.clear()
+
+    async def _take(self, inc: Incoming) -> None:
+        if inc.topic == topics.CLOCK:
+            if isinstance(inc.message, ctl.Tick):
+                self._pending.append(inc.message)
+            elif isinstance(inc.message, ctl.Stop):
+                self._stopping = True
+        elif inc.topic.startswith(topics.CONTROL_PREFIX) or not topics.matches_any(
+            self._subs, inc.topic
+        ):
+            return
+        elif not self._virtual:
+            await self._call("on_message", self.module.on_message(inc.topic, inc.message))
+        elif inc.src:
+            self._inbox.setdefault(inc.tick, []).append(inc)
+        else:
+            self.ep.rejected += 1
+            self.ep.last_error = f"unstamped message on {inc.topic!r} under the virtual clock"
+
+    def _expected(self, tick: ctl.Tick) -> int:
+        return sum(n for t, n in tick.counts.items() if topics.matches_any(self._subs, t))
+
+    def _ready(self, tick: ctl.Tick) -> bool:
+        have, want = len(self._inbox.get(tick.index - 1, [])), self._expected(tick)
+        if have > want:
+            raise Stalled(
+                f"module {self.module.name!r}: {have} messages from tick "
+                f"{tick.index - 1} but the engine counted {want}"
+            )
+        return have == want
+
+    async def _virtual_tick(self, tick: ctl.Tick) -> None:
+        self.ep.tick = tick.index
+        self.module.tick = Tick(tick.index, self._rate)
+        batch = sorted(self._inbox.pop(tick.index - 1, []), key=lambda i: (i.src, i.seq))
+        for inc in batch:
+            await self._call("on_message", self.module.on_message(inc.topic, inc.message))
+        await self._run_tick(tick.index)
+
+    async def _run_tick(self, index: int) -> None:
+        self.ep.tick = index
+        self.module.tick = Tick(index, self._rate)
+        if self.module.ticks:
+            await self._call("on_tick", self.module.on_tick(self.module.tick))
+        self._end_tick(index)
+
+    def _end_tick(self, index: int) -> None:
+        end = ctl.TickEnd(src=self.module.name, index=index, counts=self.ep.take_counts())
+        self.ep.publish(topics.TICK_END, end, count=False)
