@@ -2,11 +2,17 @@
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
+
+# `python -m pytest` puts the repository root first on sys.path, where the folder
+# reactive_gest/ would shadow the installed package and hide the subpackages that live
+# at the top level (modules/, protocols/, visualizer/): import the installed one.
+sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != ROOT]
 EXAMPLES = ROOT / "examples"
 
 

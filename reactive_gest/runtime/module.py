@@ -25,7 +25,7 @@ class Module:
     #: Topics this module receives (a topic also matches its dotted children).
     subscriptions: ClassVar[tuple[str, ...]] = ()
     #: Whether `on_tick` is called each tick (a purely reactive module may say False).
-    ticks: ClassVar[bool] = True
+    receives_ticks: ClassVar[bool] = True
 
     def __init__(self, name: str) -> None:
         if check_topic(name).startswith(CONTROL_PREFIX) or name == "engine":

@@ -62,8 +62,9 @@ class ModuleRunner:
                 self._where,
             )
             welcome = await self._join()
-            if not welcome.started:
-                await self._until_start()
+            if not welcome.started and not await self._until_start():
+                self.ep.publish(topics.JOIN, ctl.Left(src=self.module.name), count=False)
+                return
             self.module.attach(self._publish)
             self.module.tick = Tick(-1, self._rate)
             await self._call("on_start", self.module.on_start())
@@ -118,15 +119,20 @@ class ModuleRunner:
         self._virtual, self._rate, self._stall = w.clock == "virtual", w.rate_hz, w.stall_timeout
         return w
 
-    async def _until_start(self) -> None:
+    def request_stop(self) -> None:
+        """Stop after the current hook (from a signal handler, say): ``on_stop``, then leave."""
+        self.ep.publish(topics.control(self.module.name), ctl.Stop(reason="requested"), count=False)
+
+    async def _until_start(self) -> bool:
+        """Wait for the engine's start; False if told to stop first."""
         while True:
             batch = await self._receive(None)
             for i, inc in enumerate(batch):
-                if inc.topic == topics.CLOCK and isinstance(inc.message, ctl.Start):
+                if isinstance(inc.message, ctl.Start) and inc.topic == topics.CLOCK:
                     self._backlog = batch[i + 1 :]
-                    return
-                if inc.topic == topics.CLOCK and isinstance(inc.message, ctl.Stop):
-                    raise JoinFailed(f"module {self.module.name!r}: engine stopped first")
+                    return True
+                if isinstance(inc.message, ctl.Stop) and self._is_control(inc.topic):
+                    return False
 
     async def _receive(self, wait: float | None) -> list[Incoming]:
         if self._backlog:
@@ -162,9 +168,12 @@ class ModuleRunner:
                 await self._run_tick(self._pending[-1].index)
                 self._pending.clear()
 
+    def _is_control(self, topic: str) -> bool:
+        return topic in (topics.CLOCK, topics.control(self.module.name))
+
     async def _take(self, inc: Incoming) -> None:
-        if inc.topic == topics.CLOCK:
-            if isinstance(inc.message, ctl.Tick):
+        if self._is_control(inc.topic):
+            if isinstance(inc.message, ctl.Tick) and inc.topic == topics.CLOCK:
                 self._pending.append(inc.message)
             elif isinstance(inc.message, ctl.Stop):
                 self._stopping = True
@@ -203,7 +212,7 @@ class ModuleRunner:
     async def _run_tick(self, index: int) -> None:
         self.ep.tick = index
         self.module.tick = Tick(index, self._rate)
-        if self.module.ticks:
+        if self.module.receives_ticks:
             await self._call("on_tick", self.module.on_tick(self.module.tick))
         self._end_tick(index)
 

@@ -1,0 +1,140 @@
+"""The engine in one process: life cycle, the virtual-clock barrier, failures."""
+
+from __future__ import annotations
+
+import asyncio
+
+import pytest
+from runtime_helpers import Counter, Doubler, Failing, Log, LogEntry
+
+from reactive_gest.runtime import (
+    Engine,
+    Module,
+    ModuleFailed,
+    RealTimeClock,
+    Tick,
+    VirtualClock,
+)
+
+
+def scenario(ticks: int = 30, jitter: float = 0.0) -> list[LogEntry]:
+    """Three counters, a doubler answering one of them, and a log of everything."""
+    log = Log()
+    modules: list[Module] = [
+        Counter("c", jitter=jitter),
+        Counter("a", jitter=jitter, burst=2),
+        Doubler("echo", "a"),
+        Counter("b", jitter=jitter),
+        log,
+    ]
+
+    async def main() -> None:
+        async with Engine(modules, VirtualClock(100.0)) as engine:
+            await engine.run(ticks)
+
+    asyncio.run(main())
+    assert log.stopped
+    return log.entries
+
+
+def test_virtual_runs_of_the_same_modules_give_identical_message_logs() -> None:
+    first = scenario(jitter=0.002)
+    for _ in range(2):
+        assert scenario(jitter=0.002) == first
+
+
+def test_messages_of_a_tick_arrive_sorted_by_publisher_before_the_next_tick() -> None:
+    entries = scenario(ticks=5)
+    at_tick_3 = [e for e in entries if e[0] == 3]
+    # everything published during tick 2 (and only that), ordered by publisher then seq
+    assert [(e[2], e[4]) for e in at_tick_3] == [
+        ("a", (2.0, 0.0)),
+        ("a", (2.0, 1.0)),
+        ("b", (2.0, 0.0)),
+        ("c", (2.0, 0.0)),
+        # the doubler's answers (2 x, tick index) to tick 1's messages, sent during tick 2
+        ("echo", (2.0, 0.0, 2.0)),
+        ("echo", (2.0, 2.0, 2.0)),
+    ]
+
+
+def test_messages_published_in_on_start_arrive_before_tick_zero() -> None:
+    entries = scenario(ticks=2)
+    assert [(e[0], e[2], e[4]) for e in entries if e[0] == 0] == [
+        (0, "a", (-1.0,)),
+        (0, "b", (-1.0,)),
+        (0, "c", (-1.0,)),
+    ]
+
+
+def test_every_module_sees_every_tick_once_in_order() -> None:
+    log = Log()
+
+    async def main() -> None:
+        async with Engine([log, Counter("a")], VirtualClock(50.0)) as engine:
+            await engine.run(7)
+            await engine.run(3)
+            assert engine.tick == 10
+
+    asyncio.run(main())
+    assert log.ticks_seen == list(range(10))
+
+
+def test_a_failing_module_stops_the_engine_with_its_name_and_reason() -> None:
+    async def main() -> None:
+        async with Engine([Counter("a"), Failing("faulty", at=3), Log()], VirtualClock(100.0)) as e:
+            await e.run(10)
+
+    with pytest.raises(ModuleFailed) as info:
+        asyncio.run(main())
+    assert info.value.module == "faulty"
+    assert "on_tick: ValueError: broken joint at tick 3" in str(info.value)
+
+
+def test_a_module_flooding_one_tick_is_stopped_with_a_clear_error() -> None:
+    async def main() -> None:
+        async with Engine([Counter("flood", burst=1500)], VirtualClock(100.0)) as e:
+            await e.run(2)
+
+    with pytest.raises(ModuleFailed, match="more than 1000 messages in one tick"):
+        asyncio.run(main())
+
+
+def test_duplicate_module_names_are_refused() -> None:
+    with pytest.raises(ValueError, match="unique: a"):
+        Engine([Counter("a"), Counter("a")], VirtualClock(100.0))
+
+
+def test_reserved_module_names_are_refused() -> None:
+    with pytest.raises(ValueError, match="reserved"):
+        Counter("engine")
+
+
+class Stamps(Module):
+    """Records the tick indices and times the real-time clock hands it."""
+
+    def __init__(self) -> None:
+        super().__init__("stamps")
+        self.ticks: list[Tick] = []
+
+    async def on_tick(self, tick: Tick) -> None:
+        self.ticks.append(tick)
+
+
+def test_the_real_time_clock_drives_the_same_modules_and_delivers_their_messages() -> None:
+    log, stamps = Log(), Stamps()
+
+    async def main() -> None:
+        async with Engine(
+            [Counter("a"), Doubler("echo", "a"), log, stamps], RealTimeClock(200.0)
+        ) as engine:
+            await engine.run(20)
+            await asyncio.sleep(0.05)  # let the last answers arrive
+
+    asyncio.run(main())
+    indices = [t.index for t in stamps.ticks]
+    assert indices == sorted(set(indices)) and indices[-1] >= 19
+    assert all(t.t == t.index / 200.0 for t in stamps.ticks)
+    seen = {(e[2], e[3]) for e in log.entries}
+    assert {("a", i) for i in indices} <= seen
+    assert any(chain == "echo" for chain, _ in seen)
