@@ -62,6 +62,7 @@ def array_of(obj: Any) -> FloatArray:
         )
     slot.used = True
     out: FloatArray = np.frombuffer(payload, dtype=DTYPE).reshape(shape)
+    out.flags.writeable = False
     return out
 
 

@@ -63,7 +63,9 @@ def encode(msg: Message) -> tuple[bytes, Buffer]:
         payload = arrays.slot.payload
     finally:
         arrays.slot.payload, arrays.slot.used = None, False
-    body: Buffer = b"" if payload is None else memoryview(payload).cast("B")
+    body: Buffer = (
+        b"" if payload is None or not payload.size else payload.reshape(-1).data.cast("B")
+    )
     if len(header) + len(body) > MAX_MESSAGE_BYTES:
         raise ProtocolError(
             "oversized",

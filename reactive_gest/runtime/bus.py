@@ -9,6 +9,7 @@ Publishing never blocks: at the high-water mark a message is dropped and counted
 
 from __future__ import annotations
 
+import time
 from collections import Counter
 from dataclasses import dataclass
 from typing import Any
@@ -95,18 +96,23 @@ class Endpoint:
         return out
 
     async def receive(self, timeout: float | None = None) -> list[Incoming]:
-        """Wait for at least one message (or ``timeout`` s), then take what is queued."""
-        if timeout is not None and not await self._sub.poll(int(timeout * 1000)):
-            return []
+        """Wait for at least one valid message (or ``timeout`` s), then take what is queued.
+
+        An empty list means the time ran out; rejected messages are only counted."""
+        deadline = None if timeout is None else time.monotonic() + timeout
         out: list[Incoming] = []
-        frames = await self._sub.recv_multipart(copy=False)
-        self._accept(frames, out)
-        for _ in range(MAX_DRAIN):
-            try:
-                frames = self._sub_sync.recv_multipart(flags=zmq.NOBLOCK, copy=False)
-            except zmq.Again:
-                break
-            self._accept(frames, out)
+        while not out:
+            if deadline is not None:
+                left = max(deadline - time.monotonic(), 0.0)
+                if not await self._sub.poll(int(left * 1000)):
+                    return out
+            self._accept(await self._sub.recv_multipart(copy=False), out)
+            for _ in range(MAX_DRAIN):
+                try:
+                    frames = self._sub_sync.recv_multipart(flags=zmq.NOBLOCK, copy=False)
+                except zmq.Again:
+                    break
+                self._accept(frames, out)
         return out
 
     def _accept(self, frames: list[zmq.Frame], out: list[Incoming]) -> None:
