@@ -6,6 +6,7 @@ dimensions. Decoded arrays are read-only views on the received frame (no copy).
 
 from __future__ import annotations
 
+import math
 import threading
 from typing import Any
 
@@ -43,7 +44,7 @@ def spec_of(array: Any) -> dict[str, Any]:
 
 def array_of(obj: Any) -> FloatArray:
     """The array a header spec describes, viewed on the payload in `slot`."""
-    if not isinstance(obj, dict) or set(obj) != SPEC_KEYS:
+    if not isinstance(obj, dict) or len(obj) != 2 or obj.keys() != SPEC_KEYS:
         raise ValueError('an array is described by a map with keys "dtype" and "shape"')
     dtype, shape = obj["dtype"], obj["shape"]
     if dtype != DTYPE:
@@ -55,7 +56,7 @@ def array_of(obj: Any) -> FloatArray:
     if slot.used:
         raise ValueError("a message carries at most one array")
     payload = memoryview(slot.payload if slot.payload is not None else b"")
-    expected = int(np.prod(shape, dtype=np.int64)) * 8
+    expected = math.prod(shape) * 8
     if payload.nbytes != expected:
         raise ValueError(
             f"payload holds {payload.nbytes} bytes but shape {shape} of {DTYPE} needs {expected}"

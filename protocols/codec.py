@@ -119,11 +119,15 @@ def decode_frames(frames: Sequence[Buffer], types: Any = AnyMessage) -> tuple[st
         raise ProtocolError(
             "framing", f"expected 3 frames [topic, header, payload], got {len(frames)}"
         )
+    return decode_topic(frames[0]), decode(frames[1], frames[2], types)
+
+
+def decode_topic(frame: Buffer) -> str:
+    """The topic name in a topic frame, checked."""
     try:
-        topic = check_topic(bytes(frames[0]).decode("ascii"))
+        return check_topic(bytes(frame).decode("ascii"))
     except (UnicodeDecodeError, TopicError) as exc:
         raise ProtocolError("framing", f"bad topic frame: {exc}") from None
-    return topic, decode(frames[1], frames[2], types)
 
 
 def _tag(msg: Any) -> str:

@@ -25,6 +25,12 @@ from .address import BrokerAddress
 from .broker import DEFAULT_HWM
 
 MAX_DRAIN = 256
+#: Payloads from this size on are sent without a copy (do not change such an array after
+#: publishing it); smaller ones are copied, which is faster for them.
+ZERO_COPY_BYTES = 64 * 1024
+MAX_CACHED_TOPICS = 1024
+_MORE = int(zmq.NOBLOCK | zmq.SNDMORE)
+_LAST = int(zmq.NOBLOCK)
 _STAMP_ENC = msgspec.msgpack.Encoder()
 _STAMP_DEC = msgspec.msgpack.Decoder(tuple[str, int, int])
 
@@ -68,6 +74,8 @@ class Endpoint:
         self.dropped = 0
         self.rejected = 0
         self.last_error = ""
+        self._topics: dict[str, bytes] = {}
+        self._seen_topics: dict[bytes, str] = {}
 
     def subscribe(self, topic: str) -> None:
         self._sub.setsockopt(zmq.SUBSCRIBE, topic.encode())
@@ -77,10 +85,14 @@ class Endpoint:
 
         ``count=False`` is for the runtime's own control messages, which the barrier
         does not count."""
-        frames = codec.encode_frames(topic, message)
-        frames.append(_STAMP_ENC.encode((self.name, self.seq, self.tick)))
-        try:
-            self._pub_sync.send_multipart(frames, flags=zmq.NOBLOCK, copy=False)
+        header, payload = codec.encode(message)
+        stamp = _STAMP_ENC.encode((self.name, self.seq, self.tick))
+        send = self._pub_sync.send
+        try:  # frame by frame with plain int flags: a third of send_multipart's cost
+            send(self._topic_bytes(topic), _MORE)
+            send(header, _MORE)
+            send(payload, _MORE, copy=len(payload) < ZERO_COPY_BYTES)
+            send(stamp, _LAST)
         except zmq.Again:
             self.dropped += 1
             return False
@@ -88,6 +100,12 @@ class Endpoint:
         if count:
             self.counts[topic] += 1
         return True
+
+    def _topic_bytes(self, topic: str) -> bytes:
+        cached = self._topics.get(topic)
+        if cached is None:
+            cached = self._topics[topic] = check_topic(topic).encode()
+        return cached
 
     def take_counts(self) -> dict[str, int]:
         """The per-topic counts published since the last call (for a tick's end)."""
@@ -106,24 +124,29 @@ class Endpoint:
                 left = max(deadline - time.monotonic(), 0.0)
                 if not await self._sub.poll(int(left * 1000)):
                     return out
-            self._accept(await self._sub.recv_multipart(copy=False), out)
+            self._accept(await self._sub.recv_multipart(), out)
             for _ in range(MAX_DRAIN):
                 try:
-                    frames = self._sub_sync.recv_multipart(flags=zmq.NOBLOCK, copy=False)
+                    frames = self._sub_sync.recv_multipart(flags=_LAST)
                 except zmq.Again:
                     break
                 self._accept(frames, out)
         return out
 
-    def _accept(self, frames: list[zmq.Frame], out: list[Incoming]) -> None:
+    def _accept(self, frames: list[bytes], out: list[Incoming]) -> None:
         """Decode one message; a bad one is counted and remembered, never raised."""
         try:
             if len(frames) not in (3, 4):
                 raise codec.ProtocolError("framing", f"expected 3 or 4 frames, got {len(frames)}")
-            topic, message = codec.decode_frames([f.buffer for f in frames[:3]])
+            topic = self._seen_topics.get(frames[0])
+            if topic is None:
+                topic = codec.decode_topic(frames[0])
+                if len(self._seen_topics) < MAX_CACHED_TOPICS:
+                    self._seen_topics[frames[0]] = topic
+            message = codec.decode(frames[1], frames[2])
             src, seq, tick = ("", 0, -1)
             if len(frames) == 4:
-                src, seq, tick = _STAMP_DEC.decode(frames[3].buffer)
+                src, seq, tick = _STAMP_DEC.decode(frames[3])
         except (codec.ProtocolError, msgspec.DecodeError) as exc:
             self.rejected += 1
             self.last_error = str(exc)

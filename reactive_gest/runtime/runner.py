@@ -50,6 +50,8 @@ class ModuleRunner:
         self._pending: list[ctl.Tick] = []
         self._stopping = False
         self._backlog: list[Incoming] = []
+        self._control = topics.control(module.name)
+        self._wanted_cache: dict[str, bool] = {}
         self.skipped = 0
 
     async def run(self) -> None:
@@ -169,7 +171,18 @@ class ModuleRunner:
                 self._pending.clear()
 
     def _is_control(self, topic: str) -> bool:
-        return topic in (topics.CLOCK, topics.control(self.module.name))
+        return topic == topics.CLOCK or topic == self._control
+
+    def _wanted(self, topic: str) -> bool:
+        """Whether a data topic is one of ours (cached: the rule runs once per topic)."""
+        wanted = self._wanted_cache.get(topic)
+        if wanted is None:
+            wanted = not topic.startswith(topics.CONTROL_PREFIX) and topics.matches_any(
+                self._subs, topic
+            )
+            if len(self._wanted_cache) < 4096:
+                self._wanted_cache[topic] = wanted
+        return wanted
 
     async def _take(self, inc: Incoming) -> None:
         if self._is_control(inc.topic):
@@ -177,9 +190,7 @@ class ModuleRunner:
                 self._pending.append(inc.message)
             elif isinstance(inc.message, ctl.Stop):
                 self._stopping = True
-        elif inc.topic.startswith(topics.CONTROL_PREFIX) or not topics.matches_any(
-            self._subs, inc.topic
-        ):
+        elif not self._wanted(inc.topic):
             return
         elif not self._virtual:
             await self._call("on_message", self.module.on_message(inc.topic, inc.message))
@@ -190,7 +201,7 @@ class ModuleRunner:
             self.ep.last_error = f"unstamped message on {inc.topic!r} under the virtual clock"
 
     def _expected(self, tick: ctl.Tick) -> int:
-        return sum(n for t, n in tick.counts.items() if topics.matches_any(self._subs, t))
+        return sum(n for t, n in tick.counts.items() if self._wanted(t))
 
     def _ready(self, tick: ctl.Tick) -> bool:
         have, want = len(self._inbox.get(tick.index - 1, [])), self._expected(tick)
