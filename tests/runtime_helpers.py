@@ -3,7 +3,11 @@
 from __future__ import annotations
 
 import asyncio
+import os
 import random
+import subprocess
+import sys
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -95,3 +99,34 @@ def make_doubler() -> Module:
 
 def make_failing() -> Module:
     return Failing("remote-faulty", at=2)
+
+
+TESTS = Path(__file__).resolve().parent
+
+
+def spawn(factory: str, address: str, cwd: Path) -> subprocess.Popen[bytes]:
+    """``python -m reactive_gest.runtime.process`` with the test helpers importable."""
+    env = dict(os.environ, PYTHONPATH=str(TESTS))
+    return subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "reactive_gest.runtime.process",
+            f"runtime_helpers:{factory}",
+            address,
+        ],
+        cwd=cwd,
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+    )
+
+
+def finish(proc: subprocess.Popen[bytes]) -> tuple[int, str]:
+    try:
+        _, err = proc.communicate(timeout=20)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    return proc.returncode, err.decode()

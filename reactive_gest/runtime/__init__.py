@@ -13,6 +13,7 @@ from .engine import Engine
 from .errors import JoinFailed, ModuleFailed, RuntimeFailure, Stalled
 from .module import Module
 from .process import run_module_process
+from .tap import Tap
 
 __all__ = [
     "AddressError",
@@ -29,6 +30,7 @@ __all__ = [
     "RealTimeClock",
     "RuntimeFailure",
     "Stalled",
+    "Tap",
     "Tick",
     "VirtualClock",
     "run_module_process",

@@ -114,6 +114,8 @@ class Coordinator:
         )
         self.ep.publish(topics.control(join.src), welcome, count=False)
         if accepted:
+            if self.started and join.src not in self._seen:
+                self._report("module-joined", join.src, "joined a running engine")
             self._seen[join.src] = time.monotonic()
             self._left.discard(join.src)
         return accepted
@@ -140,6 +142,7 @@ class Coordinator:
         for name in sorted(self.members):
             if now - self._seen.get(name, now) > self.liveness:
                 self.members.discard(name)
+                self._seen.pop(name, None)
                 self._report("module-died", name, f"silent for more than {self.liveness:g} s")
 
     def _watch(self, inc: Incoming, index: int | None = None) -> None:
@@ -155,11 +158,13 @@ class Coordinator:
             self._left.add(msg.src)
             if not self.stopping and msg.src in self.members:
                 self.members.discard(msg.src)
+                self._seen.pop(msg.src, None)
                 self._report("module-stopped", msg.src, msg.error)
         elif isinstance(msg, SystemEvent) and msg.kind == "module-failed":
             if msg.module in self.members and self.virtual:
                 raise ModuleFailed(msg.module, msg.detail)
             self.members.discard(msg.module)
+            self._seen.pop(msg.module, None)
             self.events.append(msg)
 
     def _report(self, kind: SystemKind, module: str, detail: str) -> None:

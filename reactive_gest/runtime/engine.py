@@ -25,6 +25,7 @@ from .coordinator import ENGINE, Coordinator
 from .errors import ModuleFailed, RuntimeFailure
 from .module import Module
 from .runner import ModuleRunner
+from .tap import Tap
 
 
 class Engine:
@@ -39,6 +40,7 @@ class Engine:
         remote: Sequence[str] = (),
         stall_timeout: float = 10.0,
         join_timeout: float = 10.0,
+        liveness: float = 2.0,
         hwm: int = DEFAULT_HWM,
     ) -> None:
         names = [m.name for m in modules] + list(remote)
@@ -49,12 +51,14 @@ class Engine:
         self._base = broker or f"inproc://bus-{uuid.uuid4().hex}"
         self._members = set(names)
         self._stall, self._join, self._hwm = stall_timeout, join_timeout, hwm
+        self._liveness = liveness
         self._ctx: zmq.asyncio.Context | None = None
         self._broker: Broker | None = None
         self._endpoints: list[Endpoint] = []
         self._tg: asyncio.TaskGroup | None = None
         self._coordinator: Coordinator | None = None
         self.runners: list[ModuleRunner] = []
+        self._taps = 0
 
     @property
     def address(self) -> BrokerAddress:
@@ -116,6 +120,11 @@ class Engine:
     async def run_for(self, seconds: float) -> None:
         """Run for ``seconds`` of engine time (rounded to whole ticks)."""
         await self.run(round(seconds * self.clock.rate_hz))
+
+    def tap(self, *subscriptions: str) -> Tap:
+        """Watch ``subscriptions`` from the embedding program: ``async with engine.tap(...)``."""
+        self._taps += 1
+        return Tap(self._endpoint(f"tap-{self._taps}"), subscriptions, str(self.address))
 
     def publish(self, topic: str, message: Any) -> bool:
         """Publish from the engine itself (e.g. a command from the embedding program)."""

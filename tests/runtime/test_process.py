@@ -13,39 +13,9 @@ import zmq
 import zmq.asyncio
 from reactive_gest.protocols import codec
 from reactive_gest.protocols.messages import SystemEvent
-from runtime_helpers import Counter, Doubler, Log, LogEntry
+from runtime_helpers import TESTS, Counter, Doubler, Log, LogEntry, finish, spawn
 
 from reactive_gest.runtime import Engine, JoinFailed, Module, ModuleFailed, VirtualClock
-
-TESTS = Path(__file__).resolve().parent.parent
-
-
-def spawn(factory: str, address: str, cwd: Path) -> subprocess.Popen[bytes]:
-    """``python -m reactive_gest.runtime.process`` with the test helpers importable."""
-    env = dict(os.environ, PYTHONPATH=str(TESTS))
-    return subprocess.Popen(
-        [
-            sys.executable,
-            "-m",
-            "reactive_gest.runtime.process",
-            f"runtime_helpers:{factory}",
-            address,
-        ],
-        cwd=cwd,
-        env=env,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-    )
-
-
-def finish(proc: subprocess.Popen[bytes]) -> tuple[int, str]:
-    try:
-        _, err = proc.communicate(timeout=20)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-            proc.wait()
-    return proc.returncode, err.decode()
 
 
 def run_log(
