@@ -1,0 +1,90 @@
+"""The compiler's entry point: a checked lexicon and what to perform, to a Score."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from ..qsl import ast
+from ..qsl.diagnostics import Diagnostic, error, point_span
+from ..qsl.lexicon import Lexicon, performed
+from ..qsl.loading import Loaded
+from ..score.model import Part, Score, Side
+from .assemble import Assembler
+from .defaults import DEFAULTS, TargetDefaults
+from .estimate import estimate
+from .models import Geometry, TimingModel
+from .targets import TrackBuilder
+
+
+@dataclass(frozen=True)
+class Compiled:
+    """A Score, or None when the input has errors, with every diagnostic on the way."""
+
+    score: Score | None
+    diagnostics: list[Diagnostic] = field(default_factory=list)
+
+
+def compile_description(
+    desc: ast.Description,
+    lexicon: Lexicon,
+    geometry: Geometry,
+    timing: TimingModel,
+    dominant: Side = "right",
+    defaults: TargetDefaults = DEFAULTS,
+) -> Compiled:
+    """Compile one checked description (the lexicon resolves its references)."""
+    tracks = TrackBuilder(geometry, defaults)
+    assembler = Assembler(lexicon, tracks, dominant)
+    root = assembler.build(desc)
+    nodes = assembler.nodes
+    times = estimate(nodes, root, timing, geometry)
+    parts = tuple(
+        Part(
+            key=n.key,
+            level=n.level,
+            arm=n.arm,
+            start=n.start,
+            children=tuple(n.children),
+            track=n.track,
+            repeat=n.repeat,
+            name=n.name,
+            estimate=times[n.key],
+            origin=n.origin,
+        )
+        for n in nodes.values()
+    )
+    return Compiled(Score(root, parts), tracks.diagnostics)
+
+
+def choose(loaded: Loaded, files: list[str], play: str | None) -> ast.Description | Diagnostic:
+    """What to perform: `play` from the lexicon, else what the last file performs."""
+    if play is not None:
+        found = loaded.lexicon.get(play)
+        if found is None:
+            where = files[-1] if files else "<command line>"
+            return error(f"no description named '{play}'", point_span(where, 1, 1))
+        return found
+    for name in reversed(files):
+        doc = loaded.documents.get(name)
+        if doc is not None and (found := performed(doc)) is not None:
+            return found
+    where = files[-1] if files else "<command line>"
+    return error("nothing to perform: the file has no description", point_span(where, 1, 1))
+
+
+def compile_loaded(
+    loaded: Loaded,
+    files: list[str],
+    play: str | None,
+    geometry: Geometry,
+    timing: TimingModel,
+    dominant: Side = "right",
+) -> Compiled:
+    """Compile what `files` perform (or `play`), after the QSL checks passed."""
+    if not loaded.ok:
+        return Compiled(None, list(loaded.diagnostics))
+    chosen = choose(loaded, files, play)
+    if isinstance(chosen, Diagnostic):
+        return Compiled(None, [*loaded.diagnostics, chosen])
+    result = compile_description(chosen, loaded.lexicon, geometry, timing, dominant)
+    return Compiled(result.score, [*loaded.diagnostics, *result.diagnostics])

@@ -1,0 +1,155 @@
+"""Expected start and duration of every part, from the motion model's own timing fit.
+
+A leaf's duration is the sum of its targets' movement times, each from where the chain
+was before (the rest posture at first). Chains are followed in the order the parts are
+expected to start, which depends on the durations, so the two are computed twice: the
+second pass uses the start order of the first. A part starts when its parent has started
+and its trigger has fired; it ends when all its children have ended, `repeat` times over.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+
+import numpy as np
+
+from ..score.model import (
+    AfterEnd,
+    AfterStart,
+    AtProgress,
+    AtTime,
+    ConfigurationTarget,
+    Estimate,
+    OrientationTarget,
+    Side,
+    SpatialTarget,
+    Track,
+    Vec3,
+)
+from .assemble import Node
+from .models import Geometry, TimingModel
+
+ChainState = dict[str, tuple[float, ...]]
+
+
+def estimate(
+    nodes: Mapping[str, Node], root: str, timing: TimingModel, geometry: Geometry
+) -> dict[str, Estimate]:
+    leaves = [k for k, n in nodes.items() if n.track is not None]
+    durations = _leaf_durations(nodes, leaves, timing, geometry)
+    times = _Times(nodes, root, durations).all()
+    leaves.sort(key=lambda k: times[k].start)
+    durations = _leaf_durations(nodes, leaves, timing, geometry)
+    return _Times(nodes, root, durations).all()
+
+
+def _leaf_durations(
+    nodes: Mapping[str, Node], order: list[str], timing: TimingModel, geometry: Geometry
+) -> dict[str, float]:
+    state: ChainState = {}
+    out = {}
+    for key in order:
+        node = nodes[key]
+        assert node.track is not None
+        total = 0.0
+        for _ in range(node.repeat):
+            total += _track_time(node.track, state, timing, geometry)
+        out[key] = total
+    return out
+
+
+def _track_time(track: Track, state: ChainState, timing: TimingModel, geo: Geometry) -> float:
+    side: Side = "left" if track.chain.startswith("left") else "right"
+    total = 0.0
+    for target in track.targets:
+        if isinstance(target, SpatialTarget):
+            before = state.get(track.chain) or geo.rest_hand_position(side)
+            distance = _distance(before, target.position)
+            fit = timing.via_time if target.window > 0 else timing.movement_time
+            total += fit(distance, target.accuracy)
+            state[track.chain] = target.position
+        elif isinstance(target, OrientationTarget):
+            held = state.get(track.chain)
+            angle = _turn(held, target) if held else math.pi / 2
+            total += timing.orientation_time(angle, target.accuracy)
+            state[track.chain] = (*target.palm, *target.metacarpus)
+        elif isinstance(target, ConfigurationTarget):
+            old = np.asarray(state.get(track.chain) or geo.rest_hand())
+            change = float(np.max(np.abs(np.asarray(target.angles) - old)))
+            total += timing.configuration_time(change, target.accuracy)
+            state[track.chain] = target.angles
+    return total
+
+
+def _distance(a: tuple[float, ...], b: Vec3) -> float:
+    return math.dist(a, b)
+
+
+def _angle(u: tuple[float, ...], v: tuple[float, ...]) -> float:
+    dot = sum(x * y for x, y in zip(u, v, strict=True))
+    norms = math.hypot(*u) * math.hypot(*v)
+    return math.acos(max(-1.0, min(1.0, dot / norms))) if norms > 0 else 0.0
+
+
+def _turn(before: tuple[float, ...], target: OrientationTarget) -> float:
+    return max(_angle(before[:3], target.palm), _angle(before[3:], target.metacarpus))
+
+
+class _Times:
+    """Start and end of every part by the triggers, memoised; the checks rule out loops."""
+
+    def __init__(self, nodes: Mapping[str, Node], root: str, leaves: Mapping[str, float]):
+        self.nodes, self.root, self.leaves = nodes, root, leaves
+        self.starts: dict[str, float] = {}
+        self.ends: dict[str, float] = {}
+        self.busy: set[str] = set()
+
+    def all(self) -> dict[str, Estimate]:
+        out = {}
+        for key in self.nodes:
+            start = self.start(key)
+            out[key] = Estimate(start, self.end(key) - start)
+        return out
+
+    def start(self, key: str) -> float:
+        if key in self.starts:
+            return self.starts[key]
+        self._enter(key)
+        node = self.nodes[key]
+        parent = self.start(node.parent) if node.parent is not None else 0.0
+        trigger = node.start
+        if isinstance(trigger, AfterEnd):
+            fired = self.end(trigger.ref)
+        elif isinstance(trigger, AfterStart):
+            fired = self.start(trigger.ref) + trigger.delay
+        elif isinstance(trigger, AtProgress):
+            ref_start = self.start(trigger.ref)
+            fired = ref_start + trigger.fraction * (self.end(trigger.ref) - ref_start)
+        elif isinstance(trigger, AtTime):
+            fired = trigger.seconds
+        else:
+            fired = parent
+        self.busy.discard(key)
+        self.starts[key] = max(parent, fired)
+        return self.starts[key]
+
+    def end(self, key: str) -> float:
+        if key in self.ends:
+            return self.ends[key]
+        start = self.start(key)
+        self._enter(key)
+        node = self.nodes[key]
+        if node.track is not None:
+            length = self.leaves[key]
+        else:
+            once = max((self.end(c) for c in node.children), default=start) - start
+            length = once * node.repeat
+        self.busy.discard(key)
+        self.ends[key] = start + length
+        return self.ends[key]
+
+    def _enter(self, key: str) -> None:
+        if key in self.busy:
+            raise ValueError(f"the start of part '{key}' depends on itself")
+        self.busy.add(key)

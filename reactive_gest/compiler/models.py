@@ -1,0 +1,51 @@
+"""What the compiler needs from the avatar and from the motion model, as Protocols.
+
+The compiler turns QSL words into numbers (`Geometry`) and estimates how long the SMS
+take to reach them (`TimingModel`); the real implementations wrap the avatar model and
+the calibrated Fitts fit of the control loops (see `defaults.py`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Protocol
+
+from ..qsl import ast
+from ..score.model import Side, Vec3
+
+
+@dataclass(frozen=True)
+class Located:
+    """A QSL location as a hand target: where, whether the arm reaches it, and the
+    reachable point nearest to it (equal to `position` when reachable)."""
+
+    position: Vec3
+    reachable: bool
+    nearest: Vec3
+    label: str
+
+
+class Geometry(Protocol):
+    """QSL words to numbers, for one avatar."""
+
+    def locate(self, location: ast.Location, side: Side) -> Located: ...
+
+    def hand(self, configuration: ast.Configuration, side: Side) -> tuple[float, ...]: ...
+
+    def orient(self, orientation: ast.Orientation) -> tuple[Vec3, Vec3]: ...
+
+    def rest_hand_position(self, side: Side) -> Vec3: ...
+
+    def rest_hand(self) -> tuple[float, ...]: ...
+
+
+class TimingModel(Protocol):
+    """Durations (s) of the SMS's movements, as fitted on the SMS themselves."""
+
+    def movement_time(self, distance: float, accuracy: float) -> float: ...
+
+    def via_time(self, distance: float, accuracy: float) -> float: ...
+
+    def orientation_time(self, angle: float, accuracy: float) -> float: ...
+
+    def configuration_time(self, max_angle_change: float, accuracy: float) -> float: ...

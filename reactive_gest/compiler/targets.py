@@ -1,0 +1,118 @@
+"""A seq-gestem's items to one chain's track of numeric targets."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from ..qsl import ast
+from ..qsl.diagnostics import Diagnostic, warning
+from ..score.model import (
+    Chain,
+    ConfigurationTarget,
+    OrientationTarget,
+    Origin,
+    Side,
+    SpatialTarget,
+    Target,
+    Track,
+)
+from . import primitives
+from .defaults import TargetDefaults
+from .models import Geometry
+
+
+def origin_of(span: ast.Span) -> Origin | None:
+    if span is ast.NO_SPAN:
+        return None
+    return Origin(span.source, span.start.line, span.start.column)
+
+
+def chain_of(items: Sequence[ast.Item], side: Side) -> Chain:
+    first = items[0]
+    if isinstance(first, ast.Configuration):
+        return "left-hand" if side == "left" else "right-hand"
+    if isinstance(first, ast.Orientation):
+        return "left-wrist" if side == "left" else "right-wrist"
+    return "left-arm" if side == "left" else "right-arm"
+
+
+class TrackBuilder:
+    """Turns items into targets, collecting out-of-reach warnings."""
+
+    def __init__(self, geometry: Geometry, defaults: TargetDefaults) -> None:
+        self.geometry, self.defaults = geometry, defaults
+        self.diagnostics: list[Diagnostic] = []
+
+    def track(self, items: Sequence[ast.Item], side: Side) -> Track:
+        targets: list[Target] = []
+        coarticulated = False
+        for item in items:
+            if isinstance(item, ast.Movement):
+                path, origin = self._path(item, side), origin_of(item.span)
+                targets += self._spatial(path, origin)
+                coarticulated |= path.coarticulated
+            elif isinstance(item, ast.Configuration):
+                targets.append(self._configuration(item, side))
+            else:
+                targets.append(self._orientation(item))
+        return Track(chain_of(items, side), tuple(targets), coarticulated)
+
+    def _point(self, location: ast.Location, side: Side) -> np.ndarray:
+        found = self.geometry.locate(location, side)
+        if not found.reachable:
+            self.diagnostics.append(
+                warning(
+                    f"{found.label} is out of reach of {side}-arm",
+                    location.span,
+                    hint="the hand goes to the nearest point it reaches",
+                )
+            )
+        return np.asarray(found.nearest, dtype=np.float64)
+
+    def _path(self, m: ast.Movement, side: Side) -> primitives.Path:
+        p = [self._point(loc, side) for loc in m.locations]
+        count = m.count if m.count is not None else 1
+        match m.primitive:
+            case "pointing":
+                return primitives.pointing(p[0])
+            case "straight-line":
+                return primitives.straight_line(p[0], p[1])
+            case "curve":
+                return primitives.curve(p[0], p[1], p[2])
+            case "ellipse":
+                return primitives.ellipse(p)
+            case "wave":
+                return primitives.wave(p[0], p[1], p[2], count)
+            case "zigzag":
+                return primitives.zigzag(p[0], p[1], p[2], count)
+            case _:
+                return primitives.spiral(p[0], p[1], p[2], count)
+
+    def _spatial(self, path: primitives.Path, origin: Origin | None) -> list[Target]:
+        d = self.defaults
+        points = path.points
+        out: list[Target] = []
+        for i, point in enumerate(points):
+            last = i == len(points) - 1
+            if path.coarticulated and i > 0 and not last:
+                accuracy, window = d.via_accuracy, d.via_window
+            elif path.coarticulated or last or len(points) == 1:
+                accuracy, window = d.end_accuracy, 0.0
+            else:
+                accuracy, window = d.sharp_accuracy, 0.0
+            xyz = (float(point[0]), float(point[1]), float(point[2]))
+            out.append(SpatialTarget(xyz, accuracy, window, origin))
+        return out
+
+    def _configuration(self, c: ast.Configuration, side: Side) -> ConfigurationTarget:
+        angles = self.geometry.hand(c, side)
+        accuracy = self.defaults.configuration_accuracy
+        return ConfigurationTarget(angles, accuracy, 0.0, origin_of(c.span))
+
+    def _orientation(self, o: ast.Orientation) -> OrientationTarget:
+        palm, metacarpus = self.geometry.orient(o)
+        frame = o.kind or "relative"
+        accuracy = self.defaults.orientation_accuracy
+        return OrientationTarget(palm, metacarpus, frame, accuracy, 0.0, origin_of(o.span))
