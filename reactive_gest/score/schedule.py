@@ -1,0 +1,205 @@
+"""Playing a Score: which part starts and ends when, from the clock and the SMS's events.
+
+Pure and deterministic: the RTC module feeds it the time and the chains' `reached` /
+`unreachable` reports, and publishes what it returns. A part's trigger is armed when its
+parent starts; a leaf hands its track to its chain one *segment* at a time (a run of
+targets that flow into each other, ending at one the chain settles on); a part ends when
+all its children have ended, and runs `repeat` times. A leaf that takes a chain another
+leaf still holds pre-empts it: the older one ends there.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Literal
+
+from .model import (
+    AfterEnd,
+    AfterStart,
+    AtProgress,
+    AtTime,
+    Chain,
+    Part,
+    Score,
+    Side,
+    Target,
+)
+
+
+@dataclass(frozen=True)
+class Dispatch:
+    """Targets for one chain: `targets` are `track.targets[first:first + len(targets)]`."""
+
+    chain: Chain
+    leaf: str
+    first: int
+    targets: tuple[Target, ...]
+    coarticulated: bool
+
+
+@dataclass(frozen=True)
+class PartEvent:
+    kind: Literal["started", "ended"]
+    key: str
+    name: str | None
+    arm: Side
+    t: float
+
+
+Action = Dispatch | PartEvent
+
+
+def segments(targets: tuple[Target, ...]) -> list[tuple[int, int]]:
+    """[start, stop) runs of a track: each ends at a target with no coarticulation window."""
+    out, begin = [], 0
+    for i, target in enumerate(targets):
+        if target.window <= 0.0 or i == len(targets) - 1:
+            out.append((begin, i + 1))
+            begin = i + 1
+    return out
+
+
+@dataclass
+class _State:
+    started: float | None = None
+    ended: float | None = None
+    run: int = 0
+    segment: int = 0
+
+
+@dataclass
+class Scheduler:
+    """The state of one performance of `score`, started at `t0` on the engine's clock."""
+
+    score: Score
+    t0: float = 0.0
+    parts: dict[str, Part] = field(init=False)
+    parent: dict[str, str] = field(init=False)
+    state: dict[str, _State] = field(init=False)
+    holder: dict[Chain, str] = field(init=False, default_factory=dict)
+
+    def __post_init__(self) -> None:
+        self.parts = self.score.by_key()
+        self.parent = {c: p.key for p in self.score.parts for c in p.children}
+        self.state = {key: _State() for key in self.parts}
+
+    @property
+    def done(self) -> bool:
+        return self.state[self.score.root].ended is not None
+
+    def advance(self, t: float) -> list[Action]:
+        """Fire every trigger due at `t` (call once per tick)."""
+        out: list[Action] = []
+        progress = True
+        while progress:
+            progress = False
+            for key, part in self.parts.items():
+                st = self.state[key]
+                if st.started is None and self._armed(key) and self._fired(part, t):
+                    out += self._start(part, t)
+                    progress = True
+        return out
+
+    def target_done(self, chain: Chain, leaf: str, index: int, t: float) -> list[Action]:
+        """A chain reports target `index` of `leaf` reached (or out of reach)."""
+        part, st = self.parts.get(leaf), self.state.get(leaf)
+        if part is None or st is None or part.track is None or st.ended is not None:
+            return []
+        if self.holder.get(chain) != leaf:
+            return []
+        spans = segments(part.track.targets)
+        stop = spans[st.segment][1]
+        if index != stop - 1:
+            return []
+        if st.segment + 1 < len(spans):
+            st.segment += 1
+            return [self._dispatch(part, st.segment)]
+        return self._finish_run(part, t) + self.advance(t)
+
+    # ---- internals --------------------------------------------------------------------
+
+    def _armed(self, key: str) -> bool:
+        parent = self.parent.get(key)
+        if parent is None:
+            return True
+        ps = self.state[parent]
+        return ps.started is not None and ps.ended is None
+
+    def _fired(self, part: Part, t: float) -> bool:
+        trigger = part.start
+        if isinstance(trigger, AfterEnd):
+            return self.state[trigger.ref].ended is not None
+        if isinstance(trigger, AfterStart):
+            started = self.state[trigger.ref].started
+            return started is not None and t >= started + trigger.delay - 1e-9
+        if isinstance(trigger, AtProgress):
+            ref = self.state[trigger.ref]
+            duration = self.parts[trigger.ref].estimate.duration
+            return ref.started is not None and t >= ref.started + trigger.fraction * duration - 1e-9
+        if isinstance(trigger, AtTime):
+            return t >= self.t0 + trigger.seconds - 1e-9
+        return True
+
+    def _start(self, part: Part, t: float) -> list[Action]:
+        st = self.state[part.key]
+        st.started, st.ended, st.run, st.segment = t, None, 0, 0
+        out: list[Action] = [PartEvent("started", part.key, part.name, part.arm, t)]
+        return out + self._begin_run(part, t)
+
+    def _begin_run(self, part: Part, t: float) -> list[Action]:
+        if part.track is None:
+            return self._finish_run(part, t) if not part.children else []
+        if not part.track.targets:
+            return self._finish_run(part, t)
+        out: list[Action] = []
+        previous = self.holder.get(part.track.chain)
+        if previous is not None and previous != part.key:
+            out += self._end(self.parts[previous], t)
+        self.holder[part.track.chain] = part.key
+        self.state[part.key].segment = 0
+        return [*out, self._dispatch(part, 0)]
+
+    def _dispatch(self, part: Part, segment: int) -> Dispatch:
+        assert part.track is not None
+        begin, stop = segments(part.track.targets)[segment]
+        targets = part.track.targets[begin:stop]
+        flows = part.track.coarticulated and len(targets) > 1
+        return Dispatch(part.track.chain, part.key, begin, targets, flows)
+
+    def _finish_run(self, part: Part, t: float) -> list[Action]:
+        st = self.state[part.key]
+        st.run += 1
+        if st.run < part.repeat:
+            self._reset_children(part)
+            return self._begin_run(part, t) if part.track is not None else self.advance(t)
+        return self._end(part, t)
+
+    def _end(self, part: Part, t: float) -> list[Action]:
+        st = self.state[part.key]
+        if st.ended is not None:
+            return []
+        st.ended = t
+        out: list[Action] = []
+        for child in part.children:  # a part cut short ends what it still runs
+            if self.state[child].started is not None:
+                out += self._end(self.parts[child], t)
+        if part.track is not None and self.holder.get(part.track.chain) == part.key:
+            del self.holder[part.track.chain]
+        out.append(PartEvent("ended", part.key, part.name, part.arm, t))
+        parent = self.parent.get(part.key)
+        if parent is not None and self._children_done(parent):
+            out += self._finish_run(self.parts[parent], t)
+        return out
+
+    def _children_done(self, key: str) -> bool:
+        st = self.state[key]
+        if st.ended is not None or st.started is None:
+            return False
+        return all(self.state[c].ended is not None for c in self.parts[key].children)
+
+    def _reset_children(self, part: Part) -> None:
+        stack = list(part.children)
+        while stack:
+            key = stack.pop()
+            self.state[key] = _State()
+            stack += self.parts[key].children
