@@ -94,7 +94,7 @@ def spiral(start: Points, centre: Points, end: Points, turns: int) -> Path:
     r0, r1 = float(np.linalg.norm(a)), float(np.linalg.norm(b))
     normal = np.cross(a, b)
     if np.linalg.norm(normal) < 1e-9 * max(r0 * r1, 1e-12):
-        normal = np.array([0.0, 1.0, 0.0])  # the frontal plane: facing the signer
+        normal = _facing_normal(a if r0 >= r1 else b)
     normal /= np.linalg.norm(normal)
     e1 = a if r0 > 1e-9 else (b if r1 > 1e-9 else _any_perpendicular(normal))
     e1 = e1 - normal * float(e1 @ normal)
@@ -112,6 +112,20 @@ def spiral(start: Points, centre: Points, end: Points, turns: int) -> Path:
     points = centre + radius[:, None] * rim
     points[0], points[-1] = start, end
     return Path(points, coarticulated=True)
+
+
+def _facing_normal(radius: Points) -> Points:
+    """The normal of the plane that holds `radius` and is closest to the frontal plane."""
+    length = float(np.linalg.norm(radius))
+    if length < 1e-12:
+        return np.array([0.0, 1.0, 0.0])
+    r = radius / length
+    for axis in (np.array([0.0, 1.0, 0.0]), np.array([0.0, 0.0, 1.0])):
+        n = axis - r * float(r @ axis)
+        if np.linalg.norm(n) > 1e-6:
+            out: Points = n / np.linalg.norm(n)
+            return out
+    return np.array([1.0, 0.0, 0.0])
 
 
 def _any_perpendicular(normal: Points) -> Points:
