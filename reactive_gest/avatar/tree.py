@@ -1,0 +1,98 @@
+"""Forward kinematics of every frame of the avatar, vectorised over many poses.
+
+The tree is flattened at load time into links in parent-before-child order, each with
+its fixed origin and, for a revolute joint, its axis and its index in ``q``; a pose
+is then a plain loop over links with numpy doing all poses at once.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .urdf import JointSpec, UrdfModel
+
+Arr = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class TreeLink:
+    """One link: where its frame sits on its parent's, and what moves it."""
+
+    name: str
+    parent: int  # index into the flattened links, -1 for the root
+    rotation: Arr  # fixed part of the joint that carries this link
+    translation: Arr
+    axis: Arr
+    q_index: int  # index into q of the joint carrying this link, -1 if fixed
+
+
+def axis_rotations(axis: Arr, angles: Arr) -> Arr:
+    """Rotations by ``angles`` (N,) about one unit ``axis``: Rodrigues, (N, 3, 3)."""
+    x, y, z = axis
+    k = np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+    s = np.sin(angles)[:, None, None]
+    c = np.cos(angles)[:, None, None]
+    out: Arr = np.eye(3) + s * k + (1.0 - c) * (k @ k)
+    return out
+
+
+class KinematicTree:
+    """The avatar's links as a flat parent-before-child list, and their world poses."""
+
+    def __init__(self, model: UrdfModel, scale: float) -> None:
+        self.joints: tuple[JointSpec, ...] = tuple(j for j in model.joints if j.kind != "fixed")
+        self.joint_names = tuple(j.name for j in self.joints)
+        q_index = {name: i for i, name in enumerate(self.joint_names)}
+        by_child = {j.child: j for j in model.joints}
+        children: dict[str, list[str]] = {}
+        for j in model.joints:
+            children.setdefault(j.parent, []).append(j.child)
+        root = next(link for link in model.links if link not in by_child)
+        order = [root]
+        for name in order:  # breadth first: parents before children
+            order.extend(children.get(name, ()))
+        index = {name: i for i, name in enumerate(order)}
+        links = [TreeLink(root, -1, np.eye(3), np.zeros(3), np.zeros(3), -1)]
+        for name in order[1:]:
+            j = by_child[name]
+            links.append(
+                TreeLink(
+                    name,
+                    index[j.parent],
+                    j.rotation,
+                    j.translation * scale,
+                    j.axis,
+                    q_index.get(j.name, -1),
+                )
+            )
+        self.links = tuple(links)
+        self.index = index
+        self.joint_by_name = {j.name: j for j in self.joints}
+
+    def chain(self, link: str) -> list[TreeLink]:
+        """The links from the root's first child down to ``link``, in order."""
+        out: list[TreeLink] = []
+        i = self.index[link]
+        while i > 0:
+            out.append(self.links[i])
+            i = self.links[i].parent
+        return out[::-1]
+
+    def poses(self, q: Arr) -> tuple[Arr, Arr]:
+        """World rotations (N, P, 3, 3) and positions (N, P, 3) of every link for q (N, J)."""
+        n = q.shape[0]
+        rot = np.empty((n, len(self.links), 3, 3))
+        pos = np.empty((n, len(self.links), 3))
+        rot[:, 0] = np.eye(3)
+        pos[:, 0] = 0.0
+        for i, link in enumerate(self.links[1:], start=1):
+            r_parent = rot[:, link.parent]
+            pos[:, i] = pos[:, link.parent] + r_parent @ link.translation
+            r = r_parent @ link.rotation
+            if link.q_index >= 0:
+                r = r @ axis_rotations(link.axis, q[:, link.q_index])
+            rot[:, i] = r
+        return rot, pos
