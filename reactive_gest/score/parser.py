@@ -1,0 +1,96 @@
+""".score text to Score: the LALR parser, built once, with positioned errors.
+
+:func:`read_score` never raises on user input: it returns the score it could build, where
+each element stands, and every diagnostic. :func:`parse_score` is the strict form that
+raises :class:`ScoreError`. Both run the validator, so a score they return is one the
+controller can run.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+from typing import Final
+
+from lark import Lark
+from lark.exceptions import UnexpectedInput
+from lark.lexer import PatternStr
+
+from ..qsl.diagnostics import Diagnostic, QslError, error, point_span
+from .locate import SpanTable
+from .model import Score
+from .syntax import Names, explain
+from .transformer import ToScore
+from .validate import validate_score
+
+#: Longer texts are refused before parsing (about 100,000 targets; see docs).
+MAX_SCORE_CHARS: Final = 16 * 1024 * 1024
+SCORE_SUFFIX: Final = ".score"
+
+
+class ScoreError(QslError):
+    """A quantitative file (or Score) with errors; holds every diagnostic found."""
+
+
+@lru_cache(maxsize=1)
+def _lark() -> Lark:
+    return Lark.open(
+        "grammar.lark",
+        rel_to=__file__,
+        parser="lalr",
+        lexer="contextual",
+        propagate_positions=True,
+        maybe_placeholders=False,
+    )
+
+
+@lru_cache(maxsize=1)
+def _names() -> Names:
+    literals = {
+        t.name: t.pattern.value for t in _lark().terminals if isinstance(t.pattern, PatternStr)
+    }
+    return Names(literals)
+
+
+@dataclass(frozen=True)
+class ParsedScore:
+    """The score (None when the text could not be read), its spans and what was found."""
+
+    score: Score | None
+    spans: SpanTable
+    diagnostics: tuple[Diagnostic, ...]
+
+    @property
+    def ok(self) -> bool:
+        return self.score is not None and not any(d.is_error for d in self.diagnostics)
+
+
+def read_score(text: str, source: str = "<string>", validate: bool = True) -> ParsedScore:
+    """Parse (and by default validate) ``text``; ``source`` names it in diagnostics."""
+    table = SpanTable(source)
+    if len(text) > MAX_SCORE_CHARS:
+        limit = MAX_SCORE_CHARS // (1024 * 1024)
+        message = f"score text too large ({len(text)} characters; limit {limit} Mi)"
+        return ParsedScore(None, table, (error(message, point_span(source, 1, 1)),))
+    # A last line without its new line still ends its clause.
+    padded = text if text.endswith("\n") else text + "\n"
+    try:
+        tree = _lark().parse(padded)
+    except UnexpectedInput as exc:
+        return ParsedScore(None, table, (explain(exc, source, text, _names()),))
+    to_score = ToScore(source)
+    score = to_score.transform(tree)
+    diagnostics = list(to_score.diagnostics)
+    if score is None or diagnostics:
+        return ParsedScore(score, to_score.table, tuple(diagnostics))
+    if validate:
+        diagnostics += validate_score(score, to_score.table)
+    return ParsedScore(score, to_score.table, tuple(diagnostics))
+
+
+def parse_score(text: str, source: str = "<string>", validate: bool = True) -> Score:
+    """Parse ``text`` into a Score or raise :class:`ScoreError` with every diagnostic."""
+    result = read_score(text, source, validate)
+    if not result.ok or result.score is None:
+        raise ScoreError(result.diagnostics)
+    return result.score

@@ -1,0 +1,119 @@
+"""Lark's parse errors on a .score text, turned into diagnostics that say what was expected.
+
+The contextual lexer only tries the terminals the parser can take next, so a misspelt
+keyword shows up as characters no terminal matches: the whole word is then quoted and
+the closest expected word suggested.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Iterable
+from typing import Final
+
+from lark import Token
+from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
+
+from ..qsl.diagnostics import Diagnostic, did_you_mean, error, lines_of, point_span
+
+_LABELS: Final[dict[str, str]] = {
+    "STRING": "a quoted key",
+    "NUMBER": "a number",
+    "UNIT": "a unit",
+    "LEVEL": "a level",
+    "ARM": "'left-arm' or 'right-arm'",
+    "CHAIN": "a chain",
+    "ORIGIN": "an origin (path:line:column)",
+    "FRAME": "'relative' or 'absolute'",
+    "COARTICULATED": "'coarticulated'",
+    "_NL": "the end of the line",
+    "$END": "the end of the file",
+}
+#: The words a terminal that takes a closed list of words accepts.
+_WORDS: Final[dict[str, tuple[str, ...]]] = {
+    "LEVEL": ("phrase", "gesture", "elementary-gesture", "seq-gestem"),
+    "ARM": ("left-arm", "right-arm"),
+    "CHAIN": tuple(f"{s}-{c}" for s in ("left", "right") for c in ("arm", "wrist", "hand")),
+    "FRAME": ("relative", "absolute"),
+    "COARTICULATED": ("coarticulated",),
+}
+_WORD = re.compile(r"[^\s(),\"#]+")
+
+
+class Names:
+    """Names lark's terminals the way a user writes them."""
+
+    def __init__(self, literals: dict[str, str]) -> None:
+        self.literals = literals  # terminal name -> the keyword or punctuation it matches
+
+    def label(self, name: str) -> str:
+        if name in self.literals:
+            return f"'{self.literals[name]}'"
+        return _LABELS.get(name, name.lower())
+
+    def describe(self, names: Iterable[str]) -> str:
+        labels = sorted({self.label(n) for n in names})
+        if not labels:
+            return "nothing more"
+        if len(labels) == 1:
+            return labels[0]
+        if len(labels) > 10:
+            return ", ".join(labels[:10]) + ", ..."
+        return ", ".join(labels[:-1]) + " or " + labels[-1]
+
+    def words(self, names: Iterable[str]) -> list[str]:
+        out: list[str] = []
+        for name in names:
+            if name in _WORDS:
+                out += _WORDS[name]
+            elif name in self.literals and re.fullmatch(r"[a-z][\w-]*", self.literals[name]):
+                out.append(self.literals[name])
+        return out
+
+
+def _shown(value: str, limit: int = 40) -> str:
+    cut = value if len(value) <= limit else value[:limit] + "..."
+    return "'" + repr(cut)[1:-1].replace("\\'", "'") + "'"
+
+
+def explain(exc: UnexpectedInput, source: str, text: str, names: Names) -> Diagnostic:
+    """One diagnostic for one lark error."""
+    if isinstance(exc, UnexpectedCharacters):
+        return _characters(exc, source, text, names)
+    if isinstance(exc, UnexpectedToken):
+        return _token(exc, source, text, names)
+    assert isinstance(exc, UnexpectedEOF)
+    return _end(exc.expected, source, text, names)
+
+
+def _characters(exc: UnexpectedCharacters, source: str, text: str, names: Names) -> Diagnostic:
+    pos = exc.pos_in_stream or 0
+    allowed = set(exc.allowed or ())
+    expected = names.describe(allowed)
+    match = _WORD.match(text, pos)
+    if match is None:
+        ch = text[pos] if pos < len(text) else ""
+        shown = repr(ch) if ch.isprintable() else f"U+{ord(ch):04X}" if ch else "end of file"
+        span = point_span(source, exc.line, exc.column)
+        return error(f"unexpected character {shown}; expected {expected}", span)
+    word = match.group()
+    span = point_span(source, exc.line, exc.column, len(word))
+    hint = did_you_mean(word, names.words(allowed))
+    return error(f"unexpected {_shown(word)}; expected {expected}", span, hint=hint)
+
+
+def _token(exc: UnexpectedToken, source: str, text: str, names: Names) -> Diagnostic:
+    tok: Token = exc.token
+    expected = set(exc.accepts or exc.expected)
+    if tok.type == "$END":
+        return _end(expected, source, text, names)
+    found = "the end of the line" if tok.type == "_NL" else _shown(str(tok))
+    span = point_span(source, tok.line or 1, tok.column or 1, len(str(tok).split("\n")[0]))
+    hint = did_you_mean(str(tok), names.words(expected)) if tok.type != "_NL" else None
+    return error(f"unexpected {found}; expected {names.describe(expected)}", span, hint=hint)
+
+
+def _end(expected: Iterable[str], source: str, text: str, names: Names) -> Diagnostic:
+    lines = lines_of(text) or ("",)
+    span = point_span(source, len(lines), len(lines[-1]) + 1)
+    return error(f"unexpected end of file; expected {names.describe(expected)}", span)
