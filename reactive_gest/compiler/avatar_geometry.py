@@ -1,0 +1,53 @@
+"""The compiler's `Geometry` on the avatar model: sign space, hand shapes, orientations."""
+
+from __future__ import annotations
+
+from functools import cached_property
+
+import numpy as np
+
+from ..avatar import Avatar, SignSpace, hand_angles, orientation_target
+from ..avatar.hand import REST_HAND
+from ..qsl import ast
+from ..score.model import Side, Vec3
+from .models import Located
+
+
+def _vec(a: object) -> Vec3:
+    v = np.asarray(a, dtype=np.float64).reshape(3)
+    return (float(v[0]), float(v[1]), float(v[2]))
+
+
+class AvatarGeometry:
+    """QSL words to numbers for one avatar (height, dominant hand)."""
+
+    def __init__(self, avatar: Avatar) -> None:
+        self.avatar = avatar
+        self.space = SignSpace(avatar)
+
+    def locate(self, location: ast.Location, side: Side) -> Located:
+        found = self.space.resolve(location, side)
+        return Located(
+            _vec(found.position), bool(found.reachable), _vec(found.nearest), found.label
+        )
+
+    def hand(self, configuration: ast.Configuration, side: Side) -> tuple[float, ...]:
+        return tuple(float(a) for a in hand_angles(configuration, side))
+
+    def orient(self, orientation: ast.Orientation) -> tuple[Vec3, Vec3]:
+        palm, metacarpus = orientation_target(orientation)
+        return _vec(palm), _vec(metacarpus)
+
+    def rest_hand_position(self, side: Side) -> Vec3:
+        return self._rest_palms[side]
+
+    def rest_hand(self) -> tuple[float, ...]:
+        return tuple(float(a) for a in np.asarray(REST_HAND).reshape(-1))
+
+    @cached_property
+    def _rest_palms(self) -> dict[Side, Vec3]:
+        out: dict[Side, Vec3] = {}
+        for side in ("left", "right"):
+            arm = self.avatar.arm(side)
+            out[side] = _vec(arm.fk(arm.rest).position)
+        return out
