@@ -5,7 +5,7 @@ from __future__ import annotations
 from .arm import ArmChain, HandPose, metacarpus_direction, palm_normal
 from .arm_chain import Side
 from .errors import AvatarError
-from .hand import REST_HAND
+from .hand import REST_HAND, hand_angles
 from .model import Avatar, load_avatar
 
 __all__ = [
@@ -15,6 +15,7 @@ __all__ = [
     "AvatarError",
     "HandPose",
     "Side",
+    "hand_angles",
     "load_avatar",
     "metacarpus_direction",
     "palm_normal",
