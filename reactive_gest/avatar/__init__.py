@@ -7,6 +7,7 @@ from .arm_chain import Side
 from .errors import AvatarError
 from .hand import REST_HAND, hand_angles
 from .model import Avatar, load_avatar
+from .orientation import WristSolution, orientation_target, wrist_angles_for
 
 __all__ = [
     "REST_HAND",
@@ -15,8 +16,11 @@ __all__ = [
     "AvatarError",
     "HandPose",
     "Side",
+    "WristSolution",
     "hand_angles",
     "load_avatar",
     "metacarpus_direction",
+    "orientation_target",
     "palm_normal",
+    "wrist_angles_for",
 ]
