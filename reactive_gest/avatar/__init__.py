@@ -8,6 +8,7 @@ from .errors import AvatarError
 from .hand import REST_HAND, hand_angles
 from .model import Avatar, load_avatar
 from .orientation import WristSolution, orientation_target, wrist_angles_for
+from .space import ResolvedLocation, SignSpace
 
 __all__ = [
     "REST_HAND",
@@ -15,7 +16,9 @@ __all__ = [
     "Avatar",
     "AvatarError",
     "HandPose",
+    "ResolvedLocation",
     "Side",
+    "SignSpace",
     "WristSolution",
     "hand_angles",
     "load_avatar",
