@@ -6,9 +6,9 @@ import argparse
 import sys
 from collections.abc import Sequence
 
-from . import check_cmd, fmt_cmd, parse_cmd
+from . import avatar_cmd, check_cmd, fmt_cmd, parse_cmd, space_cmd
 
-_COMMANDS = (check_cmd, fmt_cmd, parse_cmd)
+_COMMANDS = (avatar_cmd, check_cmd, fmt_cmd, parse_cmd, space_cmd)
 
 
 def build_parser() -> argparse.ArgumentParser:
