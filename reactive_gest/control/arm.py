@@ -1,0 +1,152 @@
+"""The arm SMS: eq. (1) on the palm centre, through C, N and L (Fig. 10).
+
+Each step: read the palm centre x and the position Jacobian J (shoulder and elbow
+flexion columns; the forearm and wrist joints belong to the wrist SMS), predict x a
+`lead` ahead, take the speed N gives for that predicted error (or the coarticulated
+pull), turn it into joint velocities with C J^T (J C J^T + damping^2)^-1 (the gradient
+J^T (x - a) in the metric of the task, so the gain is in 1/s whatever the posture), add
+a pull towards a natural posture projected on the task's null space (the redundant
+swivel of the elbow), and run the result through L.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from .bell import Bell
+from .chain import ORIENTATION_JOINTS, POSITION_JOINTS, ArmLike
+from .errors import ControlError
+from .filter import JointFilter
+from .limits import constraint_weights, damped_inverse_apply
+from .params import ArmParams
+from .sequence import Sequencer
+from .targets import PositionTarget, SmsEvent
+
+Array = npt.NDArray[np.float64]
+
+#: The natural posture the redundancy resolves towards (shoulder flexion, abduction,
+#: rotation, elbow flexion; rad): upper arm forward and out, elbow bent, below the
+#: shoulder-hand line.
+NATURAL_POSTURE = (0.45, 0.45, 0.0, 1.4)
+
+
+@dataclass(frozen=True)
+class ArmState:
+    """A snapshot of the arm SMS: time (s), joints (7,), joint velocities (7,), palm (3,)."""
+
+    t: float
+    q: Array
+    dq: Array
+    palm: Array
+    index: int
+    idle: bool
+
+
+class ArmSms:
+    """Drives one arm's palm centre through a sequence of spherical targets."""
+
+    def __init__(self, chain: ArmLike, params: ArmParams | None = None, q0: Array | None = None):
+        self._chain = chain
+        self._p = params or ArmParams()
+        loop = self._p.loop
+        self._lower = np.array(chain.lower, dtype=np.float64)
+        self._upper = np.array(chain.upper, dtype=np.float64)
+        q = np.array(chain.rest if q0 is None else q0, dtype=np.float64)
+        if q.shape != (7,) or not np.all(np.isfinite(q)):
+            raise ControlError(f"arm start posture must be 7 finite angles, got {q}")
+        q = np.clip(q, self._lower, self._upper)
+        self._full = q
+        self._filter = JointFilter(q[POSITION_JOINTS], loop.omega)
+        self._lo4 = self._lower[POSITION_JOINTS]
+        self._hi4 = self._upper[POSITION_JOINTS]
+        posture = self._p.posture or NATURAL_POSTURE
+        self._posture = np.clip(np.array(posture, dtype=np.float64), self._lo4, self._hi4)
+        self._bell = Bell(loop.bell)
+        self._seq = Sequencer(self._bell, loop.sequence)
+        self._t = 0.0
+        self._x = np.array(chain.fk(self._q()).position, dtype=np.float64)
+        self._seq.load(np.zeros((0, 3)), [], [], False, self._x, self._dist, 0.0)
+
+    # -- public face ---------------------------------------------------------------
+    @property
+    def q(self) -> Array:
+        """The arm's 7 joint angles (rad); the last three are the wrist SMS's, as last set."""
+        return self._q().copy()
+
+    @property
+    def idle(self) -> bool:
+        """True once every target of the sequence is reached or reported out of reach."""
+        return self._seq.done
+
+    @property
+    def t(self) -> float:
+        return self._t
+
+    @property
+    def state(self) -> ArmState:
+        dq = np.zeros(7)
+        dq[POSITION_JOINTS] = self._filter.v
+        return ArmState(self._t, self.q, dq, self._x.copy(), self._seq.index, self.idle)
+
+    def set_wrist(self, q_wrist: Array) -> None:
+        """The forearm rotation and wrist angles (3,), as the wrist SMS has them."""
+        self._full[ORIENTATION_JOINTS] = q_wrist
+
+    def set_targets(self, targets: Sequence[PositionTarget], coarticulated: bool) -> None:
+        """Take a new sequence now, from the current state (the motion goes on smoothly)."""
+        for k, target in enumerate(targets):
+            if not isinstance(target, PositionTarget):
+                raise ControlError(f"arm target {k} is a {type(target).__name__}, not a position")
+        goals = np.array([t.position for t in targets], dtype=np.float64).reshape(-1, 3)
+        acc = [t.accuracy for t in targets]
+        win = [t.window for t in targets]
+        self._x = np.array(self._chain.fk(self._q()).position, dtype=np.float64)
+        self._seq.load(goals, acc, win, coarticulated, self._x, self._dist, self._t)
+
+    def step(self, dt: float) -> list[SmsEvent]:
+        """Advance the loop by dt seconds; report what happened at the state it started from."""
+        q = self._q()
+        pose = self._chain.fk(q)
+        jp, _ = self._chain.jacobians(q)
+        return self.step_with(dt, np.asarray(pose.position, dtype=np.float64), jp)
+
+    def step_with(self, dt: float, x: Array, jp: Array) -> list[SmsEvent]:
+        """`step` with the palm position and position Jacobian (3, 7) already computed."""
+        self._x = x
+        events = self._seq.update(self._t, self._dist)
+        leg = self._seq.leg(self._t)
+        loop = self._p.loop
+        f = self._filter
+        j = jp[:, POSITION_JOINTS]
+        e = x - leg.goal
+        ep = e + loop.lead * (j @ f.v)
+        if leg.movement is not None:
+            dp = float(np.sqrt(ep @ ep))
+            speed = self._bell.speed(leg.movement, dp)
+            xd = ep * (-speed / dp) if dp > 1e-12 else np.zeros(3)
+        else:
+            xd = -loop.track_gain * ep
+        c = constraint_weights(f.q, -(j.T @ e), self._lo4, self._hi4, self._p.limit_margin)
+        jc = j * c
+        qd = damped_inverse_apply(jc, j, self._p.damping, xd)
+        pull = self._p.posture_gain * (self._posture - f.q)
+        pull *= constraint_weights(f.q, pull, self._lo4, self._hi4, self._p.limit_margin)
+        qd += pull - damped_inverse_apply(jc, j, self._p.damping, j @ pull)
+        np.clip(qd, -loop.max_speed, loop.max_speed, out=qd)
+        f.step(qd, dt)
+        f.clamp(self._lo4, self._hi4)
+        self._t += dt
+        return events
+
+    # -- internals ------------------------------------------------------------------
+    def _q(self) -> Array:
+        self._full[POSITION_JOINTS] = self._filter.q
+        return self._full
+
+    def _dist(self, goal: Array) -> float:
+        d = self._x - goal
+        return float(np.sqrt(d @ d))

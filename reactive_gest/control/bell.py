@@ -1,0 +1,141 @@
+"""The sigmoid-shaped gain N of Fig. 10, as a speed law on the normalised error.
+
+The gain is a function of the error normalised by the movement's initial distance
+u = (d - r) / (D - r) (d the distance to the target's centre, r its accuracy radius,
+D the distance when the movement began), so the speed profile has the same shape at every
+distance. Its shape is the minimum-jerk speed read as a function of the remaining
+fraction u, so the loop, fed back on its own state, traces a bell:
+
+    speed(d) = (D - r) / T * phi(u)
+
+`phi` starts at the minimum-jerk phase `start_phase` (the second-order filter smooths
+that start into an S) and keeps a small floor near u = 0 so that the hand crosses the
+sphere's surface instead of creeping up to it; inside the sphere the speed falls in
+proportion to d, settling on the centre. Divided by d, this is the gain of eq. (1): it
+rises as the error shrinks (the paper's "sigmoid"), bounded by the floor's slope inside.
+
+The time scale T comes from the target's accuracy (paper 5.2: the sphere parameterises
+"accuracy at the end of the motion and velocity endpoint"): T = t0 + log2(2D/W) / C,
+a motor channel of C bits per second (Fitts 1954), W the accuracy radius.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import ControlError
+
+_N = 4001
+_TAU = np.linspace(0.0, 1.0, _N)
+#: Remaining fraction 1 - s(tau) of the minimum-jerk path, increasing, and its speed.
+_U = (1.0 - (10 * _TAU**3 - 15 * _TAU**4 + 6 * _TAU**5))[::-1].copy()
+_PHI = (30 * _TAU**2 - 60 * _TAU**3 + 30 * _TAU**4)[::-1].copy()
+_U_LIST: list[float] = [float(v) for v in _U]
+_PHI_LIST: list[float] = [float(v) for v in _PHI]
+
+
+def min_jerk_position(tau: float) -> float:
+    """Fraction of the way covered by a minimum-jerk movement at phase tau in [0, 1]."""
+    t = min(max(tau, 0.0), 1.0)
+    return t * t * t * (10.0 - 15.0 * t + 6.0 * t * t)
+
+
+def min_jerk_speed(tau: float) -> float:
+    """Minimum-jerk speed at phase tau, in units of distance / duration (peak 1.875)."""
+    t = min(max(tau, 0.0), 1.0)
+    return 30.0 * t * t * (1.0 - t) * (1.0 - t)
+
+
+def phi_of_remaining(u: float) -> float:
+    """Minimum-jerk speed (distance / duration units) when a fraction u of the way is left."""
+    if u <= 0.0:
+        return 0.0
+    if u >= 1.0:
+        return 0.0
+    # uniform grid in tau, not in u: bisect on the table
+    lo, hi = 0, _N - 1
+    while hi - lo > 1:
+        mid = (lo + hi) >> 1
+        if _U_LIST[mid] <= u:
+            lo = mid
+        else:
+            hi = mid
+    u0, u1 = _U_LIST[lo], _U_LIST[hi]
+    w = (u - u0) / (u1 - u0) if u1 > u0 else 0.0
+    return _PHI_LIST[lo] + w * (_PHI_LIST[hi] - _PHI_LIST[lo])
+
+
+@dataclass(frozen=True)
+class BellParams:
+    """Shape and time scale of the gain N (dimensionless except where a unit is given).
+
+    `t0` (s) and `capacity` (bits/s) set the time scale T = t0 + log2(2D/W) / capacity;
+    `start_phase` is the minimum-jerk phase the command starts at; `floor` the lowest
+    speed (in units of (D - r) / T) near and inside the sphere; `min_time` (s) a lower
+    bound on T for tiny movements.
+    """
+
+    t0: float = 0.1
+    capacity: float = 11.0
+    start_phase: float = 0.1
+    floor: float = 0.04
+    min_time: float = 0.15
+
+    def __post_init__(self) -> None:
+        for name in ("t0", "capacity", "floor", "min_time"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value >= 0.0):
+                raise ControlError(f"bell parameter {name} must be finite and >= 0, got {value}")
+        if self.capacity <= 0.0:
+            raise ControlError("bell parameter capacity must be > 0 bits/s")
+        if not 0.0 <= self.start_phase < 0.5:
+            raise ControlError(
+                f"bell parameter start_phase must be in [0, 0.5), got {self.start_phase}"
+            )
+
+
+@dataclass(frozen=True)
+class Movement:
+    """One planned movement: initial distance D, accuracy radius r, time scale T (s)."""
+
+    distance: float
+    accuracy: float
+    duration: float
+
+
+class Bell:
+    """The speed law of one SMS: plan a movement, then read its speed from the error."""
+
+    __slots__ = ("_floor", "_params", "_u_start")
+
+    def __init__(self, params: BellParams) -> None:
+        self._params = params
+        self._floor = params.floor
+        self._u_start = 1.0 - min_jerk_position(params.start_phase)
+
+    @property
+    def params(self) -> BellParams:
+        return self._params
+
+    def time_scale(self, distance: float, accuracy: float) -> float:
+        """T (s) for a movement of `distance` to a target of radius `accuracy` (same units)."""
+        p = self._params
+        bits = math.log2(max(2.0 * distance / accuracy, 1.0))
+        return max(p.t0 + bits / p.capacity, p.min_time)
+
+    def plan(self, distance: float, accuracy: float) -> Movement:
+        """The movement from `distance` to a sphere of radius `accuracy` (> 0)."""
+        d = max(distance, accuracy * (1.0 + 1e-9))
+        return Movement(d, accuracy, self.time_scale(d, accuracy))
+
+    def speed(self, m: Movement, d: float) -> float:
+        """Commanded speed towards the centre at distance `d` (units of D per second)."""
+        span = m.distance - m.accuracy
+        scale = span / m.duration
+        if d > m.accuracy:
+            u = min((d - m.accuracy) / span, self._u_start)
+            return scale * max(phi_of_remaining(u), self._floor)
+        return scale * self._floor * max(d, 0.0) / m.accuracy

@@ -1,0 +1,103 @@
+"""L of Fig. 10: a critically damped second-order filter on the commanded joint velocity,
+then the integrator, stepped exactly for a command held over the step.
+
+Continuous time, per joint: v'' + 2 w v' + w^2 v = w^2 u, q' = v. The step is the exact
+solution for u held constant over dt (zero-order hold), so the filter itself adds no
+discretisation error at any rate; only the command's sampling changes with dt.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from .errors import ControlError
+
+Array = npt.NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class StepCoefficients:
+    """The exact update of one step of length dt for the filter of bandwidth omega."""
+
+    dt: float
+    e: float  # exp(-w dt)
+    w_w: float  # w(dt) per unit w0
+    w_a: float  # w(dt) per unit a0
+    a_w: float  # a(dt) per unit w0
+    a_a: float  # a(dt) per unit a0
+    q_w: float  # integral of w over the step per unit w0
+    q_a: float  # integral of w over the step per unit a0
+
+
+def coefficients(omega: float, dt: float) -> StepCoefficients:
+    """Closed-form step of the error w = v - u, which obeys w'' + 2 w w' + w^2 w = 0."""
+    if not (math.isfinite(dt) and dt > 0.0):
+        raise ControlError(f"step dt must be a finite number of seconds > 0, got {dt}")
+    if dt > 0.1:
+        raise ControlError(f"step dt = {dt} s is too long for the control loops (at most 0.1 s)")
+    w = omega
+    e = math.exp(-w * dt)
+    # w(t) = (w0 + (a0 + w w0) t) e^{-wt};  a(t) = (a0 - w (a0 + w w0) t) e^{-wt}
+    w_w = (1.0 + w * dt) * e
+    w_a = dt * e
+    a_w = -w * w * dt * e
+    a_a = (1.0 - w * dt) * e
+    # integral of (w0 + c s) e^{-ws} ds, c = a0 + w w0
+    i0 = (1.0 - e) / w
+    i1 = (1.0 - e * (1.0 + w * dt)) / (w * w)
+    q_w = i0 + w * i1
+    q_a = i1
+    return StepCoefficients(dt, e, w_w, w_a, a_w, a_a, q_w, q_a)
+
+
+class JointFilter:
+    """Joint angles, velocities and accelerations of one chain, driven by a velocity command."""
+
+    __slots__ = ("_coef", "_omega", "a", "q", "v")
+
+    def __init__(self, q: Array, omega: float) -> None:
+        if not (math.isfinite(omega) and omega > 0.0):
+            raise ControlError(f"filter bandwidth must be > 0 rad/s, got {omega}")
+        self._omega = omega
+        self.q: Array = np.array(q, dtype=np.float64)
+        self.v: Array = np.zeros_like(self.q)
+        self.a: Array = np.zeros_like(self.q)
+        self._coef: StepCoefficients | None = None
+
+    @property
+    def omega(self) -> float:
+        return self._omega
+
+    def _for(self, dt: float) -> StepCoefficients:
+        c = self._coef
+        if c is None or c.dt != dt:
+            c = self._coef = coefficients(self._omega, dt)
+        return c
+
+    def step(self, command: Array, dt: float) -> None:
+        """Advance by dt with the joint-velocity command held constant."""
+        c = self._for(dt)
+        w0 = self.v - command
+        a0 = self.a
+        self.q += command * dt + c.q_w * w0 + c.q_a * a0
+        self.v = command + c.w_w * w0 + c.w_a * a0
+        self.a = c.a_w * w0 + c.a_a * a0
+
+    def clamp(self, lower: Array, upper: Array) -> None:
+        """Hold the joint limits: a joint on a limit keeps no velocity into it."""
+        q = self.q
+        low = q < lower
+        high = q > upper
+        if low.any() or high.any():
+            np.clip(q, lower, upper, out=q)
+            into = (low & (self.v < 0.0)) | (high & (self.v > 0.0))
+            self.v[into] = 0.0
+            self.a[into] = 0.0
+
+    def predicted(self, horizon: float) -> Array:
+        """Joint angles `horizon` seconds ahead at the current velocity (the forward model)."""
+        return self.q + horizon * self.v

@@ -1,0 +1,207 @@
+"""Taking a sequence of targets in order: which goal the loop pulls to, and the events.
+
+Shared by every SMS; the chain supplies goals as vectors (a position, a joint vector or
+a pair of directions) and the distance from its state to any goal.
+
+Without coarticulation each target is one bell-shaped movement (see `bell`), planned from
+wherever the chain is when the target is taken; the next one is taken when the chain
+enters this one's accuracy sphere. With coarticulation (eq. 2) each target j gets a time
+t_j (the start point at t = 0, then one time scale per segment) and the loop pulls
+towards sum_j lambda_j(t) a_j / sum_j lambda_j(t) over the previous, current and next
+targets, lambda_j = exp(-((t - t_j) / tau_j)^2): the path flows through the via points.
+
+A target that cannot be entered (out of reach, blocked by the joint limits) is reported
+`unreachable` once the distance has stopped shrinking for `stall_time` after the planned
+time, or at the latest after `timeout_factor` planned times; the sequence then moves on.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from .bell import Bell, Movement
+from .errors import ControlError
+from .targets import MAX_TARGETS, SmsEvent
+
+Array = npt.NDArray[np.float64]
+Distance = Callable[[Array], float]
+
+
+@dataclass(frozen=True)
+class SequenceParams:
+    """How targets are taken and given up (seconds, dimensionless ratios).
+
+    `window_floor`: a coarticulation window is widened to at least this fraction of the
+    time between its target and the neighbours, below which the blend would jump from
+    target to target and the hand stop at each; `default_window` (s) for targets of a
+    coarticulated sequence given with window 0; `segment_factor` scales each segment's
+    time scale in a coarticulated sequence.
+    """
+
+    stall_time: float = 0.3
+    stall_fraction: float = 0.02
+    timeout_factor: float = 3.0
+    window_floor: float = 0.6
+    default_window: float = 0.12
+    segment_factor: float = 0.8
+
+    def __post_init__(self) -> None:
+        for name, value in vars(self).items():
+            if not (math.isfinite(value) and value > 0.0):
+                raise ControlError(f"sequence parameter {name} must be finite and > 0, got {value}")
+
+
+@dataclass(frozen=True)
+class Leg:
+    """What the loop pulls to now: a goal vector and how (a bell movement or tracking)."""
+
+    goal: Array
+    index: int
+    movement: Movement | None  # None: track the coarticulated blend
+    serial: int
+
+
+class Sequencer:
+    """Target bookkeeping for one SMS (no kinematics here)."""
+
+    def __init__(self, bell: Bell, params: SequenceParams) -> None:
+        self._bell = bell
+        self._p = params
+        self._goals: Array = np.zeros((0, 1))
+        self._acc: list[float] = []
+        self._times: list[float] = []
+        self._windows: list[float] = []
+        self._co = False
+        self._index = 0
+        self._t0 = 0.0
+        self._start: Array = np.zeros(1)
+        self._serial = 0
+        self._leg_start = 0.0
+        self._movement: Movement | None = None
+        self._best = math.inf
+        self._t_best = 0.0
+        self._hold: Array = np.zeros(1)
+
+    @property
+    def index(self) -> int:
+        """The target being taken (== number of targets once all are done)."""
+        return self._index
+
+    @property
+    def done(self) -> bool:
+        return self._index >= len(self._acc)
+
+    def load(
+        self,
+        goals: Array,
+        accuracies: list[float],
+        windows: list[float],
+        coarticulated: bool,
+        start: Array,
+        distance: Distance,
+        t: float,
+    ) -> None:
+        """Take a new sequence from the chain's state `start` at time `t`."""
+        if len(accuracies) > MAX_TARGETS:
+            n = len(accuracies)
+            raise ControlError(f"a sequence holds at most {MAX_TARGETS} targets, got {n}")
+        self._goals = np.asarray(goals, dtype=np.float64).reshape(len(accuracies), len(start))
+        self._acc = list(accuracies)
+        self._co = coarticulated and len(accuracies) > 0
+        self._index = 0
+        self._t0 = t
+        self._start = np.array(start, dtype=np.float64)
+        self._hold = self._start if not accuracies else self._goals[-1]
+        self._times, self._windows = self._schedule(windows)
+        self._begin(distance, t)
+
+    def _schedule(self, windows: list[float]) -> tuple[list[float], list[float]]:
+        times, prev, t = [], self._start, 0.0
+        for goal, acc in zip(self._goals, self._acc, strict=True):
+            gap = float(np.linalg.norm(goal - prev))
+            t += self._p.segment_factor * self._bell.time_scale(gap, acc)
+            times.append(t)
+            prev = goal
+        wins = []
+        for j, w in enumerate(windows):
+            before = times[j] - (times[j - 1] if j > 0 else 0.0)
+            after = times[j + 1] - times[j] if j + 1 < len(times) else before
+            base = w if w > 0.0 else self._p.default_window
+            wins.append(max(base, self._p.window_floor * max(before, after)))
+        return times, wins
+
+    def _begin(self, distance: Distance, t: float) -> None:
+        self._serial += 1
+        self._leg_start = t
+        self._best = math.inf
+        self._t_best = t
+        if self.done:
+            self._movement = self._movement or Movement(1.0, 1.0, 1.0)
+            return
+        i = self._index
+        self._movement = self._bell.plan(distance(self._goals[i]), self._acc[i])
+
+    def leg(self, t: float) -> Leg:
+        """The goal the loop pulls to at time t."""
+        if self.done:
+            return Leg(self._hold, self._index, self._movement, self._serial)
+        i = self._index
+        if not self._co:
+            return Leg(self._goals[i], i, self._movement, self._serial)
+        return Leg(self._blend(t - self._t0, i), i, None, self._serial)
+
+    def _blend(self, s: float, i: int) -> Array:
+        total = 0.0
+        acc: Array = np.zeros_like(self._start)
+        for j in (i - 1, i, i + 1):
+            if j < -1 or j >= len(self._acc):
+                continue
+            tj = 0.0 if j < 0 else self._times[j]
+            tau = self._windows[max(j, 0)]
+            lam = math.exp(-(((s - tj) / tau) ** 2))
+            total += lam
+            acc = acc + lam * (self._start if j < 0 else self._goals[j])
+        if total < 1e-12:  # far past the last time: the last target alone
+            return self._goals[min(i, len(self._acc) - 1)]
+        blended: Array = acc / total
+        return blended
+
+    def update(self, t: float, distance: Distance) -> list[SmsEvent]:
+        """Check the state at time t against the current target; advance and report."""
+        events: list[SmsEvent] = []
+        while not self.done:
+            i = self._index
+            d = distance(self._goals[i])
+            passed = self._co and i + 1 < len(self._acc) and self._passed(t, i)
+            if d <= self._acc[i] or passed:
+                events.append(SmsEvent("reached", i, t, d))
+            elif self._stalled(t, d, i):
+                events.append(SmsEvent("unreachable", i, t, d))
+            else:
+                return events
+            self._index += 1
+            self._begin(distance, t)
+        return events
+
+    def _passed(self, t: float, i: int) -> bool:
+        """A coarticulated via point is behind once the next target outweighs it."""
+        return t - self._t0 > 0.5 * (self._times[i] + self._times[i + 1])
+
+    def _stalled(self, t: float, d: float, i: int) -> bool:
+        if d < self._best - self._p.stall_fraction * self._acc[i]:
+            self._best, self._t_best = d, t
+        m = self._movement
+        planned = m.duration if m is not None else 0.0
+        start = self._leg_start
+        if self._co:
+            start = max(start, self._t0 + self._times[i])
+        elapsed = t - start
+        if elapsed < planned:
+            return False
+        stalled = t - self._t_best > self._p.stall_time
+        return stalled or elapsed > self._p.timeout_factor * planned + self._p.stall_time

@@ -1,0 +1,193 @@
+"""The wrist SMS: the hand's orientation through the forearm rotation and the wrist.
+
+It drives joints 4-6 of the arm chain; the arm SMS drives 0-3. Each `step(dt, arm_q)`
+takes the arm's current 7 angles (only 0-3 are read), so the hand frame is the one the
+whole arm gives now. Two ways to hold an orientation (paper section 4.1):
+
+- `absolute`: eq. (1) on the hand frame: the rotation error between the hand and the
+  target frame, through the angular-velocity Jacobian, every step; when the arm moves,
+  the wrist compensates and the hand keeps its orientation in the body frame.
+- `relative`: when the sequence is taken, the wrist angles that give the orientation at
+  the arm's posture of that moment are found (a short damped Gauss-Newton solve), and the
+  loop then drives those angles directly; the hand turns with the forearm afterwards.
+
+Reached: absolute when palm and metacarpus are each within `accuracy` rad of the
+target's; relative when every wrist angle is within `accuracy` of its goal.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import numpy.typing as npt
+
+from .bell import Bell, Movement
+from .chain import ORIENTATION_JOINTS, POSITION_JOINTS, ArmLike
+from .errors import ControlError
+from .filter import JointFilter
+from .limits import constraint_weights, damped_inverse_apply
+from .params import WristParams
+from .rotation import DirectionOf, direction_angle, hand_axes, rotation_error, target_rotation
+from .sequence import Sequencer
+from .targets import OrientationTarget, SmsEvent
+
+Array = npt.NDArray[np.float64]
+_SOLVE_ITERATIONS = 30
+
+
+def _unit(v: Array) -> Array:
+    return v / max(float(np.sqrt(v @ v)), 1e-12)
+
+
+class WristSms:
+    """Drives one hand's orientation (palm and metacarpus directions)."""
+
+    def __init__(
+        self,
+        chain: ArmLike,
+        palm_normal: DirectionOf,
+        metacarpus: DirectionOf,
+        params: WristParams | None = None,
+        q0: Array | None = None,
+    ) -> None:
+        self._chain = chain
+        self._p = params or WristParams()
+        self._axes = hand_axes(palm_normal, metacarpus)
+        lower = np.array(chain.lower, dtype=np.float64)
+        upper = np.array(chain.upper, dtype=np.float64)
+        self._lo, self._hi = lower[ORIENTATION_JOINTS], upper[ORIENTATION_JOINTS]
+        full = np.array(chain.rest if q0 is None else q0, dtype=np.float64)
+        if full.shape != (7,) or not np.all(np.isfinite(full)):
+            raise ControlError(f"wrist start posture must be 7 finite arm angles, got {full}")
+        self._full = np.clip(full, lower, upper)
+        self._filter = JointFilter(self._full[ORIENTATION_JOINTS], self._p.loop.omega)
+        self._bell = Bell(self._p.loop.bell)
+        self._seq = Sequencer(self._bell, self._p.loop.sequence)
+        self._frames: list[bool] = []
+        self._t = 0.0
+        self._rot = np.asarray(chain.fk(self._full).rotation, dtype=np.float64)
+        self._seq.load(np.zeros((0, 10)), [], [], False, self._goal_now(), self._dist, 0.0)
+
+    @property
+    def q(self) -> Array:
+        """The forearm rotation and the two wrist angles (3,), rad."""
+        return self._filter.q.copy()
+
+    @property
+    def idle(self) -> bool:
+        return self._seq.done
+
+    @property
+    def t(self) -> float:
+        return self._t
+
+    @property
+    def rotation(self) -> Array:
+        """The hand frame at the start of the last step (3, 3)."""
+        return self._rot.copy()
+
+    def set_targets(
+        self, targets: Sequence[OrientationTarget], coarticulated: bool, arm_q: Array | None = None
+    ) -> None:
+        """Take a new sequence now; `arm_q` (7,) is the arm's posture (default: last seen)."""
+        for k, target in enumerate(targets):
+            if not isinstance(target, OrientationTarget):
+                kind = type(target).__name__
+                raise ControlError(f"wrist target {k} is a {kind}, not an orientation")
+        if arm_q is not None:
+            self._full[POSITION_JOINTS] = np.asarray(arm_q, dtype=np.float64)[POSITION_JOINTS]
+        self._full[ORIENTATION_JOINTS] = self._filter.q
+        self._rot = np.asarray(self._chain.fk(self._full).rotation, dtype=np.float64)
+        goals = [self._goal_of(t) for t in targets]
+        self._frames = [t.frame == "absolute" for t in targets]
+        self._seq.load(
+            np.array(goals).reshape(-1, 10),
+            [t.accuracy for t in targets],
+            [t.window for t in targets],
+            coarticulated,
+            self._goal_now(),
+            self._dist,
+            self._t,
+        )
+
+    def step(self, dt: float, arm_q: Array) -> list[SmsEvent]:
+        """Advance by dt with the arm at `arm_q` (7,; joints 0-3 are used)."""
+        full = self._full
+        full[POSITION_JOINTS] = np.asarray(arm_q, dtype=np.float64)[POSITION_JOINTS]
+        full[ORIENTATION_JOINTS] = self._filter.q
+        pose = self._chain.fk(full)
+        _, jw = self._chain.jacobians(full)
+        return self.step_with(dt, np.asarray(pose.rotation, dtype=np.float64), jw)
+
+    def step_with(self, dt: float, rotation: Array, jw: Array) -> list[SmsEvent]:
+        """`step` with the hand rotation and angular Jacobian (3, 7) of the current arm."""
+        self._rot = rotation
+        events = self._seq.update(self._t, self._dist)
+        leg = self._seq.leg(self._t)
+        loop = self._p.loop
+        f = self._filter
+        j = jw[:, ORIENTATION_JOINTS]
+        if self._absolute(leg.goal):
+            e = rotation_error(rotation, self._target_frame(leg.goal))
+            ep = e - loop.lead * (j @ f.v)
+            w = self._command(leg.movement, ep)
+            c = constraint_weights(f.q, j.T @ e, self._lo, self._hi, self._p.limit_margin)
+            qd = damped_inverse_apply(j * c, j, self._p.damping, w)
+        else:
+            ep = (leg.goal[6:9] - f.q) - loop.lead * f.v
+            qd = self._command(leg.movement, ep, inf_norm=True)
+        np.clip(qd, -loop.max_speed, loop.max_speed, out=qd)
+        f.step(qd, dt)
+        f.clamp(self._lo, self._hi)
+        self._t += dt
+        return events
+
+    # -- internals ------------------------------------------------------------------
+    def _command(self, movement: Movement | None, ep: Array, inf_norm: bool = False) -> Array:
+        if movement is None:
+            return self._p.loop.track_gain * ep
+        d = float(np.max(np.abs(ep))) if inf_norm else float(np.sqrt(ep @ ep))
+        if d < 1e-12:
+            return np.zeros(3)
+        return ep * (self._bell.speed(movement, d) / d)
+
+    @staticmethod
+    def _absolute(goal: Array) -> bool:
+        return bool(goal[9] > 0.5)
+
+    def _target_frame(self, goal: Array) -> Array:
+        palm = _unit(goal[0:3])
+        meta = _unit(goal[3:6] - (goal[3:6] @ palm) * palm)
+        return target_rotation(palm, meta, self._axes)
+
+    def _dist(self, goal: Array) -> float:
+        if not self._absolute(goal):
+            return float(np.max(np.abs(goal[6:9] - self._filter.q)))
+        r = self._rot @ self._axes
+        palm = direction_angle(r[:, 0], _unit(goal[0:3]))
+        return max(palm, direction_angle(r[:, 1], _unit(goal[3:6])))
+
+    def _goal_now(self) -> Array:
+        r = self._rot @ self._axes
+        return np.concatenate((r[:, 0], r[:, 1], self._filter.q, [0.0]))
+
+    def _goal_of(self, target: OrientationTarget) -> Array:
+        palm = np.array(target.palm, dtype=np.float64)
+        meta = np.array(target.metacarpus, dtype=np.float64)
+        joints = self._solve(target_rotation(palm, meta, self._axes))
+        return np.concatenate((palm, meta, joints, [1.0 if target.frame == "absolute" else 0.0]))
+
+    def _solve(self, goal: Array) -> Array:
+        """Wrist angles nearest to the frame `goal` at the arm's current posture, in limits."""
+        full = self._full.copy()
+        q = full[ORIENTATION_JOINTS].copy()
+        for _ in range(_SOLVE_ITERATIONS):
+            full[ORIENTATION_JOINTS] = q
+            e = rotation_error(np.asarray(self._chain.fk(full).rotation), goal)
+            if float(e @ e) < 1e-10:
+                break
+            j = self._chain.jacobians(full)[1][:, ORIENTATION_JOINTS]
+            c = constraint_weights(q, j.T @ e, self._lo, self._hi, 1e-3)
+            q = np.clip(q + damped_inverse_apply(j * c, j, self._p.damping, e), self._lo, self._hi)
+        return q
