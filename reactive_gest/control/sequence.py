@@ -167,7 +167,8 @@ class Sequencer:
             total += lam
             acc = acc + lam * (self._start if j < 0 else self._goals[j])
         if total < 1e-12:  # far past the last time: the last target alone
-            return self._goals[min(i, len(self._acc) - 1)]
+            last: Array = self._goals[min(i, len(self._acc) - 1)]
+            return last
         blended: Array = acc / total
         return blended
 
