@@ -111,10 +111,14 @@ class WristSms:
             self._t,
         )
 
+    def set_arm(self, arm_q: Array) -> None:
+        """The arm's current posture (7,; joints 0-3 are read), as the arm SMS has it."""
+        self._full[POSITION_JOINTS] = np.asarray(arm_q, dtype=np.float64)[POSITION_JOINTS]
+
     def step(self, dt: float, arm_q: Array) -> list[SmsEvent]:
         """Advance by dt with the arm at `arm_q` (7,; joints 0-3 are used)."""
+        self.set_arm(arm_q)
         full = self._full
-        full[POSITION_JOINTS] = np.asarray(arm_q, dtype=np.float64)[POSITION_JOINTS]
         full[ORIENTATION_JOINTS] = self._filter.q
         pose = self._chain.fk(full)
         _, jw = self._chain.jacobians(full)

@@ -1,0 +1,173 @@
+"""The whole upper body's control loops: two arms, two wrists, two hands (ten fingers).
+
+`AvatarSms` steps every SMS of the avatar on one clock, sharing each arm's forward
+kinematics between its arm SMS and its wrist SMS (one FK and one Jacobian per arm per
+step). It is what the laws experiments and the benchmark drive; the runtime runs the
+per-chain classes as separate tasks instead.
+
+Chains are named as in the score: `left-arm`, `right-arm`, `left-wrist`,
+`right-wrist`, `left-hand`, `right-hand`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any, Literal, Protocol, TypeAlias, TypeVar
+
+import numpy as np
+import numpy.typing as npt
+
+from .arm import ArmSms
+from .chain import ArmLike, HandChain, Mimic
+from .errors import ControlError
+from .hand import HandSms
+from .params import ArmParams, HandParams, WristParams
+from .rotation import DirectionOf
+from .targets import ConfigurationTarget, OrientationTarget, PositionTarget, SmsEvent
+from .wrist import WristSms
+
+Array = npt.NDArray[np.float64]
+Side: TypeAlias = Literal["left", "right"]
+SIDES: tuple[Side, Side] = ("left", "right")
+Target: TypeAlias = PositionTarget | OrientationTarget | ConfigurationTarget
+_T = TypeVar("_T")
+
+
+class AvatarLike(Protocol):
+    """What is used of the avatar model (reactive_gest.avatar.Avatar)."""
+
+    @property
+    def joint_names(self) -> tuple[str, ...]: ...
+
+    @property
+    def q_min(self) -> Array: ...
+
+    @property
+    def q_max(self) -> Array: ...
+
+    @property
+    def rest_q(self) -> Array: ...
+
+    def arm(self, side: Side) -> Any: ...
+
+    def arm_indices(self, side: Side) -> tuple[int, ...]: ...
+
+    def hand_indices(self, side: Side) -> tuple[int, ...]: ...
+
+
+def hand_chain(avatar: AvatarLike, side: Side) -> HandChain:
+    """The 20 finger joints of one side, with the URDF's mimic couplings."""
+    idx = list(avatar.hand_indices(side))
+    names = [avatar.joint_names[i] for i in idx]
+    local = {name: k for k, name in enumerate(names)}
+    mimic: dict[str, Any] = getattr(avatar, "mimic", {})
+    couplings = tuple(
+        Mimic(local[name], local[m.source], float(m.multiplier), float(m.offset))
+        for name, m in mimic.items()
+        if name in local and m.source in local
+    )
+    lower = np.asarray(avatar.q_min, dtype=np.float64)[idx]
+    upper = np.asarray(avatar.q_max, dtype=np.float64)[idx]
+    rest = np.asarray(avatar.rest_q, dtype=np.float64)[idx]
+    return HandChain(lower, upper, rest, couplings)
+
+
+@dataclass(frozen=True)
+class AvatarParams:
+    """Parameters of every loop of the body."""
+
+    arm: ArmParams = field(default_factory=ArmParams)
+    wrist: WristParams = field(default_factory=WristParams)
+    hand: HandParams = field(default_factory=HandParams)
+
+
+class AvatarSms:
+    """Every SMS of the avatar, stepped together; `q` is the avatar's full joint vector."""
+
+    def __init__(
+        self,
+        avatar: AvatarLike,
+        palm_normal: DirectionOf,
+        metacarpus: DirectionOf,
+        params: AvatarParams | None = None,
+        q0: Array | None = None,
+    ) -> None:
+        p = params or AvatarParams()
+        self._avatar = avatar
+        q = np.array(avatar.rest_q if q0 is None else q0, dtype=np.float64)
+        if q.shape != (len(avatar.joint_names),):
+            raise ControlError(f"avatar posture must hold {len(avatar.joint_names)} angles")
+        self._q = q
+        self._arm_idx = {s: np.array(avatar.arm_indices(s)) for s in SIDES}
+        self._hand_idx = {s: np.array(avatar.hand_indices(s)) for s in SIDES}
+        self._chains: dict[Side, ArmLike] = {s: avatar.arm(s) for s in SIDES}
+        self.arms = {s: ArmSms(self._chains[s], p.arm, q[self._arm_idx[s]]) for s in SIDES}
+        self.wrists = {
+            s: WristSms(self._chains[s], palm_normal, metacarpus, p.wrist, q[self._arm_idx[s]])
+            for s in SIDES
+        }
+        self.hands = {
+            s: HandSms(hand_chain(avatar, s), p.hand, q[self._hand_idx[s]]) for s in SIDES
+        }
+        self._t = 0.0
+
+    @property
+    def t(self) -> float:
+        return self._t
+
+    @property
+    def q(self) -> Array:
+        """The avatar's joint vector (in `avatar.joint_names` order) after the last step."""
+        for s in SIDES:
+            self._q[self._arm_idx[s]] = self.arms[s].q
+            self._q[self._hand_idx[s]] = self.hands[s].q
+        return self._q.copy()
+
+    @property
+    def idle(self) -> bool:
+        arms = all(a.idle for a in self.arms.values())
+        wrists = all(w.idle for w in self.wrists.values())
+        return arms and wrists and all(h.idle for h in self.hands.values())
+
+    def set_targets(self, chain: str, targets: Sequence[Target], coarticulated: bool) -> None:
+        """Give chain `left-arm` ... `right-hand` a new target sequence."""
+        side, _, kind = chain.partition("-")
+        if side not in SIDES or kind not in ("arm", "wrist", "hand"):
+            raise ControlError(f"unknown chain {chain!r} (left|right-arm|wrist|hand)")
+        s: Side = "left" if side == "left" else "right"
+        if kind == "arm":
+            self.arms[s].set_targets(
+                [_as(PositionTarget, t, chain) for t in targets], coarticulated
+            )
+        elif kind == "wrist":
+            wrist = [_as(OrientationTarget, t, chain) for t in targets]
+            self.wrists[s].set_targets(wrist, coarticulated, self.arms[s].q)
+        else:
+            hand = [_as(ConfigurationTarget, t, chain) for t in targets]
+            self.hands[s].set_targets(hand, coarticulated)
+
+    def step(self, dt: float) -> list[tuple[str, SmsEvent]]:
+        """Advance every loop by dt; the events of this step, tagged with their chain."""
+        out: list[tuple[str, SmsEvent]] = []
+        for s in SIDES:
+            arm, wrist = self.arms[s], self.wrists[s]
+            arm.set_wrist(wrist.q)
+            q = arm.q
+            chain = self._chains[s]
+            pose = chain.fk(q)
+            jp, jw = chain.jacobians(q)
+            wrist.set_arm(q)
+            out.extend((f"{s}-arm", e) for e in arm.step_with(dt, pose.position, jp))
+            out.extend((f"{s}-wrist", e) for e in wrist.step_with(dt, pose.rotation, jw))
+            out.extend((f"{s}-hand", e) for e in self.hands[s].step(dt))
+        for s in SIDES:
+            self.arms[s].set_wrist(self.wrists[s].q)
+        self._t += dt
+        return out
+
+
+def _as(kind: type[_T], target: object, chain: str) -> _T:
+    if not isinstance(target, kind):
+        raise ControlError(f"{chain} takes {kind.__name__}s, got a {type(target).__name__}")
+    return target
