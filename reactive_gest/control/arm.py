@@ -36,7 +36,8 @@ NATURAL_POSTURE = (0.45, 0.45, 0.0, 1.4)
 
 @dataclass(frozen=True)
 class ArmState:
-    """A snapshot of the arm SMS: time (s), joints (7,), joint velocities (7,), palm (3,)."""
+    """A snapshot of the arm SMS: time (s), joints (7,), joint velocities (7,), palm (3,),
+    the target being taken and whether the sequence is done (all at time t)."""
 
     t: float
     q: Array
@@ -90,7 +91,8 @@ class ArmSms:
     def state(self) -> ArmState:
         dq = np.zeros(7)
         dq[POSITION_JOINTS] = self._filter.v
-        return ArmState(self._t, self.q, dq, self._x.copy(), self._seq.index, self.idle)
+        palm = np.array(self._chain.fk(self._q()).position, dtype=np.float64)
+        return ArmState(self._t, self.q, dq, palm, self._seq.index, self.idle)
 
     def set_wrist(self, q_wrist: Array) -> None:
         """The forearm rotation and wrist angles (3,), as the wrist SMS has them."""

@@ -80,8 +80,8 @@ class BellParams:
 
     t0: float = 0.1
     capacity: float = 11.0
-    start_phase: float = 0.1
-    floor: float = 0.04
+    start_phase: float = 0.15
+    floor: float = 0.08
     min_time: float = 0.15
 
     def __post_init__(self) -> None:

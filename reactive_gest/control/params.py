@@ -30,8 +30,8 @@ class LoopParams:
     coarticulated blend of eq. (2). `max_speed` (rad/s): bound on any joint command.
     """
 
-    omega: float = 50.0
-    lead: float = 0.032
+    omega: float = 70.0
+    lead: float = 0.0286
     track_gain: float = 12.0
     max_speed: float = 10.0
     bell: BellParams = field(default_factory=BellParams)
