@@ -17,6 +17,7 @@ time, or at the latest after `timeout_factor` planned times; the sequence then m
 
 from __future__ import annotations
 
+import bisect
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -30,6 +31,8 @@ from .targets import MAX_TARGETS, SmsEvent
 
 Array = npt.NDArray[np.float64]
 Distance = Callable[[Array], float]
+#: Neighbours on each side summed in the coarticulated blend.
+_REACH = 4
 
 
 @dataclass(frozen=True)
@@ -46,7 +49,7 @@ class SequenceParams:
     stall_time: float = 0.3
     stall_fraction: float = 0.02
     timeout_factor: float = 3.0
-    window_floor: float = 0.6
+    window_floor: float = 1.0
     default_window: float = 0.12
     segment_factor: float = 0.8
 
@@ -121,12 +124,18 @@ class Sequencer:
         self._begin(distance, t)
 
     def _schedule(self, windows: list[float]) -> tuple[list[float], list[float]]:
-        times, prev, t = [], self._start, 0.0
+        """Times t_j: the first segment (from where the chain is) takes its own time scale;
+        the segments between targets share their summed time scales evenly (isochrony:
+        a figure's via points come at a steady beat, its size sets the speed)."""
+        spans, prev = [], self._start
         for goal, acc in zip(self._goals, self._acc, strict=True):
             gap = float(np.linalg.norm(goal - prev))
-            t += self._p.segment_factor * self._bell.time_scale(gap, acc)
-            times.append(t)
+            spans.append(self._p.segment_factor * self._bell.time_scale(gap, acc))
             prev = goal
+        if len(spans) > 1:
+            beat = sum(spans[1:]) / (len(spans) - 1)
+            spans[1:] = [beat] * (len(spans) - 1)
+        times = [float(v) for v in np.cumsum(spans)]
         wins = []
         for j, w in enumerate(windows):
             before = times[j] - (times[j - 1] if j > 0 else 0.0)
@@ -156,11 +165,17 @@ class Sequencer:
         return Leg(self._blend(t - self._t0, i), i, None, self._serial)
 
     def _blend(self, s: float, i: int) -> Array:
+        """Eq. (2)'s weighted sum over the targets whose times are near s.
+
+        The paper sums over the previous, current and next targets, assuming they are far
+        apart; here every target within `_REACH` of s (in its own windows) is summed, which
+        is the same for distant targets and keeps the pull continuous when windows
+        overlap (a sum over three indices would jump when the current index moves on).
+        """
+        k = bisect.bisect_left(self._times, s)
         total = 0.0
         acc: Array = np.zeros_like(self._start)
-        for j in (i - 1, i, i + 1):
-            if j < -1 or j >= len(self._acc):
-                continue
+        for j in range(max(k - _REACH, -1), min(k + _REACH, len(self._acc))):
             tj = 0.0 if j < 0 else self._times[j]
             tau = self._windows[max(j, 0)]
             lam = math.exp(-(((s - tj) / tau) ** 2))
