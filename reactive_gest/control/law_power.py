@@ -50,8 +50,9 @@ def ellipse_run(chain: ArmLike, a: float, ratio: float, dt: float = 0.01) -> dic
     targets = ellipse_points(centre, a, ratio)
     run = run_arm(sms, targets, True, dt, 30.0, until_idle=0.3)
     lap = [run.first("reached", POINTS_PER_LAP * k - 1) for k in range(1, LAPS + 1)]
-    t0 = lap[0] if lap[0] is not None else 0.0
-    t1 = lap[LAPS - 2] if lap[LAPS - 2] is not None else run.t[-1]
+    first, before_last = lap[0], lap[LAPS - 2]
+    t0 = float(first) if first is not None else 0.0
+    t1 = float(before_last) if before_last is not None else float(run.t[-1])
     v = speed(run.t, run.x)
     r = curvature_radius(run.t, run.x)
     keep = (run.t >= t0) & (run.t <= t1) & (r < 10.0 * a) & (v > 0.2 * v.mean())
