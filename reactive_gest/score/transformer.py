@@ -137,6 +137,8 @@ class ToScore(Transformer[Token, m.Score | None]):
     def vector(self, meta: Meta, children: list[Token]) -> tuple[tuple[Token, ...], Span]:
         return tuple(children), self._meta(meta)
 
+    direction = vector
+
     def score_head(self, meta: Meta, children: list[Token]) -> str:
         self.table.add(SCORE, "root", self._span(children[0]))
         return self._string(children[0])
