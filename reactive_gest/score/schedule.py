@@ -28,7 +28,7 @@ from .model import (
 
 @dataclass(frozen=True)
 class Dispatch:
-    """Targets for one chain: `targets` are `track.targets[first:first + len(targets)]`."""
+    """A leaf's track for one chain: `targets` are `track.targets[first:]`."""
 
     chain: Chain
     leaf: str
@@ -64,7 +64,6 @@ class _State:
     started: float | None = None
     ended: float | None = None
     run: int = 0
-    segment: int = 0
 
 
 @dataclass
@@ -105,15 +104,8 @@ class Scheduler:
         part, st = self.parts.get(leaf), self.state.get(leaf)
         if part is None or st is None or part.track is None or st.ended is not None:
             return []
-        if self.holder.get(chain) != leaf:
+        if self.holder.get(chain) != leaf or index != len(part.track.targets) - 1:
             return []
-        spans = segments(part.track.targets)
-        stop = spans[st.segment][1]
-        if index != stop - 1:
-            return []
-        if st.segment + 1 < len(spans):
-            st.segment += 1
-            return [self._dispatch(part, st.segment)]
         return self._finish_run(part, t) + self.advance(t)
 
     # ---- internals --------------------------------------------------------------------
@@ -142,7 +134,7 @@ class Scheduler:
 
     def _start(self, part: Part, t: float) -> list[Action]:
         st = self.state[part.key]
-        st.started, st.ended, st.run, st.segment = t, None, 0, 0
+        st.started, st.ended, st.run = t, None, 0
         out: list[Action] = [PartEvent("started", part.key, part.name, part.arm, t)]
         return out + self._begin_run(part, t)
 
@@ -156,15 +148,8 @@ class Scheduler:
         if previous is not None and previous != part.key:
             out += self._end(self.parts[previous], t)
         self.holder[part.track.chain] = part.key
-        self.state[part.key].segment = 0
-        return [*out, self._dispatch(part, 0)]
-
-    def _dispatch(self, part: Part, segment: int) -> Dispatch:
-        assert part.track is not None
-        begin, stop = segments(part.track.targets)[segment]
-        targets = part.track.targets[begin:stop]
-        flows = part.track.coarticulated and len(targets) > 1
-        return Dispatch(part.track.chain, part.key, begin, targets, flows)
+        track = part.track
+        return [*out, Dispatch(track.chain, part.key, 0, track.targets, track.coarticulated)]
 
     def _finish_run(self, part: Part, t: float) -> list[Action]:
         st = self.state[part.key]

@@ -28,7 +28,7 @@ def _inner(key: str, children: tuple[str, ...], level: str = "gesture", **kw: ob
 
 class Player:
     """Drives a scheduler the way the RTC does: a clock, and chains that reach at once
-    when told to (each dispatched segment is reached `delay` seconds later)."""
+    when told to (each dispatched track is reached `delay` seconds later)."""
 
     def __init__(self, score: Score, delay: float = 0.1, dt: float = 0.01) -> None:
         self.s = Scheduler(score)
@@ -114,8 +114,8 @@ def test_repeat_runs_a_leaf_n_times_before_it_ends() -> None:
     score = Score("G", (_inner("G", ("a",)), _leaf("a", n=2, repeat=3)))
     p = Player(score, delay=0.1)
     p.run()
-    # 3 runs of 2 settled targets, one segment each, 0.1 s per segment
-    assert abs(p.time_of("ended", "a") - 0.6) < 0.02
+    # 3 runs, the chain reports each whole track 0.1 s after it is given
+    assert abs(p.time_of("ended", "a") - 0.3) < 0.02
 
 
 def test_repeat_of_an_inner_part_reruns_its_children() -> None:
