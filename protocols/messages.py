@@ -24,7 +24,12 @@ Seconds = Annotated[float, msgspec.Meta(ge=0.0)]
 Ref = Annotated[str, msgspec.Meta(max_length=128)]
 
 Mode = Literal["queue", "now", "after"]
-EventKind = Literal["started", "ended", "reached", "unreachable", "error", "module-died"]
+Frame = Literal["relative", "absolute"]
+#: The most targets one track message may hold.
+MAX_TRACK_TARGETS = 10_000
+EventKind = Literal[
+    "started", "ended", "reached", "unreachable", "rest", "error", "module-died"
+]
 TargetKind = Literal["position", "orientation", "configuration"]
 SystemKind = Literal[
     "module-joined", "module-started", "module-stopped", "module-failed", "module-died", "overrun"
@@ -151,6 +156,11 @@ class Event(Message, frozen=True, kw_only=True, tag="event"):
     t: Seconds
     arm: Name | None = None
     detail: Text = ""
+    #: For target events (reached, unreachable): the chain and the target's index in
+    #: the description's track; `key` is the part's key in the Score (ids may repeat).
+    chain: Name | None = None
+    index: int | None = None
+    key: Name = ""
 
 
 class PoseFrame(Message, frozen=True, kw_only=True, tag="pose"):
@@ -177,6 +187,26 @@ class Target(Message, frozen=True, kw_only=True, tag="target"):
     index: int = 0
 
 
+class TargetTrack(Message, frozen=True, kw_only=True, tag="track"):
+    """A description's targets for one chain, taken in order: ``values`` is (K, n) with a
+    point (3), a palm + metacarpus pair (6) or the 20 finger angles per row, and each
+    target has its accuracy (m or rad) and coarticulation window (s; 0 = settle)."""
+
+    array_field: ClassVar[str | None] = "values"
+    chain: Name
+    kind: TargetKind
+    values: FloatArray
+    accuracy: Annotated[list[float], msgspec.Meta(max_length=MAX_TRACK_TARGETS)]
+    window: Annotated[list[float], msgspec.Meta(max_length=MAX_TRACK_TARGETS)]
+    frame: Annotated[list[Frame], msgspec.Meta(max_length=MAX_TRACK_TARGETS)] = msgspec.field(
+        default_factory=list
+    )
+    coarticulated: bool = False
+    key: Name = ""
+    request_id: RequestId = 0
+    t: Seconds = 0.0
+
+
 class ChainState(Message, frozen=True, kw_only=True, tag="state"):
     """One chain's joint angles at one tick."""
 
@@ -196,4 +226,4 @@ class SystemEvent(Message, frozen=True, kw_only=True, tag="system"):
     detail: Text = ""
 
 
-Stream = Event | PoseFrame | Target | ChainState | SystemEvent
+Stream = Event | PoseFrame | Target | TargetTrack | ChainState | SystemEvent

@@ -1,0 +1,148 @@
+"""The SMS tasks: one module per arm (its position and wrist loops) and one per hand.
+
+The arm and wrist loops of one side share the arm's seven joints and one forward
+kinematics per step, so they live in one task (a wrist task of its own would see the
+arm's posture a tick late, and the coupling would then depend on the rate); the fingers
+need nothing from the arm and run in a task per hand. Each task steps on the clock,
+publishes its chain state every tick and `reached` / `unreachable` events as they come.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from ..avatar import Avatar, Side, metacarpus_direction, palm_normal
+from ..control.arm import ArmSms
+from ..control.avatar_sms import AvatarParams, hand_chain
+from ..control.hand import HandSms
+from ..control.wrist import WristSms
+from ..protocols import topics
+from ..protocols.messages import ChainState, Event, TargetTrack
+from ..runtime.clock import Tick
+from ..runtime.module import Module
+from .feeder import Feeder, TrackEvent
+from .tracks import loop_targets
+
+
+class _SmsModule(Module):
+    """What the arm and hand tasks share: taking tracks, publishing state and events."""
+
+    def __init__(self, name: str, side: Side) -> None:
+        super().__init__(name)
+        self.side = side
+        self.seq = 0
+
+    def _take(self, message: Any, feeders: dict[str, Feeder]) -> None:
+        if not isinstance(message, TargetTrack) or message.chain not in feeders:
+            return
+        try:
+            targets = loop_targets(message)
+        except ValueError as exc:  # the control loops' own checks (ControlError)
+            last = max(len(message.accuracy) - 1, 0)  # ends the description: nothing to do
+            self._report(
+                "unreachable", message.key, message.chain, last, message.request_id, str(exc)
+            )
+            return
+        feeders[message.chain].take(targets, message.coarticulated, message.key, message.request_id)
+
+    def _publish_events(self, chain: str, events: list[TrackEvent], t: float) -> None:
+        for e in events:
+            self._report(e.kind, e.key, chain, e.index, e.request_id, "", t)
+
+    def _report(
+        self,
+        kind: str,
+        key: str,
+        chain: str,
+        index: int,
+        request_id: int,
+        detail: str,
+        t: float | None = None,
+    ) -> None:
+        when = self.tick.t if t is None else t
+        self.publish(
+            topics.EVENT,
+            Event(
+                request_id=request_id,
+                description_id=key,
+                kind=kind,  # type: ignore[arg-type]
+                t=max(when, 0.0),
+                arm=self.side,
+                detail=detail,
+                chain=chain,
+                index=index,
+                key=key,
+            ),
+        )
+
+    def _state(self, chain: str, q: np.ndarray, t: float) -> None:
+        self.publish(topics.state(chain), ChainState(chain=chain, t=t, seq=self.seq, q=q))
+        self.seq += 1
+
+
+class ArmModule(_SmsModule):
+    """`{side}-arm`: the arm's position loop and the wrist's orientation loop."""
+
+    def __init__(self, avatar: Avatar, side: Side, params: AvatarParams | None = None) -> None:
+        super().__init__(f"{side}-arm", side)
+        p = params or AvatarParams()
+        self.chain = avatar.arm(side)
+        q0 = np.asarray(avatar.rest_q)[list(avatar.arm_indices(side))]
+        self.arm = ArmSms(self.chain, p.arm, q0)
+        self.wrist = WristSms(self.chain, palm_normal, metacarpus_direction, p.wrist, q0)
+        self.feeders = {
+            f"{side}-arm": Feeder(self.arm.set_targets),
+            f"{side}-wrist": Feeder(self._load_wrist),
+        }
+
+    def topics(self) -> tuple[str, ...]:
+        return (topics.target(f"{self.side}-arm"), topics.target(f"{self.side}-wrist"))
+
+    def _load_wrist(self, targets: Any, coarticulated: bool) -> None:
+        self.wrist.set_targets(targets, coarticulated, self.arm.q)
+
+    async def on_message(self, topic: str, message: Any) -> None:
+        self._take(message, self.feeders)
+
+    async def on_tick(self, tick: Tick) -> None:
+        arm, wrist = self.arm, self.wrist
+        arm.set_wrist(wrist.q)
+        q = arm.q
+        pose = self.chain.fk(q)
+        jp, jw = self.chain.jacobians(q)
+        wrist.set_arm(q)
+        arm_events = arm.step_with(tick.dt, pose.position, jp)
+        wrist_events = wrist.step_with(tick.dt, pose.rotation, jw)
+        arm.set_wrist(wrist.q)
+        t = tick.t + tick.dt
+        name_arm, name_wrist = f"{self.side}-arm", f"{self.side}-wrist"
+        self._publish_events(name_arm, self.feeders[name_arm].events(arm_events), t)
+        self._publish_events(name_wrist, self.feeders[name_wrist].events(wrist_events), t)
+        self._state(name_arm, arm.q, t)
+
+
+class HandModule(_SmsModule):
+    """`{side}-hand`: the five finger loops of one hand (20 angles)."""
+
+    def __init__(self, avatar: Avatar, side: Side, params: AvatarParams | None = None) -> None:
+        super().__init__(f"{side}-hand", side)
+        p = params or AvatarParams()
+        chain = hand_chain(avatar, side)
+        q0 = np.asarray(avatar.rest_q)[list(avatar.hand_indices(side))]
+        self.hand = HandSms(chain, p.hand, q0)
+        self.feeder = Feeder(self.hand.set_targets)
+
+    def topics(self) -> tuple[str, ...]:
+        return (topics.target(f"{self.side}-hand"),)
+
+    async def on_message(self, topic: str, message: Any) -> None:
+        self._take(message, {f"{self.side}-hand": self.feeder})
+
+    async def on_tick(self, tick: Tick) -> None:
+        events = self.hand.step(tick.dt)
+        t = tick.t + tick.dt
+        name = f"{self.side}-hand"
+        self._publish_events(name, self.feeder.events(events), t)
+        self._state(name, self.hand.q, t)

@@ -1,0 +1,94 @@
+"""A Score track on the wire and in the control loops: the three forms of one thing.
+
+The RTC sends a leaf's `Track` as one `TargetTrack` message; the SMS task turns it into
+the control loops' own target types and takes it one segment at a time (a run of targets
+that flow into each other, ending at one the chain settles on).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from ..control.targets import ConfigurationTarget as LoopConfiguration
+from ..control.targets import OrientationTarget as LoopOrientation
+from ..control.targets import PositionTarget
+from ..protocols.messages import TargetTrack
+from ..score.model import (
+    ConfigurationTarget,
+    OrientationTarget,
+    SpatialTarget,
+    Target,
+    Track,
+)
+
+LoopTarget = PositionTarget | LoopOrientation | LoopConfiguration
+
+_KIND = {"arm": "position", "wrist": "orientation", "hand": "configuration"}
+
+
+def chain_kind(chain: str) -> str:
+    """`arm`, `wrist` or `hand` for a chain name such as `right-wrist`."""
+    return chain.partition("-")[2]
+
+
+def _row(target: Target) -> tuple[float, ...]:
+    if isinstance(target, SpatialTarget):
+        return target.position
+    if isinstance(target, OrientationTarget):
+        return (*target.palm, *target.metacarpus)
+    return target.angles
+
+
+def track_message(track: Track, key: str, t: float, request_id: int = 0) -> TargetTrack:
+    """The wire form of a leaf's track."""
+    kind = _KIND[chain_kind(track.chain)]
+    width = {"position": 3, "orientation": 6, "configuration": 20}[kind]
+    values = np.array([_row(x) for x in track.targets], dtype=np.float64).reshape(-1, width)
+    frames = [x.frame for x in track.targets if isinstance(x, OrientationTarget)]
+    return TargetTrack(
+        chain=track.chain,
+        kind=kind,  # type: ignore[arg-type]
+        values=values,
+        accuracy=[x.accuracy for x in track.targets],
+        window=[x.window for x in track.targets],
+        frame=frames,
+        coarticulated=track.coarticulated,
+        key=key,
+        request_id=request_id,
+        t=t,
+    )
+
+
+def loop_targets(msg: TargetTrack) -> list[LoopTarget]:
+    """The control loops' targets for a track message (their checks apply here)."""
+    rows = np.asarray(msg.values, dtype=np.float64)
+    n = len(msg.accuracy)
+    if rows.ndim != 2 or rows.shape[0] != n or len(msg.window) != n:
+        raise ValueError(
+            f"track for {msg.chain}: {rows.shape} values for {n} accuracies, "
+            f"{len(msg.window)} windows"
+        )
+    out: list[LoopTarget] = []
+    for i, row in enumerate(rows):
+        acc, win = msg.accuracy[i], msg.window[i]
+        v = tuple(float(x) for x in row)
+        if msg.kind == "position":
+            out.append(PositionTarget((v[0], v[1], v[2]), acc, win))
+        elif msg.kind == "orientation":
+            frame = msg.frame[i] if i < len(msg.frame) else "relative"
+            out.append(LoopOrientation((v[0], v[1], v[2]), (v[3], v[4], v[5]), frame, acc, win))
+        else:
+            out.append(LoopConfiguration(v, acc, win))
+    return out
+
+
+def segments(windows: Sequence[float]) -> list[tuple[int, int]]:
+    """[start, stop) runs: each ends at a target with no coarticulation window."""
+    out, begin = [], 0
+    for i, window in enumerate(windows):
+        if window <= 0.0 or i == len(windows) - 1:
+            out.append((begin, i + 1))
+            begin = i + 1
+    return out
