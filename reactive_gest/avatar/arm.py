@@ -22,6 +22,7 @@ from numpy.typing import NDArray
 
 from .arm_chain import ARM_JOINTS, ArmGeometry, Side
 from .errors import AvatarError
+from .readonly import ReadOnly
 
 Arr = NDArray[np.float64]
 
@@ -47,7 +48,7 @@ def metacarpus_direction(rotation: Arr) -> Arr:
     return np.asarray(rotation[..., :, 0])
 
 
-class ArmChain:
+class ArmChain(ReadOnly):
     """One arm of the avatar: 7 joints from the shoulder to the palm centre."""
 
     def __init__(self, geometry: ArmGeometry, rest: Arr) -> None:
@@ -57,9 +58,9 @@ class ArmChain:
         self.lower: Arr = g.lower.copy()
         self.upper: Arr = g.upper.copy()
         self.rest: Arr = np.clip(np.asarray(rest, dtype=np.float64), g.lower, g.upper)
-        for array in (self.lower, self.upper, self.rest):
+        self.shoulder: Arr = g.shoulder.copy()
+        for array in (self.lower, self.upper, self.rest, self.shoulder):
             array.setflags(write=False)
-        self.shoulder: Arr = g.shoulder
         self.upper_arm_length = g.upper_arm_length
         self.forearm_length = g.forearm_length
         self.hand_length = g.hand_length  # wrist centre to palm centre
@@ -72,6 +73,7 @@ class ArmChain:
         ]  # fmt: skip
         self._end_t = tuple(g.end_translation.tolist())
         self._end_r = tuple(g.end_rotation.ravel().tolist())
+        self._seal()
 
     # ---- single pose, plain floats ---------------------------------------------------
 

@@ -19,6 +19,7 @@ from numpy.typing import NDArray
 from .arm import ArmChain
 from .arm_chain import SIDES, Side, arm_geometry
 from .errors import AvatarError
+from .readonly import ReadOnly
 from .tree import KinematicTree
 from .urdf import Mimic, UrdfModel, parse_urdf, read_urdf
 
@@ -45,7 +46,7 @@ def location_frame_names() -> tuple[str, ...]:
     return (*out, "sign_space_origin")
 
 
-class Avatar:
+class Avatar(ReadOnly):
     """The body model; read-only, built once per (height, dominant, file)."""
 
     def __init__(self, model: UrdfModel, height: float, dominant: Side) -> None:
@@ -80,6 +81,7 @@ class Avatar:
         self._arms = {side: self._make_arm(side) for side in SIDES}
         for array in (self.q_min, self.q_max):
             array.setflags(write=False)
+        self._seal()
 
     def _make_arm(self, side: Side) -> ArmChain:
         return ArmChain(arm_geometry(self.tree, side, self.source), np.array(REST_ARM))

@@ -29,14 +29,10 @@ class TreeLink:
     q_index: int  # index into q of the joint carrying this link, -1 if fixed
 
 
-def axis_rotations(axis: Arr, angles: Arr) -> Arr:
-    """Rotations by ``angles`` (N,) about one unit ``axis``: Rodrigues, (N, 3, 3)."""
+def _skew(axis: Arr) -> Arr:
+    """The cross-product matrix of ``axis``: rotations about it are I + sin K + (1-cos) K^2."""
     x, y, z = axis
-    k = np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
-    s = np.sin(angles)[:, None, None]
-    c = np.cos(angles)[:, None, None]
-    out: Arr = np.eye(3) + s * k + (1.0 - c) * (k @ k)
-    return out
+    return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
 
 
 class KinematicTree:
@@ -71,6 +67,7 @@ class KinematicTree:
         self.links = tuple(links)
         self.index = index
         self.joint_by_name = {j.name: j for j in self.joints}
+        self._stacked = self._levels()
 
     def chain(self, link: str) -> list[TreeLink]:
         """The links from the root's first child down to ``link``, in order."""
@@ -81,18 +78,45 @@ class KinematicTree:
             i = self.links[i].parent
         return out[::-1]
 
+    def _levels(self) -> list[tuple[Arr, Arr, Arr, Arr, Arr, Arr, Arr]]:
+        """Links grouped by depth, with their fixed parts stacked, for poses()."""
+        depth = [0] * len(self.links)
+        for i, link in enumerate(self.links[1:], start=1):
+            depth[i] = depth[link.parent] + 1
+        levels = []
+        fixed_q = len(self.joints)  # fixed links read an extra, always-zero angle
+        for d in range(1, max(depth) + 1):
+            idx = [i for i in range(len(self.links)) if depth[i] == d]
+            links = [self.links[i] for i in idx]
+            k = np.array([_skew(link.axis) for link in links])
+            levels.append(
+                (
+                    np.array(idx),
+                    np.array([link.parent for link in links]),
+                    np.array([link.rotation for link in links]),
+                    np.array([link.translation for link in links]),
+                    k,
+                    k @ k,
+                    np.array([link.q_index if link.q_index >= 0 else fixed_q for link in links]),
+                )
+            )
+        return levels
+
     def poses(self, q: Arr) -> tuple[Arr, Arr]:
-        """World rotations (N, P, 3, 3) and positions (N, P, 3) of every link for q (N, J)."""
+        """World rotations (N, P, 3, 3) and positions (N, P, 3) of every link for q (N, J).
+
+        Links of one depth are done together, so the cost is per tree level, not per link.
+        """
         n = q.shape[0]
+        qx = np.concatenate([q, np.zeros((n, 1))], axis=1)
         rot = np.empty((n, len(self.links), 3, 3))
         pos = np.empty((n, len(self.links), 3))
         rot[:, 0] = np.eye(3)
         pos[:, 0] = 0.0
-        for i, link in enumerate(self.links[1:], start=1):
-            r_parent = rot[:, link.parent]
-            pos[:, i] = pos[:, link.parent] + r_parent @ link.translation
-            r = r_parent @ link.rotation
-            if link.q_index >= 0:
-                r = r @ axis_rotations(link.axis, q[:, link.q_index])
-            rot[:, i] = r
+        for idx, parents, fixed, trans, k, k2, q_idx in self._stacked:
+            angles = qx[:, q_idx][:, :, None, None]
+            turn = np.eye(3) + np.sin(angles) * k + (1.0 - np.cos(angles)) * k2
+            r_parent = rot[:, parents]
+            pos[:, idx] = pos[:, parents] + np.einsum("nlij,lj->nli", r_parent, trans)
+            rot[:, idx] = r_parent @ (fixed @ turn)
         return rot, pos

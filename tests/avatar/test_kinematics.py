@@ -123,3 +123,15 @@ def test_reach_and_segment_lengths_scale_with_height() -> None:
     assert np.isclose(tall.arm("left").forearm_length / short.arm("left").forearm_length, ratio)
     top_short = short.frame_positions(short.rest_q)[short.frame_index("top_head")]
     assert np.isclose(top_short[2], 1.5)
+
+
+def test_the_shared_avatar_cannot_be_changed_by_one_of_its_users(avatar: Avatar) -> None:
+    with pytest.raises(AttributeError, match="read-only"):
+        avatar.height = 2.0  # type: ignore[misc]
+    with pytest.raises(AttributeError, match="read-only"):
+        avatar.arm("right").reach = 1.0  # type: ignore[misc]
+    with pytest.raises(ValueError, match="read-only"):
+        avatar.q_max[0] = 0.0
+    with pytest.raises(ValueError, match="read-only"):
+        avatar.arm("left").rest[3] = 0.0
+    assert load_avatar() is load_avatar(1.75, "right")
