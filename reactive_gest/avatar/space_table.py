@@ -19,7 +19,7 @@ DIRECTIONS = tuple(
 
 
 def _xyz(v: object) -> str:
-    x, y, z = (float(c) for c in v)  # type: ignore[attr-defined]
+    x, y, z = (round(float(c), 3) + 0.0 for c in v)  # type: ignore[attr-defined]
     return f"{x:+.3f} {y:+.3f} {z:+.3f}"
 
 
