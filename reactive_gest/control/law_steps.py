@@ -19,7 +19,7 @@ RATES = (100.0, 1000.0)
 
 
 def step_experiment(chain: ArmLike) -> dict[str, Any]:
-    rows = []
+    rows: list[dict[str, Any]] = []
     for d, w, direction in MOVEMENTS:
         runs = [pointing(chain, d, w, direction, 1.0 / rate) for rate in RATES]
         (slow, slow_raw), (fast, fast_raw) = runs
@@ -40,6 +40,6 @@ def step_experiment(chain: ArmLike) -> dict[str, Any]:
         )
     return {
         "movements": rows,
-        "max_end_gap_m": max(r["end_gap_m"] for r in rows),
-        "max_time_deviation": max(abs(r["time_ratio"] - 1.0) for r in rows),
+        "max_end_gap_m": max(float(r["end_gap_m"]) for r in rows),
+        "max_time_deviation": max(abs(float(r["time_ratio"]) - 1.0) for r in rows),
     }
