@@ -8,8 +8,9 @@ fraction u, so the loop, fed back on its own state, traces a bell:
 
     speed(d) = (D - r) / T * phi(u)
 
-`phi` starts at the minimum-jerk phase `start_phase` (the second-order filter smooths
-that start into an S) and keeps a small floor near u = 0 so that the hand crosses the
+`phi` starts `start_time` seconds into the minimum-jerk course (about the lag of the
+filter L, which smooths that start into an S and would otherwise make every movement
+late by its lag) and keeps a small floor near u = 0 so that the hand crosses the
 sphere's surface instead of creeping up to it; inside the sphere the speed falls in
 proportion to d, settling on the centre. Divided by d, this is the gain of eq. (1): it
 rises as the error shrinks (the paper's "sigmoid"), bounded by the floor's slope inside.
@@ -73,48 +74,51 @@ class BellParams:
     """Shape and time scale of the gain N (dimensionless except where a unit is given).
 
     `t0` (s) and `capacity` (bits/s) set the time scale T = t0 + log2(2D/W) / capacity;
-    `start_phase` is the minimum-jerk phase the command starts at; `floor` the lowest
+    `start_time` (s) is how far into the minimum-jerk course the command starts (at most
+    `max_start_phase` of T); `floor` the lowest
     speed (in units of (D - r) / T) near and inside the sphere; `min_time` (s) a lower
     bound on T for tiny movements.
     """
 
     t0: float = 0.1
-    capacity: float = 11.0
-    start_phase: float = 0.15
+    capacity: float = 9.0
+    start_time: float = 0.06
+    max_start_phase: float = 0.3
     floor: float = 0.08
     min_time: float = 0.15
 
     def __post_init__(self) -> None:
-        for name in ("t0", "capacity", "floor", "min_time"):
+        for name in ("t0", "capacity", "floor", "min_time", "start_time"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0.0):
                 raise ControlError(f"bell parameter {name} must be finite and >= 0, got {value}")
         if self.capacity <= 0.0:
             raise ControlError("bell parameter capacity must be > 0 bits/s")
-        if not 0.0 <= self.start_phase < 0.5:
+        if not 0.0 <= self.max_start_phase < 0.5:
             raise ControlError(
-                f"bell parameter start_phase must be in [0, 0.5), got {self.start_phase}"
+                f"bell parameter max_start_phase must be in [0, 0.5), got {self.max_start_phase}"
             )
 
 
 @dataclass(frozen=True)
 class Movement:
-    """One planned movement: initial distance D, accuracy radius r, time scale T (s)."""
+    """One planned movement: initial distance D, accuracy radius r, time scale T (s), and
+    the remaining fraction u at which the command starts."""
 
     distance: float
     accuracy: float
     duration: float
+    start: float = 1.0
 
 
 class Bell:
     """The speed law of one SMS: plan a movement, then read its speed from the error."""
 
-    __slots__ = ("_floor", "_params", "_u_start")
+    __slots__ = ("_floor", "_params")
 
     def __init__(self, params: BellParams) -> None:
         self._params = params
         self._floor = params.floor
-        self._u_start = 1.0 - min_jerk_position(params.start_phase)
 
     @property
     def params(self) -> BellParams:
@@ -129,13 +133,16 @@ class Bell:
     def plan(self, distance: float, accuracy: float) -> Movement:
         """The movement from `distance` to a sphere of radius `accuracy` (> 0)."""
         d = max(distance, accuracy * (1.0 + 1e-9))
-        return Movement(d, accuracy, self.time_scale(d, accuracy))
+        duration = self.time_scale(d, accuracy)
+        p = self._params
+        phase = min(p.start_time / duration, p.max_start_phase)
+        return Movement(d, accuracy, duration, 1.0 - min_jerk_position(phase))
 
     def speed(self, m: Movement, d: float) -> float:
         """Commanded speed towards the centre at distance `d` (units of D per second)."""
         span = m.distance - m.accuracy
         scale = span / m.duration
         if d > m.accuracy:
-            u = min((d - m.accuracy) / span, self._u_start)
+            u = min((d - m.accuracy) / span, m.start)
             return scale * max(phi_of_remaining(u), self._floor)
         return scale * self._floor * max(d, 0.0) / m.accuracy

@@ -49,7 +49,7 @@ class SequenceParams:
     stall_time: float = 0.3
     stall_fraction: float = 0.02
     timeout_factor: float = 3.0
-    window_floor: float = 1.0
+    window_floor: float = 0.75
     default_window: float = 0.12
     segment_factor: float = 0.8
 
@@ -89,6 +89,7 @@ class Sequencer:
         self._best = math.inf
         self._t_best = 0.0
         self._hold: Array = np.zeros(1)
+        self._offset: Array = np.zeros(1)
 
     @property
     def index(self) -> int:
@@ -121,6 +122,7 @@ class Sequencer:
         self._start = np.array(start, dtype=np.float64)
         self._hold = self._start if not accuracies else self._goals[-1]
         self._times, self._windows = self._schedule(windows)
+        self._offset = self._blend(0.0, 0) - self._start if self._co else self._start * 0.0
         self._begin(distance, t)
 
     def _schedule(self, windows: list[float]) -> tuple[list[float], list[float]]:
@@ -157,12 +159,18 @@ class Sequencer:
 
     def leg(self, t: float) -> Leg:
         """The goal the loop pulls to at time t."""
-        if self.done:
-            return Leg(self._hold, self._index, self._movement, self._serial)
+        if self.done:  # hold the last goal, in the same mode (no change of law)
+            mode = None if self._co else self._movement
+            return Leg(self._hold, self._index, mode, self._serial)
         i = self._index
         if not self._co:
             return Leg(self._goals[i], i, self._movement, self._serial)
-        return Leg(self._blend(t - self._t0, i), i, None, self._serial)
+        s = t - self._t0
+        goal = self._blend(s, i)
+        # the pull starts where the chain is: the blend's offset at s = 0 fades out with
+        # the start point's own weight, so the target of the loop does not jump
+        fade = math.exp(-((s / self._windows[0]) ** 2))
+        return Leg(goal - self._offset * fade, i, None, self._serial)
 
     def _blend(self, s: float, i: int) -> Array:
         """Eq. (2)'s weighted sum over the targets whose times are near s.
