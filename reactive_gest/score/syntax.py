@@ -107,9 +107,11 @@ def _token(exc: UnexpectedToken, source: str, text: str, names: Names) -> Diagno
     expected = set(exc.accepts or exc.expected)
     if tok.type == "$END":
         return _end(expected, source, text, names)
-    found = "the end of the line" if tok.type == "_NL" else _shown(str(tok))
+    found = "end of line" if tok.type == "_NL" else _shown(str(tok))
     span = point_span(source, tok.line or 1, tok.column or 1, len(str(tok).split("\n")[0]))
     hint = did_you_mean(str(tok), names.words(expected)) if tok.type != "_NL" else None
+    if "SCORE" in expected:
+        hint = 'a score file begins with the line: score root "KEY"'
     return error(f"unexpected {found}; expected {names.describe(expected)}", span, hint=hint)
 
 

@@ -17,7 +17,7 @@ from ..qsl.ast import Position, Span
 from ..qsl.diagnostics import Diagnostic, error
 from . import model as m
 from .locate import SCORE, WHOLE, SpanTable
-from .units import Dimension, read_number, read_quantity
+from .units import Dimension, UnitError, read_number, read_quantity
 
 #: Digits allowed in the whole numbers of `repeat` and of origins.
 _MAX_INT_DIGITS = 10
@@ -88,8 +88,11 @@ class ToScore(Transformer[Token, m.Score | None]):
     def _quantity(self, qty: _Qty, dimension: Dimension) -> float:
         try:
             return read_quantity(str(qty.number), str(qty.unit), dimension)
-        except ValueError as exc:
+        except UnitError as exc:
             self._error(str(exc), self._span(qty.unit))
+            return 0.0
+        except ValueError as exc:
+            self._error(str(exc), self._span(qty.number))
             return 0.0
 
     def _whole(self, tok: Token, what: str) -> int:

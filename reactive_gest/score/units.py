@@ -28,10 +28,10 @@ _SHIFTS: Final[dict[str, tuple[Dimension, int]]] = {
 #: The unit the printer writes for each dimension.
 SI: Final[dict[Dimension, str]] = {"length": "m", "time": "s", "angle": "rad", "fraction": "%"}
 _NAMES: Final[dict[Dimension, str]] = {
-    "length": "a length (m, cm or mm)",
-    "time": "a time (s or ms)",
-    "angle": "an angle (rad or deg)",
-    "fraction": "a percentage (%)",
+    "length": "length (m, cm or mm)",
+    "time": "time (s or ms)",
+    "angle": "angle (rad or deg)",
+    "fraction": "fraction (%)",
 }
 #: Digits beyond which a number is refused before Python converts it.
 MAX_DIGITS: Final = 400
@@ -66,7 +66,10 @@ def read_number(text: str) -> float:
     """A number token as a float; ``ValueError`` when it has absurdly many digits."""
     if len(text) > MAX_DIGITS:
         raise ValueError(f"number has more than {MAX_DIGITS} characters")
-    return float(text)
+    value = float(text)
+    if math.isinf(value):
+        raise ValueError(f"number '{text}' is too large")
+    return value
 
 
 def read_quantity(number: str, unit: str, dimension: Dimension) -> float:
