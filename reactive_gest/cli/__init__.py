@@ -6,9 +6,9 @@ import argparse
 import sys
 from collections.abc import Sequence
 
-from . import check_cmd, fmt_cmd, parse_cmd
+from . import check_cmd, fmt_cmd, parse_cmd, score_cmd
 
-_COMMANDS = (check_cmd, fmt_cmd, parse_cmd)
+_COMMANDS = (check_cmd, fmt_cmd, parse_cmd, score_cmd)
 
 
 def build_parser() -> argparse.ArgumentParser:
