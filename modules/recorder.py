@@ -55,8 +55,7 @@ class RecorderModule(Module):
         hands = [a.frame_index(f"{side}_palm") for side in ("left", "right")]
         r = rotations[:, hands]
         events = tuple(
-            MotionEvent(e.t - t0, e.kind, e.id, e.arm, e.key, e.chain, e.index)
-            for e in self.events
+            MotionEvent(e.t - t0, e.kind, e.id, e.arm, e.key, e.chain, e.index) for e in self.events
         )
         return Motion(
             t=np.array(self.times, dtype=np.float64) - t0,

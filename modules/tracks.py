@@ -16,7 +16,6 @@ from ..control.targets import OrientationTarget as LoopOrientation
 from ..control.targets import PositionTarget
 from ..protocols.messages import TargetTrack
 from ..score.model import (
-    ConfigurationTarget,
     OrientationTarget,
     SpatialTarget,
     Target,

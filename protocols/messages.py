@@ -27,9 +27,7 @@ Mode = Literal["queue", "now", "after"]
 Frame = Literal["relative", "absolute"]
 #: The most targets one track message may hold.
 MAX_TRACK_TARGETS = 10_000
-EventKind = Literal[
-    "started", "ended", "reached", "unreachable", "rest", "error", "module-died"
-]
+EventKind = Literal["started", "ended", "reached", "unreachable", "rest", "error", "module-died"]
 TargetKind = Literal["position", "orientation", "configuration"]
 SystemKind = Literal[
     "module-joined", "module-started", "module-stopped", "module-failed", "module-died", "overrun"
