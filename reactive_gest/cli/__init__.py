@@ -9,10 +9,13 @@ from collections.abc import Sequence
 from . import (
     avatar_cmd,
     check_cmd,
+    compile_cmd,
+    estimate_cmd,
     fmt_cmd,
     laws_cmd,
     parse_cmd,
     score_cmd,
+    simulate_cmd,
     space_cmd,
 )
 
@@ -21,6 +24,9 @@ _COMMANDS = (
     fmt_cmd,
     parse_cmd,
     score_cmd,
+    compile_cmd,
+    estimate_cmd,
+    simulate_cmd,
     avatar_cmd,
     space_cmd,
     laws_cmd,

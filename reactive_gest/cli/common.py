@@ -3,7 +3,10 @@
 from __future__ import annotations
 
 import argparse
+import os
 import sys
+import tempfile
+from pathlib import Path
 
 from ..qsl.loading import Loaded, load_files
 
@@ -38,3 +41,15 @@ def report(loaded: Loaded, limit: int = 100) -> None:
     hidden = len(loaded.diagnostics) - len(shown)
     if hidden > 0:
         print(f"... and {hidden} more", file=sys.stderr)
+
+
+def write_atomically(path: Path, text: str) -> None:
+    """Replace ``path`` only once the new text is safely on disk."""
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as handle:
+            handle.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise

@@ -3,14 +3,12 @@
 from __future__ import annotations
 
 import argparse
-import os
 import sys
-import tempfile
 from pathlib import Path
 from typing import Any
 
 from ..qsl.formatter import format_document
-from .common import add_sources, load, report
+from .common import add_sources, load, report, write_atomically
 
 
 def register(sub: Any) -> None:
@@ -45,20 +43,8 @@ def run(args: argparse.Namespace) -> int:
                 status = 1
         elif args.write:
             if text != loaded.texts[name]:
-                _write_atomically(Path(name), text)
+                write_atomically(Path(name), text)
                 print(f"reformatted {name}")
         else:
             sys.stdout.write(text)
     return status
-
-
-def _write_atomically(path: Path, text: str) -> None:
-    """Replace ``path`` only once the new text is safely on disk."""
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as handle:
-            handle.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise

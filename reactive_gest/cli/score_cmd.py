@@ -17,7 +17,7 @@ from ..score import model as m
 from ..score.json_form import ScoreJsonError, score_from_json, score_to_json
 from ..score.loading import read_score_file, read_score_text
 from ..score.printer import format_score
-from .fmt_cmd import _write_atomically
+from .common import write_atomically
 
 #: Diagnostics printed per run; the rest are counted.
 _SHOWN = 100
@@ -125,7 +125,7 @@ def run_fmt(args: argparse.Namespace) -> int:
             return 1
     elif args.write:
         if text != read.text:
-            _write_atomically(Path(args.file), text)
+            write_atomically(Path(args.file), text)
             print(f"reformatted {args.file}")
     else:
         sys.stdout.write(text)

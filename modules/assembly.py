@@ -1,0 +1,88 @@
+"""The embedded engine: every module in one process, and `simulate` on top of it.
+
+The modules: the RTC, an arm task and a hand task per side, the pose aggregator and the
+recorder, meeting at an inproc broker; nothing to start by hand.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..avatar import Avatar, metacarpus_direction, palm_normal
+from ..avatar.hand import REST_HAND
+from ..runtime.clock import VirtualClock
+from ..runtime.engine import Engine
+from ..runtime.module import Module
+from ..score.model import (
+    Chain,
+    ConfigurationTarget,
+    OrientationTarget,
+    Score,
+    SpatialTarget,
+    Track,
+)
+from ..score.printer import format_score
+from ..visualizer.motion_file import Motion
+from .pose import PoseModule
+from .recorder import RecorderModule
+from .rtc import RtcModule
+from .sms import ArmModule, HandModule
+
+#: Seconds of rest recorded after the avatar is back at rest.
+HOLD_AFTER_REST = 0.2
+#: A performance longer than this (s) is cut short: a Score cannot run forever.
+MAX_SECONDS = 3600.0
+
+
+def _vec(a: object) -> tuple[float, float, float]:
+    x, y, z = (float(v) for v in a)  # type: ignore[attr-defined]
+    return (x, y, z)
+
+
+def rest_tracks(avatar: Avatar) -> dict[Chain, Track]:
+    """The tracks that take every chain back to the rest posture."""
+    out: dict[Chain, Track] = {}
+    for side in ("left", "right"):
+        arm = avatar.arm(side)
+        pose = arm.fk(arm.rest)
+        spot = SpatialTarget(_vec(pose.position), 0.02)
+        palm, meta = _vec(palm_normal(pose.rotation)), _vec(metacarpus_direction(pose.rotation))
+        turn = OrientationTarget(palm, meta, "relative", 0.12)
+        shape = ConfigurationTarget(tuple(float(a) for a in REST_HAND), 0.06)
+        out[f"{side}-arm"] = Track(f"{side}-arm", (spot,))  # type: ignore[index]
+        out[f"{side}-wrist"] = Track(f"{side}-wrist", (turn,))  # type: ignore[index]
+        out[f"{side}-hand"] = Track(f"{side}-hand", (shape,))  # type: ignore[index]
+    return out
+
+
+@dataclass
+class EmbeddedModules:
+    """The modules of one avatar, with handles on the RTC and the recorder."""
+
+    rtc: RtcModule
+    recorder: RecorderModule
+    all: list[Module]
+
+
+def embedded_modules(avatar: Avatar) -> EmbeddedModules:
+    rtc = RtcModule(rest_tracks(avatar))
+    recorder = RecorderModule(avatar)
+    sms: list[Module] = [ArmModule(avatar, "left"), ArmModule(avatar, "right")]
+    sms += [HandModule(avatar, "left"), HandModule(avatar, "right")]
+    return EmbeddedModules(rtc, recorder, [rtc, *sms, PoseModule(avatar), recorder])
+
+
+async def simulate(score: Score, avatar: Avatar, rate: float = 100.0) -> Motion:
+    """Perform `score` through the full runtime under the virtual clock; the motion."""
+    mods = embedded_modules(avatar)
+    mods.rtc.perform(score)
+    limit = round((score.duration * 4 + 10.0) * rate)
+    limit = min(limit, round(MAX_SECONDS * rate))
+    hold = round(HOLD_AFTER_REST * rate)
+    async with Engine(mods.all, VirtualClock(rate)) as engine:
+        ticks = 0
+        while ticks < limit and not mods.rtc.idle:
+            await engine.run(1)
+            ticks += 1
+        await engine.run(hold + 1)
+    return mods.recorder.motion(format_score(score), rate)

@@ -1,0 +1,81 @@
+"""What every command that performs needs: files in, a checked Score out.
+
+The input is QSL (compiled against the avatar) or one quantitative `.score` file (read
+as it is); either way the Score is validated before anything plays it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ..avatar import Avatar, Side, load_avatar
+from ..qsl.diagnostics import Diagnostic, error, point_span, render
+from ..qsl.loading import load_files
+from ..score.loading import read_score_file
+from ..score.model import Score
+from ..score.validate import validate_score
+from .avatar_geometry import AvatarGeometry
+from .compile import compile_loaded
+from .sms_timing import SmsTiming
+
+SCORE_SUFFIX = ".score"
+
+
+@dataclass
+class Prepared:
+    """A Score ready to play, or None, with the diagnostics and the texts they point in."""
+
+    score: Score | None
+    avatar: Avatar
+    diagnostics: list[Diagnostic] = field(default_factory=list)
+    texts: dict[str, str] = field(default_factory=dict)
+
+    @property
+    def errors(self) -> list[Diagnostic]:
+        return [d for d in self.diagnostics if d.is_error]
+
+    def render(self, diagnostic: Diagnostic) -> str:
+        return render(diagnostic, self.texts.get(diagnostic.span.source))
+
+
+def prepare(
+    files: Sequence[str],
+    lexicon_dirs: Sequence[str] = (),
+    play: str | None = None,
+    height: float = 1.75,
+    dominant: Side = "right",
+) -> Prepared:
+    """The Score that `files` perform (or `play` names), for an avatar of this build."""
+    avatar = load_avatar(height, dominant)
+    scores = [f for f in files if Path(f).suffix == SCORE_SUFFIX]
+    if scores:
+        return _from_score_file(files, scores, lexicon_dirs, play, avatar)
+    loaded = load_files(list(files), list(lexicon_dirs))
+    geometry, timing = AvatarGeometry(avatar), SmsTiming()
+    compiled = compile_loaded(loaded, list(files), play, geometry, timing, dominant)
+    prepared = Prepared(compiled.score, avatar, compiled.diagnostics, dict(loaded.texts))
+    if compiled.score is not None:
+        problems = validate_score(compiled.score)
+        prepared.diagnostics += problems
+        if any(d.is_error for d in problems):
+            prepared.score = None
+    return prepared
+
+
+def _from_score_file(
+    files: Sequence[str],
+    scores: list[str],
+    lexicon_dirs: Sequence[str],
+    play: str | None,
+    avatar: Avatar,
+) -> Prepared:
+    where = point_span(scores[0], 1, 1)
+    if len(files) != 1 or lexicon_dirs or play is not None:
+        message = "a .score file is performed alone (no other files, --lexicon or --play)"
+        return Prepared(None, avatar, [error(message, where)])
+    src, parsed = read_score_file(scores[0])
+    texts = {src.name: src.text} if src.text is not None else {}
+    score = parsed.score if parsed.ok else None
+    return Prepared(score, avatar, list(parsed.diagnostics), texts)
