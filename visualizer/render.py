@@ -75,7 +75,9 @@ def render_motion(
     if progress:
         from tqdm import tqdm
 
-        frames = tqdm(frames, total=len(times), unit="frame", file=sys.stderr, leave=False)
+        frames = tqdm(
+            frames, total=len(times), unit="frame", file=sys.stderr, leave=False, disable=None
+        )
     if kind == "frames":
         out.mkdir(parents=True, exist_ok=True)
         for k, image in enumerate(frames):

@@ -6,9 +6,27 @@ import argparse
 import sys
 from collections.abc import Sequence
 
-from . import avatar_cmd, check_cmd, fmt_cmd, parse_cmd, space_cmd
+from . import (
+    avatar_cmd,
+    check_cmd,
+    export_cmd,
+    fmt_cmd,
+    parse_cmd,
+    plot_cmd,
+    render_cmd,
+    space_cmd,
+)
 
-_COMMANDS = (avatar_cmd, check_cmd, fmt_cmd, parse_cmd, space_cmd)
+_COMMANDS = (
+    avatar_cmd,
+    check_cmd,
+    export_cmd,
+    fmt_cmd,
+    parse_cmd,
+    plot_cmd,
+    render_cmd,
+    space_cmd,
+)
 
 
 def build_parser() -> argparse.ArgumentParser:

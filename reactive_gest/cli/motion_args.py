@@ -1,0 +1,27 @@
+"""What the commands that read a motion file share: the argument and a guarded read."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from ..visualizer.motion_file import Motion, MotionFileError, read_motion
+
+
+def add_motion(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("motion", type=Path, metavar="MOTION.npz", help="a motion file")
+
+
+def load_motion(path: Path) -> Motion | None:
+    """The motion, or None after printing why it cannot be read."""
+    try:
+        return read_motion(path)
+    except MotionFileError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return None
+
+
+def fail(message: str) -> int:
+    print(f"error: {message}", file=sys.stderr)
+    return 1
