@@ -11,14 +11,18 @@ from . import (
     check_cmd,
     compile_cmd,
     estimate_cmd,
+    export_cmd,
     fmt_cmd,
     laws_cmd,
     parse_cmd,
+    plot_cmd,
+    render_cmd,
     score_cmd,
     simulate_cmd,
     space_cmd,
 )
 
+#: In the order `--help` lists them: the language, performing, looking, the model.
 _COMMANDS = (
     check_cmd,
     fmt_cmd,
@@ -27,6 +31,9 @@ _COMMANDS = (
     compile_cmd,
     estimate_cmd,
     simulate_cmd,
+    render_cmd,
+    plot_cmd,
+    export_cmd,
     avatar_cmd,
     space_cmd,
     laws_cmd,
