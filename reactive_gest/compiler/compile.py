@@ -8,7 +8,7 @@ from ..qsl import ast
 from ..qsl.diagnostics import Diagnostic, error, point_span
 from ..qsl.lexicon import Lexicon, performed
 from ..qsl.loading import Loaded
-from ..score.model import Part, Score, Side
+from ..score.model import Estimate, Part, Score, Side
 from .assemble import Assembler
 from .defaults import DEFAULTS, TargetDefaults
 from .estimate import estimate
@@ -48,12 +48,17 @@ def compile_description(
             track=n.track,
             repeat=n.repeat,
             name=n.name,
-            estimate=times[n.key],
+            estimate=_rounded(times[n.key]),
             origin=n.origin,
         )
         for n in nodes.values()
     )
     return Compiled(Score(root, parts), tracks.diagnostics)
+
+
+def _rounded(e: Estimate) -> Estimate:
+    """Estimates to the millisecond: they are estimates."""
+    return Estimate(round(e.start, 3) + 0.0, round(e.duration, 3) + 0.0)
 
 
 def choose(loaded: Loaded, files: list[str], play: str | None) -> ast.Description | Diagnostic:

@@ -22,6 +22,20 @@ from . import primitives
 from .defaults import TargetDefaults
 from .models import Geometry
 
+#: Numbers in the Score are rounded so that it reads well by hand: positions to 10
+#: micrometres, angles and directions to a microradian. The loops never see the difference.
+POSITION_DIGITS = 5
+ANGLE_DIGITS = 6
+
+
+def _mm(x: float) -> float:
+    return round(float(x), POSITION_DIGITS) + 0.0  # + 0.0 turns -0.0 into 0.0
+
+
+def _unit(v: tuple[float, float, float]) -> tuple[float, float, float]:
+    x, y, z = (round(float(c), ANGLE_DIGITS) + 0.0 for c in v)
+    return (x, y, z)
+
 
 def origin_of(span: ast.Span) -> Origin | None:
     if span is ast.NO_SPAN:
@@ -102,17 +116,17 @@ class TrackBuilder:
                 accuracy, window = d.end_accuracy, 0.0
             else:
                 accuracy, window = d.sharp_accuracy, 0.0
-            xyz = (float(point[0]), float(point[1]), float(point[2]))
+            xyz = (_mm(point[0]), _mm(point[1]), _mm(point[2]))
             out.append(SpatialTarget(xyz, accuracy, window, origin))
         return out
 
     def _configuration(self, c: ast.Configuration, side: Side) -> ConfigurationTarget:
-        angles = self.geometry.hand(c, side)
+        angles = tuple(round(a, ANGLE_DIGITS) for a in self.geometry.hand(c, side))
         accuracy = self.defaults.configuration_accuracy
         return ConfigurationTarget(angles, accuracy, 0.0, origin_of(c.span))
 
     def _orientation(self, o: ast.Orientation) -> OrientationTarget:
-        palm, metacarpus = self.geometry.orient(o)
+        palm, metacarpus = (_unit(v) for v in self.geometry.orient(o))
         frame = o.kind or "relative"
         accuracy = self.defaults.orientation_accuracy
         return OrientationTarget(palm, metacarpus, frame, accuracy, 0.0, origin_of(o.span))
