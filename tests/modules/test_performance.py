@@ -1,0 +1,126 @@
+"""The full runtime (RTC, SMS tasks, pose, recorder over real inproc sockets) performing
+QSL under the virtual clock: timing through events, every target reached, determinism."""
+
+from __future__ import annotations
+
+import asyncio
+from functools import cache
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from reactive_gest.compiler.pipeline import prepare
+from reactive_gest.modules.assembly import simulate
+from reactive_gest.visualizer.motion_file import Motion
+
+ROOT = Path(__file__).parents[2]
+
+
+@cache
+def performed(text: str, rate: float = 100.0) -> Motion:
+    path = Path(f"/tmp/reactive-gest-test-{abs(hash(text))}.qsl")
+    path.write_text(text)
+    prepared = prepare([str(path)])
+    assert prepared.score is not None, [prepared.render(d) for d in prepared.errors]
+    return asyncio.run(simulate(prepared.score, prepared.avatar, rate))
+
+
+def first(motion: Motion, kind: str, name: str) -> float:
+    return next(e.t for e in motion.events if e.kind == kind and e.id == name)
+
+
+def kinds(motion: Motion) -> list[str]:
+    return [e.kind for e in motion.events]
+
+
+TWO_ARMS = """
+begin gesture G
+  synchro2 at (0.5) sec from A B
+  parbegin elementary-gesture B right-arm
+    begin seq-gestem
+      pointing(point(right-forward, medial))
+    end seq-gestem
+    begin seq-gestem
+      configuration(fist)
+    end seq-gestem
+  parend elementary-gesture
+  parbegin elementary-gesture A left-arm
+    begin seq-gestem
+      pointing(point(left-forward, medial))
+    end seq-gestem
+  parend elementary-gesture
+  parbegin elementary-gesture C right-arm
+    begin seq-gestem
+      pointing(point(forward-up, proximal))
+    end seq-gestem
+  parend elementary-gesture
+end gesture
+"""
+
+
+def test_synchro2_starts_a_half_second_after_its_reference_within_a_tick() -> None:
+    m = performed(TWO_ARMS)
+    assert first(m, "started", "A") - first(m, "started", "B") == pytest.approx(0.5, abs=0.01)
+
+
+def test_elementary_gestures_of_one_arm_follow_each_other() -> None:
+    m = performed(TWO_ARMS)
+    assert first(m, "started", "C") == pytest.approx(first(m, "ended", "B"), abs=0.011)
+    assert first(m, "ended", "G") >= max(first(m, "ended", "A"), first(m, "ended", "C"))
+
+
+ABSOLUTE = """
+begin phrase P
+  synchro-abs after (1) sec Q
+  Q
+end phrase
+
+begin gesture Q
+  parbegin elementary-gesture L left-arm
+    begin seq-gestem
+      pointing(point(left-forward))
+    end seq-gestem
+  parend elementary-gesture
+  parbegin elementary-gesture R right-arm
+    begin seq-gestem
+      pointing(point(right-forward))
+    end seq-gestem
+  parend elementary-gesture
+end gesture
+"""
+
+
+def test_synchro_abs_starts_at_its_time_and_parallel_arms_start_together() -> None:
+    m = performed(ABSOLUTE)
+    assert first(m, "started", "Q") == pytest.approx(1.0, abs=0.01)
+    assert first(m, "started", "L") == first(m, "started", "R") == first(m, "started", "Q")
+
+
+def test_the_papers_phrase_reaches_every_target_and_returns_to_rest() -> None:
+    m = performed((ROOT / "examples" / "thanks.qsl").read_text())
+    assert "unreachable" not in kinds(m)
+    signs = [e.id for e in m.events if e.kind == "started" and e.key and e.key.count("/") == 1]
+    assert signs == ["Thank you", "You", "Listen to", "Me"]
+    assert kinds(m)[-1] == "rest"
+    assert np.all(m.q >= m.q_min - 1e-9) and np.all(m.q <= m.q_max + 1e-9)
+    # the avatar starts and ends at rest
+    assert np.allclose(m.q[0], m.q[-1], atol=0.05)
+
+
+def test_repeat_runs_a_description_the_given_number_of_times() -> None:
+    m = performed((ROOT / "examples" / "crowd.qsl").read_text())
+    starts = [e for e in m.events if e.kind == "started" and e.id == "config-crowd"]
+    ends = [e for e in m.events if e.kind == "ended" and e.id == "config-crowd"]
+    assert len(starts) == 1 and len(ends) == 1
+    reached = [e for e in m.events if e.kind == "reached" and e.chain == "right-hand"]
+    assert len(reached) >= 3 * 4  # four shapes, three times over (plus the return to rest)
+
+
+def test_two_runs_of_the_same_input_give_identical_arrays() -> None:
+    text = TWO_ARMS.replace("(0.5) sec", "(0.25) sec")
+    a = performed(text)
+    performed.cache_clear()
+    b = performed(text)
+    assert np.array_equal(a.t, b.t) and np.array_equal(a.q, b.q)
+    assert a.events == b.events
