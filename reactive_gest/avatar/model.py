@@ -26,6 +26,7 @@ from .urdf import Mimic, UrdfModel, parse_urdf, read_urdf
 Arr = NDArray[np.float64]
 
 SHIPPED_URDF = "signer.urdf"
+MAX_POSES = 10_000  # poses per frame_poses call: each costs about 10 kB of results
 FINGERS = ("thumb", "index", "middle", "ring", "little")
 FINGER_JOINTS = ("abduction", "flexion1", "flexion2", "flexion3")
 BODY_LOCATIONS = (
@@ -68,6 +69,8 @@ class Avatar(ReadOnly):
         self.tree = KinematicTree(model, self.scale)
         self.joint_names: tuple[str, ...] = self.tree.joint_names
         self.frame_names: tuple[str, ...] = tuple(link.name for link in self.tree.links)
+        #: Index in frame_names of each frame's parent (-1 for the root ``base``).
+        self.frame_parents: tuple[int, ...] = tuple(link.parent for link in self.tree.links)
         self.q_min: Arr = np.array([j.lower for j in self.tree.joints])
         self.q_max: Arr = np.array([j.upper for j in self.tree.joints])
         self.mimic: dict[str, Mimic] = {
@@ -150,6 +153,8 @@ class Avatar(ReadOnly):
         q = np.asarray(q, dtype=np.float64)
         if q.ndim != 2 or q.shape[1] != len(self.joint_names):
             raise AvatarError(f"q has shape {q.shape}, expected (N, {len(self.joint_names)})")
+        if q.shape[0] > MAX_POSES:
+            raise AvatarError(f"{q.shape[0]} poses in one call; at most {MAX_POSES} (split them)")
         return self.tree.poses(q)
 
     def frame_positions(self, q: Arr) -> Arr:

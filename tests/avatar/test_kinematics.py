@@ -135,3 +135,22 @@ def test_the_shared_avatar_cannot_be_changed_by_one_of_its_users(avatar: Avatar)
     with pytest.raises(ValueError, match="read-only"):
         avatar.arm("left").rest[3] = 0.0
     assert load_avatar() is load_avatar(1.75, "right")
+
+
+def test_frame_parents_describe_the_tree(avatar: Avatar) -> None:
+    assert avatar.frame_parents[0] == -1 and avatar.frame_names[0] == "base"
+    assert all(0 <= p < i for i, p in enumerate(avatar.frame_parents) if i > 0)
+    palm = avatar.frame_index("right_palm")
+    hand = avatar.frame_parents[palm]
+    wrist = avatar.frame_parents[hand]
+    assert (avatar.frame_names[hand], avatar.frame_names[wrist]) == ("right_hand", "right_wrist")
+
+
+def test_too_many_poses_in_one_call_is_refused_not_attempted(avatar: Avatar) -> None:
+    from reactive_gest.avatar import AvatarError
+    from reactive_gest.avatar.model import MAX_POSES
+
+    with pytest.raises(AvatarError, match="at most"):
+        avatar.frame_positions(np.zeros((MAX_POSES + 1, len(avatar.joint_names))))
+    with pytest.raises(AvatarError, match="expected"):
+        avatar.frame_positions(np.zeros(7))
