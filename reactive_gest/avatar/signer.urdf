@@ -13,10 +13,10 @@
   <link name="base"/>
   <link name="torso">
     <visual>
-      <geometry><box size="0.3045 0.1925 0.5075"/></geometry>
+      <geometry><box size="0.3045 0.2275 0.5075"/></geometry>
     </visual>
     <collision>
-      <geometry><box size="0.3045 0.1925 0.5075"/></geometry>
+      <geometry><box size="0.3045 0.2275 0.5075"/></geometry>
     </collision>
   </link>
   <joint name="torso_joint" type="fixed">

@@ -10,6 +10,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.patches import Rectangle
 
 from ..qsl.ast import SpacePoint
 from ..qsl.vocabulary import DISTANCES
@@ -35,10 +36,14 @@ def plot_space(space: SignSpace, path: Path, side: Side) -> None:
     avatar = space.avatar
     pos = avatar.frame_positions(np.asarray(avatar.rest_q))
     at = {name: pos[i] for i, name in enumerate(avatar.frame_names)}
-    fig, axes = plt.subplots(1, 3, figsize=(15, 6.2))
+    fig, axes = plt.subplots(1, 3, figsize=(15, 6.6))
     points = {d: [space.resolve(SpacePoint(direction, d), side) for direction in DIRECTIONS]
               for d in DISTANCES}  # fmt: skip
     for ax, (title, i, j) in zip(axes, _VIEWS, strict=True):
+        if "torso" in avatar.boxes:
+            centre, size = at["torso"], avatar.boxes["torso"]
+            ax.add_patch(Rectangle((centre[i] - size[i] / 2, centre[j] - size[j] / 2),
+                                   size[i], size[j], fill=False, color="0.6", lw=1))  # fmt: skip
         for a, b in _skeleton(space):
             ax.plot([at[a][i], at[b][i]], [at[a][j], at[b][j]], color="0.35", lw=2)
         locs = avatar.locations
@@ -60,11 +65,11 @@ def plot_space(space: SignSpace, path: Path, side: Side) -> None:
         ax.set_aspect("equal")
         ax.grid(alpha=0.3)
     handles, labels = axes[0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="lower center", ncol=8, frameon=False)
+    fig.legend(handles, labels, loc="lower center", ncol=8, frameon=False, fontsize=9)
     fig.suptitle(
         f"Sign space of the {avatar.height:.2f} m avatar, {side} arm acting "
         f"(reach {avatar.arm(side).reach:.3f} m; + = sign-space origin, dots = body locations)"
     )
-    fig.tight_layout(rect=(0, 0.08, 1, 0.95))
+    fig.tight_layout(rect=(0, 0.07, 1, 0.95))
     fig.savefig(path, dpi=90)
     plt.close(fig)
