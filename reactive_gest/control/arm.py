@@ -18,7 +18,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .bell import Bell
-from .chain import ORIENTATION_JOINTS, POSITION_JOINTS, ArmLike
+from .chain import ORIENTATION_JOINTS, POSITION_JOINTS, ArmLike, arm_kinematics
 from .errors import ControlError
 from .filter import JointFilter
 from .limits import constraint_weights, damped_inverse_apply
@@ -111,9 +111,7 @@ class ArmSms:
 
     def step(self, dt: float) -> list[SmsEvent]:
         """Advance the loop by dt seconds; report what happened at the state it started from."""
-        q = self._q()
-        pose = self._chain.fk(q)
-        jp, _ = self._chain.jacobians(q)
+        pose, jp, _ = arm_kinematics(self._chain, self._q())
         return self.step_with(dt, np.asarray(pose.position, dtype=np.float64), jp)
 
     def step_with(self, dt: float, x: Array, jp: Array) -> list[SmsEvent]:
@@ -134,10 +132,9 @@ class ArmSms:
             xd = -loop.track_gain * ep
         c = constraint_weights(f.q, -(j.T @ e), self._lo4, self._hi4, self._p.limit_margin)
         jc = j * c
-        qd = damped_inverse_apply(jc, j, self._p.damping, xd)
-        pull = self._p.posture_gain * (self._posture - f.q)
-        pull *= constraint_weights(f.q, pull, self._lo4, self._hi4, self._p.limit_margin)
-        qd += pull - damped_inverse_apply(jc, j, self._p.damping, j @ pull)
+        # task and posture in one solve: pull + C J^T (J C J^T + mu^2)^-1 (xd - J pull)
+        pull = (self._p.posture_gain * c) * (self._posture - f.q)
+        qd = pull + damped_inverse_apply(jc, j, self._p.damping, xd - j @ pull)
         np.clip(qd, -loop.max_speed, loop.max_speed, out=qd)
         f.step(qd, dt)
         f.clamp(self._lo4, self._hi4)

@@ -19,7 +19,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .arm import ArmSms
-from .chain import ArmLike, HandChain, Mimic
+from .chain import ArmLike, HandChain, Mimic, arm_kinematics
 from .errors import ControlError
 from .hand import HandSms
 from .params import ArmParams, HandParams, WristParams
@@ -155,8 +155,7 @@ class AvatarSms:
             arm.set_wrist(wrist.q)
             q = arm.q
             chain = self._chains[s]
-            pose = chain.fk(q)
-            jp, jw = chain.jacobians(q)
+            pose, jp, jw = arm_kinematics(chain, q)
             wrist.set_arm(q)
             out.extend((f"{s}-arm", e) for e in arm.step_with(dt, pose.position, jp))
             out.extend((f"{s}-wrist", e) for e in wrist.step_with(dt, pose.rotation, jw))

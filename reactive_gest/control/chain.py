@@ -44,6 +44,16 @@ class ArmLike(Protocol):
     def jacobians(self, q: Array) -> tuple[Array, Array]: ...
 
 
+def arm_kinematics(chain: ArmLike, q: Array) -> tuple[PoseLike, Array, Array]:
+    """Hand pose and both Jacobians, in one pass when the chain offers `kinematics`."""
+    both = getattr(chain, "kinematics", None)
+    if both is not None:
+        pose, jp, jw = both(q)
+        return pose, jp, jw
+    jp, jw = chain.jacobians(q)
+    return chain.fk(q), jp, jw
+
+
 #: Joints of the arm chain the arm SMS drives (the hand's position) and the wrist SMS
 #: drives (the hand's orientation: forearm rotation and the two wrist joints).
 POSITION_JOINTS = slice(0, 4)

@@ -55,49 +55,69 @@ def coefficients(omega: float, dt: float) -> StepCoefficients:
 
 
 class JointFilter:
-    """Joint angles, velocities and accelerations of one chain, driven by a velocity command."""
+    """Joint angles, velocities and accelerations of one chain, driven by a velocity command.
 
-    __slots__ = ("_coef", "_omega", "a", "q", "v")
+    The state is one (3, n) array [q; v; a], so a step is one 3x3 product: the exact
+    update is linear in (q, v, a) and the held command u.
+    """
+
+    __slots__ = ("_b", "_dt", "_m", "_omega", "x")
 
     def __init__(self, q: Array, omega: float) -> None:
         if not (math.isfinite(omega) and omega > 0.0):
             raise ControlError(f"filter bandwidth must be > 0 rad/s, got {omega}")
         self._omega = omega
-        self.q: Array = np.array(q, dtype=np.float64)
-        self.v: Array = np.zeros_like(self.q)
-        self.a: Array = np.zeros_like(self.q)
-        self._coef: StepCoefficients | None = None
+        q = np.asarray(q, dtype=np.float64)
+        self.x: Array = np.zeros((3, q.shape[0]))
+        self.x[0] = q
+        self._dt = -1.0
+        self._m: Array = np.eye(3)
+        self._b: Array = np.zeros((3, 1))
 
     @property
     def omega(self) -> float:
         return self._omega
 
-    def _for(self, dt: float) -> StepCoefficients:
-        c = self._coef
-        if c is None or c.dt != dt:
-            c = self._coef = coefficients(self._omega, dt)
-        return c
+    @property
+    def q(self) -> Array:
+        """Joint angles (a view: writing to it changes the state)."""
+        out: Array = self.x[0]
+        return out
+
+    @property
+    def v(self) -> Array:
+        out: Array = self.x[1]
+        return out
+
+    @property
+    def a(self) -> Array:
+        out: Array = self.x[2]
+        return out
+
+    def _for(self, dt: float) -> None:
+        c = coefficients(self._omega, dt)
+        self._m = np.array(((1.0, c.q_w, c.q_a), (0.0, c.w_w, c.w_a), (0.0, c.a_w, c.a_a)))
+        self._b = np.array(((dt - c.q_w,), (1.0 - c.w_w,), (-c.a_w,)))
+        self._dt = dt
 
     def step(self, command: Array, dt: float) -> None:
         """Advance by dt with the joint-velocity command held constant."""
-        c = self._for(dt)
-        w0 = self.v - command
-        a0 = self.a
-        self.q += command * dt + c.q_w * w0 + c.q_a * a0
-        self.v = command + c.w_w * w0 + c.w_a * a0
-        self.a = c.a_w * w0 + c.a_a * a0
+        if dt != self._dt:
+            self._for(dt)
+        self.x = self._m @ self.x + self._b * command
 
     def clamp(self, lower: Array, upper: Array) -> None:
         """Hold the joint limits: a joint on a limit keeps no velocity into it."""
-        q = self.q
-        low = q < lower
-        high = q > upper
+        x = self.x
+        low = x[0] < lower
+        high = x[0] > upper
         if low.any() or high.any():
-            np.clip(q, lower, upper, out=q)
-            into = (low & (self.v < 0.0)) | (high & (self.v > 0.0))
-            self.v[into] = 0.0
-            self.a[into] = 0.0
+            np.clip(x[0], lower, upper, out=x[0])
+            into = (low & (x[1] < 0.0)) | (high & (x[1] > 0.0))
+            x[1][into] = 0.0
+            x[2][into] = 0.0
 
     def predicted(self, horizon: float) -> Array:
         """Joint angles `horizon` seconds ahead at the current velocity (the forward model)."""
-        return self.q + horizon * self.v
+        out: Array = self.x[0] + horizon * self.x[1]
+        return out

@@ -47,6 +47,10 @@ class HandSms:
         self._driven = np.ones(20, dtype=bool)
         for m in chain.mimic:
             self._driven[m.joint] = False
+        self._dst = np.array([m.joint for m in chain.mimic], dtype=np.intp)
+        self._src = np.array([m.source for m in chain.mimic], dtype=np.intp)
+        self._mult = np.array([m.multiplier for m in chain.mimic], dtype=np.float64)
+        self._off = np.array([m.offset for m in chain.mimic], dtype=np.float64)
         self._bell = Bell(self._p.loop.bell)
         self._seq = Sequencer(self._bell, self._p.loop.sequence)
         self._serial = -1
@@ -101,7 +105,7 @@ class HandSms:
             if leg.serial != self._serial:
                 self._plan(leg.goal, leg.movement.accuracy, leg.serial)
             qd = self._bell_command(ep)
-        qd[~self._driven] = 0.0
+        qd[self._dst] = 0.0
         np.clip(qd, -loop.max_speed, loop.max_speed, out=qd)
         f.step(qd, dt)
         f.clamp(self._chain.lower, self._chain.upper)
@@ -125,11 +129,9 @@ class HandSms:
         return (per * scale[:, None]).reshape(20)
 
     def _couple(self) -> None:
-        f = self._filter
-        for m in self._chain.mimic:
-            f.q[m.joint] = m.multiplier * f.q[m.source] + m.offset
-            f.v[m.joint] = m.multiplier * f.v[m.source]
-            f.a[m.joint] = m.multiplier * f.a[m.source]
+        x = self._filter.x
+        x[:, self._dst] = x[:, self._src] * self._mult
+        x[0, self._dst] += self._off
 
     def _dist(self, goal: Array) -> float:
         return float(np.max(np.abs(goal - self._filter.q)))

@@ -17,14 +17,41 @@ Array = npt.NDArray[np.float64]
 def constraint_weights(
     q: Array, direction: Array, lower: Array, upper: Array, margin: float
 ) -> Array:
-    """Diagonal of C for joint angles q moving along `direction` (same shape as q)."""
-    room = np.where(direction > 0.0, upper - q, q - lower)
-    x = np.clip(room / margin, 0.0, 1.0)
-    return x * x * (3.0 - 2.0 * x)
+    """Diagonal of C for joint angles q moving along `direction` (same shape as q).
+
+    Plain floats: chains have 3 or 4 driven joints, where numpy's per-call cost dominates.
+    """
+    out = []
+    for qi, di, lo, hi in zip(
+        q.tolist(), direction.tolist(), lower.tolist(), upper.tolist(), strict=True
+    ):
+        x = ((hi - qi) if di > 0.0 else (qi - lo)) / margin
+        x = 0.0 if x < 0.0 else (1.0 if x > 1.0 else x)
+        out.append(x * x * (3.0 - 2.0 * x))
+    return np.array(out)
 
 
 def damped_inverse_apply(jc: Array, j: Array, damping: float, v: Array) -> Array:
-    """C J^T (J C J^T + damping^2 I)^-1 v, with jc = J C (columns of J scaled by C)."""
-    a = jc @ j.T
-    a[np.diag_indices_from(a)] += damping * damping
-    return jc.T @ np.linalg.solve(a, v)
+    """C J^T (J C J^T + damping^2 I)^-1 v, with jc = J C (columns of J scaled by C).
+
+    J has 3 rows (a position or an angular velocity): the symmetric 3x3 system is solved
+    by its adjugate in plain floats, several times faster than a general solver here.
+    """
+    (a, b, c), (_, d, e), (_, _, f) = (jc @ j.T).tolist()
+    mu2 = damping * damping
+    a += mu2
+    d += mu2
+    f += mu2
+    c00, c01, c02 = d * f - e * e, c * e - b * f, b * e - c * d
+    c11, c12, c22 = a * f - c * c, b * c - a * e, a * d - b * b
+    det = a * c00 + b * c01 + c * c02
+    x, y, z = v.tolist()
+    w = np.array(
+        (
+            (c00 * x + c01 * y + c02 * z) / det,
+            (c01 * x + c11 * y + c12 * z) / det,
+            (c02 * x + c12 * y + c22 * z) / det,
+        )
+    )
+    out: Array = jc.T @ w
+    return out

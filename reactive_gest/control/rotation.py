@@ -26,8 +26,13 @@ def hand_axes(palm_normal: DirectionOf, metacarpus: DirectionOf) -> Array:
 
 def target_rotation(palm: Array, metacarpus: Array, axes: Array) -> Array:
     """The hand rotation whose palm normal and metacarpus are the given unit vectors."""
-    world = np.column_stack((palm, metacarpus, np.cross(palm, metacarpus)))
-    return world @ axes.T
+    px, py, pz = palm.tolist()
+    mx, my, mz = metacarpus.tolist()
+    world = np.array(
+        ((px, mx, py * mz - pz * my), (py, my, pz * mx - px * mz), (pz, mz, px * my - py * mx))
+    )
+    out: Array = world @ axes.T
+    return out
 
 
 def rotation_error(current: Array, target: Array) -> Array:

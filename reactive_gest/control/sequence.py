@@ -90,6 +90,9 @@ class Sequencer:
         self._t_best = 0.0
         self._hold: Array = np.zeros(1)
         self._offset: Array = np.zeros(1)
+        self._points: Array = np.zeros((1, 1))
+        self._ptimes: Array = np.zeros(1)
+        self._pwin: Array = np.ones(1)
 
     @property
     def index(self) -> int:
@@ -122,6 +125,10 @@ class Sequencer:
         self._start = np.array(start, dtype=np.float64)
         self._hold = self._start if not accuracies else self._goals[-1]
         self._times, self._windows = self._schedule(windows)
+        # tables for the blend: the start point (t = 0, the first window) then the targets
+        self._points = np.vstack((self._start[None, :], self._goals))
+        self._ptimes = np.array([0.0, *self._times])
+        self._pwin = np.array([self._windows[0] if self._windows else 1.0, *self._windows])
         self._offset = self._blend(0.0, 0) - self._start if self._co else self._start * 0.0
         self._begin(distance, t)
 
@@ -180,19 +187,14 @@ class Sequencer:
         is the same for distant targets and keeps the pull continuous when windows
         overlap (a sum over three indices would jump when the current index moves on).
         """
-        k = bisect.bisect_left(self._times, s)
-        total = 0.0
-        acc: Array = np.zeros_like(self._start)
-        for j in range(max(k - _REACH, -1), min(k + _REACH, len(self._acc))):
-            tj = 0.0 if j < 0 else self._times[j]
-            tau = self._windows[max(j, 0)]
-            lam = math.exp(-(((s - tj) / tau) ** 2))
-            total += lam
-            acc = acc + lam * (self._start if j < 0 else self._goals[j])
+        k = bisect.bisect_left(self._times, s) + 1  # rows of the tables: start first
+        lo, hi = max(k - _REACH, 0), min(k + _REACH, len(self._ptimes))
+        lam = np.exp(-(((s - self._ptimes[lo:hi]) / self._pwin[lo:hi]) ** 2))
+        total = float(lam.sum())
         if total < 1e-12:  # far past the last time: the last target alone
             last: Array = self._goals[min(i, len(self._acc) - 1)]
             return last
-        blended: Array = acc / total
+        blended: Array = (lam @ self._points[lo:hi]) / total
         return blended
 
     def update(self, t: float, distance: Distance) -> list[SmsEvent]:

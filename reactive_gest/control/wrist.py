@@ -17,18 +17,19 @@ target's; relative when every wrist angle is within `accuracy` of its goal.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import numpy as np
 import numpy.typing as npt
 
 from .bell import Bell, Movement
-from .chain import ORIENTATION_JOINTS, POSITION_JOINTS, ArmLike
+from .chain import ORIENTATION_JOINTS, POSITION_JOINTS, ArmLike, arm_kinematics
 from .errors import ControlError
 from .filter import JointFilter
 from .limits import constraint_weights, damped_inverse_apply
 from .params import WristParams
-from .rotation import DirectionOf, direction_angle, hand_axes, rotation_error, target_rotation
+from .rotation import DirectionOf, hand_axes, rotation_error, target_rotation
 from .sequence import Sequencer
 from .targets import OrientationTarget, SmsEvent
 
@@ -37,7 +38,8 @@ _SOLVE_ITERATIONS = 30
 
 
 def _unit(v: Array) -> Array:
-    return v / max(float(np.sqrt(v @ v)), 1e-12)
+    out: Array = v / max(math.sqrt(float(v @ v)), 1e-12)
+    return out
 
 
 class WristSms:
@@ -120,8 +122,7 @@ class WristSms:
         self.set_arm(arm_q)
         full = self._full
         full[ORIENTATION_JOINTS] = self._filter.q
-        pose = self._chain.fk(full)
-        _, jw = self._chain.jacobians(full)
+        pose, _, jw = arm_kinematics(self._chain, full)
         return self.step_with(dt, np.asarray(pose.rotation, dtype=np.float64), jw)
 
     def step_with(self, dt: float, rotation: Array, jw: Array) -> list[SmsEvent]:
@@ -169,8 +170,12 @@ class WristSms:
         if not self._absolute(goal):
             return float(np.max(np.abs(goal[6:9] - self._filter.q)))
         r = self._rot @ self._axes
-        palm = direction_angle(r[:, 0], _unit(goal[0:3]))
-        return max(palm, direction_angle(r[:, 1], _unit(goal[3:6])))
+        g = goal.tolist()
+        n1 = math.sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]) or 1.0
+        n2 = math.sqrt(g[3] * g[3] + g[4] * g[4] + g[5] * g[5]) or 1.0
+        c1 = float(r[:, 0] @ goal[0:3]) / n1
+        c2 = float(r[:, 1] @ goal[3:6]) / n2
+        return math.acos(max(-1.0, min(1.0, min(c1, c2))))
 
     def _goal_now(self) -> Array:
         r = self._rot @ self._axes
