@@ -11,6 +11,7 @@ swivel of the elbow), and run the result through L.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -68,6 +69,14 @@ class ArmSms:
         self._posture = np.clip(np.array(posture, dtype=np.float64), self._lo4, self._hi4)
         self._bell = Bell(loop.bell)
         self._seq = Sequencer(self._bell, loop.sequence)
+        reach = getattr(chain, "reach", None)
+        self._reach: float | None = None if reach is None else float(reach)
+        self._shoulder = np.asarray(getattr(chain, "shoulder", np.zeros(3)), dtype=np.float64)
+        self._seq.plan_distance = self._plan_dist
+        self._seq.plan_speed = self._speed_towards
+        self._jp = np.zeros((3, 7))
+        self._carry = np.zeros(3)
+        self._carry_t = -1e9
         self._t = 0.0
         self._x = np.array(chain.fk(self._q()).position, dtype=np.float64)
         self._seq.load(np.zeros((0, 3)), [], [], False, self._x, self._dist, 0.0)
@@ -106,7 +115,9 @@ class ArmSms:
         goals = np.array([t.position for t in targets], dtype=np.float64).reshape(-1, 3)
         acc = [t.accuracy for t in targets]
         win = [t.window for t in targets]
-        self._x = np.array(self._chain.fk(self._q()).position, dtype=np.float64)
+        pose, self._jp, _ = arm_kinematics(self._chain, self._q())
+        self._x = np.array(pose.position, dtype=np.float64)
+        self._carry_from(goals[0] if len(goals) else self._x)
         self._seq.load(goals, acc, win, coarticulated, self._x, self._dist, self._t)
 
     def step(self, dt: float) -> list[SmsEvent]:
@@ -117,24 +128,41 @@ class ArmSms:
     def step_with(self, dt: float, x: Array, jp: Array) -> list[SmsEvent]:
         """`step` with the palm position and position Jacobian (3, 7) already computed."""
         self._x = x
-        events = self._seq.update(self._t, self._dist)
+        self._jp = jp
+        events = self._seq.update(self._t, self._dist, x)
         leg = self._seq.leg(self._t)
         loop = self._p.loop
+        p = self._p
         f = self._filter
         j = jp[:, POSITION_JOINTS]
         e = x - leg.goal
         ep = e + loop.lead * (j @ f.v)
         if leg.movement is not None:
-            dp = float(np.sqrt(ep @ ep))
-            speed = self._bell.speed(leg.movement, dp)
-            xd = ep * (-speed / dp) if dp > 1e-12 else np.zeros(3)
+            # the bell reads the distance to the reachable point nearest the goal, so a
+            # target out of reach is approached at the pace of what can be covered
+            rp = x - self._proxy(leg.goal) + (ep - e)
+            dp = float(np.sqrt(rp @ rp))
+            if dp > leg.movement.distance:
+                self._seq.stretch(dp)
+            norm = float(np.sqrt(ep @ ep))
+            speed = min(self._bell.speed(leg.movement, dp), p.max_hand_speed)
+            xd = ep * (-speed / norm) if norm > 1e-12 else np.zeros(3)
         else:
             xd = -loop.track_gain * ep
+        age = self._t - self._carry_t
+        if age < 6.0 * p.carry_time:
+            xd = xd + self._carry * math.exp(-age / p.carry_time)
+        if leg.movement is None or age < 6.0 * p.carry_time:
+            fast = float(np.sqrt(xd @ xd))
+            if fast > p.max_hand_speed:
+                xd *= p.max_hand_speed / fast
         c = constraint_weights(f.q, -(j.T @ e), self._lo4, self._hi4, self._p.limit_margin)
         jc = j * c
         # task and posture in one solve: pull + C J^T (J C J^T + mu^2)^-1 (xd - J pull)
         pull = (self._p.posture_gain * c) * (self._posture - f.q)
-        qd = pull + damped_inverse_apply(jc, j, self._p.damping, xd - j @ pull)
+        qd = pull + damped_inverse_apply(
+            jc, j, p.damping, xd - j @ pull, p.singular_damping, p.manipulability
+        )
         np.clip(qd, -loop.max_speed, loop.max_speed, out=qd)
         f.step(qd, dt)
         f.clamp(self._lo4, self._hi4)
@@ -149,3 +177,38 @@ class ArmSms:
     def _dist(self, goal: Array) -> float:
         d = self._x - goal
         return float(np.sqrt(d @ d))
+
+    def _carry_from(self, goal: Array) -> None:
+        """Momentum kept from the movement under way: the part of the palm's velocity that
+        does not already head for the new goal fades over `carry_time` instead of being
+        dropped at once (the new bell takes over the part that does)."""
+        v = self._jp[:, POSITION_JOINTS] @ self._filter.v
+        to = goal - self._x
+        n = float(np.sqrt(to @ to))
+        along = max(float(v @ to) / n, 0.0) if n > 1e-12 else 0.0
+        self._carry = v - (along / n) * to if n > 1e-12 else v
+        self._carry_t = self._t
+
+    def _speed_towards(self, goal: Array) -> float:
+        """The palm's current speed along the direction to `goal` (m/s)."""
+        to = goal - self._x
+        n = float(np.sqrt(to @ to))
+        if n < 1e-12:
+            return 0.0
+        v = self._jp[:, POSITION_JOINTS] @ self._filter.v
+        return float(v @ to) / n
+
+    def _plan_dist(self, goal: Array) -> float:
+        d = self._x - self._proxy(goal)
+        return float(np.sqrt(d @ d))
+
+    def _proxy(self, goal: Array) -> Array:
+        """The goal, or the point of the reach sphere towards it if it lies beyond."""
+        if self._reach is None:
+            return goal
+        r = goal - self._shoulder
+        n = float(np.sqrt(r @ r))
+        if n <= self._reach:
+            return goal
+        out: Array = self._shoulder + r * (self._reach / n)
+        return out

@@ -69,6 +69,20 @@ def phi_of_remaining(u: float) -> float:
     return _PHI_LIST[lo] + w * (_PHI_LIST[hi] - _PHI_LIST[lo])
 
 
+def _rising_phase(phi: float) -> float:
+    """The phase in [0, 0.5] where the minimum-jerk speed (peak 1.875) equals phi."""
+    if phi >= 1.875:
+        return 0.5
+    lo, hi = 0.0, 0.5
+    for _ in range(30):
+        mid = 0.5 * (lo + hi)
+        if min_jerk_speed(mid) < phi:
+            lo = mid
+        else:
+            hi = mid
+    return lo
+
+
 @dataclass(frozen=True)
 class BellParams:
     """Shape and time scale of the gain N (dimensionless except where a unit is given).
@@ -130,12 +144,19 @@ class Bell:
         bits = math.log2(max(2.0 * distance / accuracy, 1.0))
         return max(p.t0 + bits / p.capacity, p.min_time)
 
-    def plan(self, distance: float, accuracy: float) -> Movement:
-        """The movement from `distance` to a sphere of radius `accuracy` (> 0)."""
+    def plan(self, distance: float, accuracy: float, speed: float = 0.0) -> Movement:
+        """The movement from `distance` to a sphere of radius `accuracy` (> 0).
+
+        `speed` is how fast the chain already moves towards the target (units of D per
+        second): the command then starts at the phase of the bell that has that speed, so
+        a target given mid-movement carries the motion on instead of braking it.
+        """
         d = max(distance, accuracy * (1.0 + 1e-9))
         duration = self.time_scale(d, accuracy)
         p = self._params
         phase = min(p.start_time / duration, p.max_start_phase)
+        if speed > 0.0:
+            phase = max(phase, _rising_phase(speed * duration / (d - accuracy)))
         return Movement(d, accuracy, duration, 1.0 - min_jerk_position(phase))
 
     def speed(self, m: Movement, d: float) -> float:

@@ -8,6 +8,8 @@ state is also clipped at the limits (`JointFilter.clamp`), so no step ever excee
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import numpy.typing as npt
 
@@ -31,14 +33,24 @@ def constraint_weights(
     return np.array(out)
 
 
-def damped_inverse_apply(jc: Array, j: Array, damping: float, v: Array) -> Array:
-    """C J^T (J C J^T + damping^2 I)^-1 v, with jc = J C (columns of J scaled by C).
+def damped_inverse_apply(
+    jc: Array, j: Array, damping: float, v: Array, singular: float = 0.0, threshold: float = 1.0
+) -> Array:
+    """C J^T (J C J^T + mu^2 I)^-1 v, with jc = J C (columns of J scaled by C).
 
+    mu is `damping`, raised towards `singular` as the manipulability sqrt(det(J C J^T))
+    falls below `threshold` (a stretched arm, a joint on its stop): the loop then gives
+    up speed along the lost direction instead of spinning the joints.
     J has 3 rows (a position or an angular velocity): the symmetric 3x3 system is solved
     by its adjugate in plain floats, several times faster than a general solver here.
     """
     (a, b, c), (_, d, e), (_, _, f) = (jc @ j.T).tolist()
     mu2 = damping * damping
+    if singular > 0.0:
+        det0 = a * (d * f - e * e) - b * (b * f - c * e) + c * (b * e - c * d)
+        lack = 1.0 - math.sqrt(max(det0, 0.0)) / threshold
+        if lack > 0.0:
+            mu2 += singular * singular * lack * lack
     a += mu2
     d += mu2
     f += mu2

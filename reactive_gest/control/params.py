@@ -47,7 +47,10 @@ class LoopParams:
 class ArmParams:
     """The arm SMS: damping of the Jacobian inverse, posture pull, joint-limit margin.
 
-    `damping` (m): regularises J C J^T near stretched-arm singularities. `posture_gain`
+    `damping` (m): regularises J C J^T; it rises to `singular_damping` (m) as the
+    manipulability sqrt(det(J C J^T)) (m^3) falls below `manipulability`, near the
+    stretched arm. `max_hand_speed` (m/s) bounds the palm's commanded speed; `carry_time`
+    (s) is how long the velocity of a movement cut short by new targets fades. `posture_gain`
     (1/s): pull towards `posture` (rad, the 4 position joints; None for the default
     natural posture) in the null space of the hand's task. `limit_margin` (rad): within
     this of a limit, C fades a joint's motion towards that limit to zero.
@@ -55,13 +58,24 @@ class ArmParams:
 
     loop: LoopParams = field(default_factory=LoopParams)
     damping: float = 0.01
+    singular_damping: float = 0.1
+    manipulability: float = 0.02
+    max_hand_speed: float = 2.0
+    carry_time: float = 0.08
     posture_gain: float = 3.0
     limit_margin: float = 0.15
     posture: tuple[float, float, float, float] | None = None
 
     def __post_init__(self) -> None:
         _positive(
-            "arm", damping=self.damping, posture_gain=self.posture_gain, margin=self.limit_margin
+            "arm",
+            damping=self.damping,
+            singular_damping=self.singular_damping,
+            manipulability=self.manipulability,
+            max_hand_speed=self.max_hand_speed,
+            carry_time=self.carry_time,
+            posture_gain=self.posture_gain,
+            margin=self.limit_margin,
         )
 
 

@@ -18,6 +18,7 @@ time, or at the latest after `timeout_factor` planned times; the sequence then m
 from __future__ import annotations
 
 import bisect
+import dataclasses
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -90,6 +91,10 @@ class Sequencer:
         self._t_best = 0.0
         self._hold: Array = np.zeros(1)
         self._offset: Array = np.zeros(1)
+        #: the distance a movement is planned over, if not the distance to the goal
+        self.plan_distance: Distance | None = None
+        #: how fast the chain already moves towards a goal (units of the goal per second)
+        self.plan_speed: Distance | None = None
         self._points: Array = np.zeros((1, 1))
         self._ptimes: Array = np.zeros(1)
         self._pwin: Array = np.ones(1)
@@ -159,10 +164,17 @@ class Sequencer:
         self._best = math.inf
         self._t_best = t
         if self.done:
-            self._movement = self._movement or Movement(1.0, 1.0, 1.0)
+            if self._movement is None or not self._acc:
+                self._movement = Movement(1.0, 1.0, 1.0)
+            else:  # hold: the last target's speed law, now ending at the hold point
+                acc = self._acc[-1]
+                self._movement = self._bell.plan(max(distance(self._hold), 2.0 * acc), acc)
             return
         i = self._index
-        self._movement = self._bell.plan(distance(self._goals[i]), self._acc[i])
+        planned = self.plan_distance or distance
+        goal = self._goals[i]
+        speed = self.plan_speed(goal) if self.plan_speed is not None else 0.0
+        self._movement = self._bell.plan(planned(goal), self._acc[i], speed)
 
     def leg(self, t: float) -> Leg:
         """The goal the loop pulls to at time t."""
@@ -197,8 +209,19 @@ class Sequencer:
         blended: Array = (lam @ self._points[lo:hi]) / total
         return blended
 
-    def update(self, t: float, distance: Distance) -> list[SmsEvent]:
-        """Check the state at time t against the current target; advance and report."""
+    def stretch(self, distance: float) -> None:
+        """The chain has been carried further than the movement's start distance (momentum
+        of a movement cut short): the movement now starts from there, at the same pace."""
+        m = self._movement
+        if m is not None and distance > m.distance and not self.done:
+            self._movement = dataclasses.replace(m, distance=distance)
+
+    def update(self, t: float, distance: Distance, here: Array | None = None) -> list[SmsEvent]:
+        """Check the state at time t against the current target; advance and report.
+
+        `here` is the chain's state as a goal vector: once the last target is found out
+        of reach, the chain holds where it got to instead of straining towards it.
+        """
         events: list[SmsEvent] = []
         while not self.done:
             i = self._index
@@ -208,6 +231,9 @@ class Sequencer:
                 events.append(SmsEvent("reached", i, t, d))
             elif self._stalled(t, d, i):
                 events.append(SmsEvent("unreachable", i, t, d))
+                if here is not None and i + 1 == len(self._acc):
+                    self._hold = np.array(here, dtype=np.float64)
+                    self._co = False
             else:
                 return events
             self._index += 1
