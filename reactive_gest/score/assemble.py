@@ -35,24 +35,24 @@ def assemble_part(tf: ToScore, index: int, head: tuple[str, str, str], items: li
             continue
         clause = cast(_Clause, item)
         if clause.aspect in _ONCE and clause.aspect in seen:
-            first = seen[clause.aspect].span
+            first = seen[clause.aspect].span[0]
             tf._error(
                 f"part {_quote(key)} has a second '{_word(clause.aspect)}' clause "
-                f"(the first is at line {first.start.line})",
+                f"(the first is at line {first.line})",
                 clause.span,
             )
             continue
         seen[clause.aspect] = clause
         if clause.aspect == "children":
             base = len(children)
-            tf.table.add(index, "children", clause.span)
+            tf.state.table.add(index, "children", clause.span)
             for aspect, i, span in clause.spans:
-                tf.table.add(index, aspect, span, base + i)
+                tf.state.table.add(index, aspect, span, base + i)
             children += clause.value
             continue
-        tf.table.add(index, clause.aspect, clause.span)
+        tf.state.table.add(index, clause.aspect, clause.span)
         for aspect, i, span in clause.spans:
-            tf.table.add(index, aspect, span, i)
+            tf.state.table.add(index, aspect, span, i)
     return _build(key, level, arm, seen, tuple(children), tuple(targets))
 
 
@@ -86,9 +86,9 @@ def _build(
 
 
 def _record_target(tf: ToScore, index: int, number: int, line: Any) -> None:
-    tf.table.add(index, "target", line.span, number)
+    tf.state.table.add(index, "target", line.span, number)
     for aspect, span in line.spans:
-        tf.table.add(index, aspect, span, number)
+        tf.state.table.add(index, aspect, span, number)
 
 
 def _word(aspect: str) -> str:

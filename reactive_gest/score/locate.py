@@ -11,7 +11,7 @@ Places are named by the part's index in ``Score.parts``, an aspect (``"part"``,
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Final, Protocol
+from typing import Any, Final, Protocol
 
 from ..qsl.ast import Position, Span
 from .model import Origin, Score
@@ -44,22 +44,40 @@ def _fallbacks(part: int, aspect: str, item: int) -> list[Place]:
     return out
 
 
+class _Token(Protocol):
+    line: int | None
+    column: int | None
+    end_line: int | None
+    end_column: int | None
+
+
 @dataclass
 class SpanTable:
-    """The spans a parser recorded; ``source`` names the text they belong to."""
+    """The places a parser recorded; ``source`` names the text they belong to.
+
+    A place is kept as a Span or, cheaper to record, as its first and last tokens.
+    """
 
     source: str
-    spans: dict[Place, Span] = field(default_factory=dict)
+    spans: dict[Place, Span | tuple[_Token, _Token]] = field(default_factory=dict)
 
-    def add(self, part: int, aspect: str, span: Span, item: int = WHOLE) -> None:
+    def add(self, part: int, aspect: str, span: Span | tuple[Any, Any], item: int = WHOLE) -> None:
         self.spans.setdefault((part, aspect, item), span)
+
+    def resolve(self, found: Span | tuple[_Token, _Token]) -> Span:
+        if isinstance(found, Span):
+            return found
+        first, last = found
+        start = Position(first.line or 1, first.column or 1)
+        return Span(self.source, start, Position(last.end_line or 1, last.end_column or 1))
 
     def locate(self, part: int, aspect: str, item: int = WHOLE) -> Span:
         for place in _fallbacks(part, aspect, item):
             found = self.spans.get(place)
             if found is not None:
-                return found
-        return self.spans.get((SCORE, "root", WHOLE), _start_of(self.source))
+                return self.resolve(found)
+        root = self.spans.get((SCORE, "root", WHOLE))
+        return self.resolve(root) if root is not None else _start_of(self.source)
 
 
 class OriginLocator:

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import lru_cache
-from typing import Final
+from typing import Final, cast
 
 from lark import Lark
 from lark.exceptions import UnexpectedInput
@@ -20,7 +20,7 @@ from ..qsl.diagnostics import Diagnostic, QslError, error, point_span
 from .locate import SpanTable
 from .model import Score
 from .syntax import Names, explain
-from .transformer import ToScore
+from .transformer import CURRENT, ParseState, ToScore
 from .validate import validate_score
 
 #: Longer texts are refused before parsing (about 100,000 targets; see docs).
@@ -39,8 +39,8 @@ def _lark() -> Lark:
         rel_to=__file__,
         parser="lalr",
         lexer="contextual",
-        propagate_positions=True,
         maybe_placeholders=False,
+        transformer=ToScore(),
     )
 
 
@@ -74,18 +74,20 @@ def read_score(text: str, source: str = "<string>", validate: bool = True) -> Pa
         return ParsedScore(None, table, (error(message, point_span(source, 1, 1)),))
     # A last line without its new line still ends its clause.
     padded = text if text.endswith("\n") else text + "\n"
+    state = ParseState(source)
+    token = CURRENT.set(state)
     try:
-        tree = _lark().parse(padded)
+        score = cast(Score, _lark().parse(padded))
     except UnexpectedInput as exc:
         return ParsedScore(None, table, (explain(exc, source, text, _names()),))
-    to_score = ToScore(source)
-    score = to_score.transform(tree)
-    diagnostics = list(to_score.diagnostics)
-    if score is None or diagnostics:
-        return ParsedScore(score, to_score.table, tuple(diagnostics))
+    finally:
+        CURRENT.reset(token)
+    diagnostics = list(state.diagnostics)
+    if diagnostics:
+        return ParsedScore(score, state.table, tuple(diagnostics))
     if validate:
-        diagnostics += validate_score(score, to_score.table)
-    return ParsedScore(score, to_score.table, tuple(diagnostics))
+        diagnostics += validate_score(score, state.table)
+    return ParsedScore(score, state.table, tuple(diagnostics))
 
 
 def parse_score(text: str, source: str = "<string>", validate: bool = True) -> Score:

@@ -19,6 +19,8 @@ from ..qsl.diagnostics import Diagnostic, did_you_mean, error, lines_of, point_s
 _LABELS: Final[dict[str, str]] = {
     "STRING": "a quoted key",
     "NUMBER": "a number",
+    "QUANTITY": "a number with its unit",
+    "VECTOR": "a vector",
     "UNIT": "a unit",
     "LEVEL": "a level",
     "ARM": "'left-arm' or 'right-arm'",
@@ -38,6 +40,11 @@ _WORDS: Final[dict[str, tuple[str, ...]]] = {
     "COARTICULATED": ("coarticulated",),
 }
 _WORD = re.compile(r"[^\s(),\"#]+")
+_NUMBER = re.compile(r"[+-]?(\d+(\.\d*)?|\.\d+)([eE][+-]?\d+)?")
+_HINTS = {
+    "QUANTITY": "write the unit after the number: m, cm or mm; s or ms; rad or deg; %",
+    "VECTOR": "a vector is numbers in parentheses, separated by commas: (0.1, 0.3, 1.2)",
+}
 
 
 class Names:
@@ -95,10 +102,11 @@ def _characters(exc: UnexpectedCharacters, source: str, text: str, names: Names)
         ch = text[pos] if pos < len(text) else ""
         shown = repr(ch) if ch.isprintable() else f"U+{ord(ch):04X}" if ch else "end of file"
         span = point_span(source, exc.line, exc.column)
-        return error(f"unexpected character {shown}; expected {expected}", span)
+        hint = _HINTS["VECTOR"] if ch == "(" and "VECTOR" in allowed else None
+        return error(f"unexpected character {shown}; expected {expected}", span, hint=hint)
     word = match.group()
     span = point_span(source, exc.line, exc.column, len(word))
-    hint = did_you_mean(word, names.words(allowed))
+    hint = _hint(word, allowed) or did_you_mean(word, names.words(allowed))
     return error(f"unexpected {_shown(word)}; expected {expected}", span, hint=hint)
 
 
@@ -110,9 +118,17 @@ def _token(exc: UnexpectedToken, source: str, text: str, names: Names) -> Diagno
     found = "end of line" if tok.type == "_NL" else _shown(str(tok))
     span = point_span(source, tok.line or 1, tok.column or 1, len(str(tok).split("\n")[0]))
     hint = did_you_mean(str(tok), names.words(expected)) if tok.type != "_NL" else None
+    hint = _hint(str(tok), expected) or hint
     if "SCORE" in expected:
         hint = 'a score file begins with the line: score root "KEY"'
     return error(f"unexpected {found}; expected {names.describe(expected)}", span, hint=hint)
+
+
+def _hint(word: str, expected: set[str]) -> str | None:
+    """A bare number where a quantity belongs: the unit is missing."""
+    if "QUANTITY" in expected and _NUMBER.fullmatch(word):
+        return _HINTS["QUANTITY"]
+    return None
 
 
 def _end(expected: Iterable[str], source: str, text: str, names: Names) -> Diagnostic:

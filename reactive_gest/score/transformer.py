@@ -1,17 +1,21 @@
-"""Turns lark's parse tree of a .score text into a Score, recording where everything stands.
+"""Builds the Score inside lark's parser callbacks, recording where everything stands.
 
-Nothing here raises on user input: a wrong unit, a duplicate clause or a target before its
-track line becomes a diagnostic and the part is still built, so one run reports them all.
+The transformer is embedded in the LALR parser (no parse tree is built: that halves the
+time of a large file), so one instance serves every parse; the state of the current parse
+(its source name, diagnostics and spans) lives in a context variable. Nothing here raises
+on user input: a wrong unit, a duplicate clause or a target before its track line becomes
+a diagnostic and the part is still built, so one run reports them all.
 """
 
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass
+import re
+from contextvars import ContextVar
+from dataclasses import dataclass, field
 from typing import Any, cast
 
-from lark import Token, Transformer, v_args
-from lark.tree import Meta
+from lark import Token, Transformer
 
 from ..qsl.ast import Position, Span
 from ..qsl.diagnostics import Diagnostic, error
@@ -21,12 +25,28 @@ from .units import Dimension, UnitError, read_number, read_quantity
 
 #: Digits allowed in the whole numbers of `repeat` and of origins.
 _MAX_INT_DIGITS = 10
+_IN_VECTOR = re.compile(r"[^\s(),]+")
+_QUANTITY = re.compile(r"([+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?)[ \t]*(.*)")
 
 
-@dataclass(frozen=True)
-class _Qty:
-    number: Token
-    unit: Token
+@dataclass
+class ParseState:
+    """What one parse collects."""
+
+    source: str
+    diagnostics: list[Diagnostic] = field(default_factory=list)
+    table: SpanTable = field(init=False)
+    parts: int = 0
+
+    def __post_init__(self) -> None:
+        self.table = SpanTable(self.source)
+
+
+CURRENT: ContextVar[ParseState] = ContextVar("score_parse_state")
+
+
+#: Where a clause stands, as its first and last tokens: made a Span only when needed.
+Where = tuple[Token, Token]
 
 
 @dataclass(frozen=True)
@@ -35,260 +55,269 @@ class _Clause:
 
     aspect: str
     value: Any
-    span: Span
-    spans: tuple[tuple[str, int, Span], ...] = ()
+    span: Where
+    spans: tuple[tuple[str, int, Where], ...] = ()
 
 
 @dataclass(frozen=True)
 class _TargetLine:
     target: m.Target
-    span: Span
-    spans: tuple[tuple[str, Span], ...]
+    span: Where
+    spans: tuple[tuple[str, Where], ...]
 
 
-@v_args(meta=True)
+def tok_span(source: str, tok: Token, start: int = 0, length: int | None = None) -> Span:
+    """The span of a token, or of ``length`` characters from offset ``start`` in it."""
+    line, col = tok.line or 1, (tok.column or 1) + start
+    if length is None:
+        return Span(source, Position(line, col), Position(tok.end_line or 1, tok.end_column or 1))
+    return Span(source, Position(line, col), Position(line, col + max(1, length)))
+
+
 class ToScore(Transformer[Token, m.Score | None]):
-    """One instance per parse: it collects that parse's diagnostics and spans."""
+    """The parser's callbacks, one per rule; ``state`` is the parse in progress."""
 
-    def __init__(self, source: str) -> None:
-        super().__init__(visit_tokens=False)
-        self.source = source
-        self.diagnostics: list[Diagnostic] = []
-        self.table = SpanTable(source)
-        self._parts = 0
+    @property
+    def state(self) -> ParseState:
+        return CURRENT.get()
 
     # ---- helpers ------------------------------------------------------------------
 
-    def _span(self, tok: Token) -> Span:
-        return Span(
-            self.source,
-            Position(tok.line or 1, tok.column or 1),
-            Position(tok.end_line or 1, tok.end_column or 1),
-        )
+    def _span(self, tok: Token) -> Where:
+        return (tok, tok)
 
-    def _meta(self, meta: Meta) -> Span:
-        if getattr(meta, "empty", True):
-            return Span(self.source, Position(1, 1), Position(1, 2))
-        return Span(
-            self.source,
-            Position(meta.line, meta.column),
-            Position(meta.end_line, meta.end_column),
-        )
+    def _over(self, first: Token, last: Token | Where) -> Where:
+        return (first, last if isinstance(last, Token) else last[1])
 
-    def _error(self, message: str, span: Span, hint: str | None = None) -> None:
-        self.diagnostics.append(error(message, span, hint=hint))
+    def _error(self, message: str, where: Span | Where, hint: str | None = None) -> None:
+        span = where if isinstance(where, Span) else self.state.table.resolve(where)
+        self.state.diagnostics.append(error(message, span, hint=hint))
 
-    def _number(self, tok: Token) -> float:
+    def _number(self, text: str, tok: Token) -> float:
         try:
-            return read_number(str(tok))
+            return read_number(text)
         except ValueError as exc:
             self._error(str(exc), self._span(tok))
             return 0.0
 
-    def _quantity(self, qty: _Qty, dimension: Dimension) -> float:
+    def _quantity(self, tok: Token, dimension: Dimension, unit: Token | None = None) -> float:
+        """A QUANTITY token, or a NUMBER token with a separate unit."""
+        text = str(tok)
+        if unit is None:
+            match = _QUANTITY.fullmatch(text)
+            assert match is not None  # the grammar's pattern is the same
+            number, unit_text = match[1], match[2]
+        else:
+            number, unit_text = text, str(unit)
         try:
-            return read_quantity(str(qty.number), str(qty.unit), dimension)
+            return read_quantity(number, unit_text, dimension)
         except UnitError as exc:
-            self._error(str(exc), self._span(qty.unit))
-            return 0.0
+            if unit is None:
+                start = len(text) - len(unit_text)
+                self._error(str(exc), tok_span(self.state.source, tok, start, len(unit_text)))
+            else:
+                self._error(str(exc), self._span(unit))
         except ValueError as exc:
-            self._error(str(exc), self._span(qty.number))
-            return 0.0
+            self._error(str(exc), tok_span(self.state.source, tok, 0, len(number)))
+        return 0.0
 
-    def _whole(self, tok: Token, what: str) -> int:
-        text = str(tok).lstrip("+")
-        digits = text.lstrip("-")
-        if not digits.isdigit():
-            self._error(f"{what} must be a whole number, not {tok}", self._span(tok))
+    def _whole(self, text: str, tok: Token, what: str) -> int:
+        digits = text.lstrip("+-")
+        if not digits.isdigit() or text.startswith("-+") or text.startswith("+-"):
+            self._error(f"{what} must be a whole number, not {text}", self._span(tok))
             return 1
         if len(digits) > _MAX_INT_DIGITS:
-            self._error(f"{what} {tok} is too large", self._span(tok))
+            self._error(f"{what} {text} is too large", self._span(tok))
             return 1
         return int(text)
 
-    def _string(self, tok: Token) -> str:
+    def _string(self, tok: Token | str) -> str:
         return cast(str, json.loads(str(tok)))
 
     def _origin(self, tok: Token) -> m.Origin:
         path, line, column = str(tok).rsplit(":", 2)
         if path.startswith('"'):
-            path = self._string(Token("STRING", path))
-        return m.Origin(path, self._whole_text(line, tok), self._whole_text(column, tok))
+            path = self._string(path)
+        return m.Origin(
+            path, self._whole(line, tok, "origin line"), self._whole(column, tok, "origin column")
+        )
 
-    def _whole_text(self, text: str, tok: Token) -> int:
-        if len(text) > _MAX_INT_DIGITS:
-            self._error(f"origin line or column {text} is too large", self._span(tok))
-            return 1
-        return int(text)
+    def _numbers(self, tok: Token) -> list[Token]:
+        """The numbers of a VECTOR token, each a token at its own column."""
+        line, col = tok.line or 1, tok.column or 1
+        return [
+            Token("NUMBER", n[0], None, line, col + n.start(), line, col + n.end())
+            for n in _IN_VECTOR.finditer(str(tok))
+        ]
 
-    def _three(self, vec: tuple[tuple[Token, ...], Span], what: str) -> tuple[Token, ...]:
-        numbers, span = vec
+    def _vector(
+        self, tok: Token, what: str, dimension: Dimension | None, unit: Token | None
+    ) -> m.Vec3:
+        numbers = self._numbers(tok)
         if len(numbers) != 3:
-            self._error(f"{what} takes 3 numbers (x, y, z), found {len(numbers)}", span)
-            return (Token("NUMBER", "0"),) * 3
-        return numbers
-
-    def _vector(self, vec: tuple[tuple[Token, ...], Span], what: str) -> m.Vec3:
-        x, y, z = (self._number(n) for n in self._three(vec, what))
+            self._error(f"{what} takes 3 numbers (x, y, z), found {len(numbers)}", self._span(tok))
+            return (0.0, 0.0, 0.0)
+        if dimension is None or unit is None:
+            x, y, z = (self._number(str(n), n) for n in numbers)
+        else:
+            x, y, z = (self._quantity(n, dimension, unit) for n in numbers)
         return (x, y, z)
 
-    # ---- small rules --------------------------------------------------------------
+    # ---- clauses ------------------------------------------------------------------
 
-    def quantity(self, meta: Meta, children: list[Token]) -> _Qty:
-        return _Qty(children[0], children[1])
-
-    def vector(self, meta: Meta, children: list[Token]) -> tuple[tuple[Token, ...], Span]:
-        return tuple(children), self._meta(meta)
-
-    direction = vector
-
-    def score_head(self, meta: Meta, children: list[Token]) -> str:
-        self.table.add(SCORE, "root", self._span(children[0]))
+    def score_head(self, children: list[Token]) -> str:
+        self.state.table.add(SCORE, "root", self._span(children[0]))
         return self._string(children[0])
 
-    def name(self, meta: Meta, children: list[Token]) -> _Clause:
-        return _Clause("name", self._string(children[0]), self._meta(meta))
+    def name(self, children: list[Token]) -> _Clause:
+        return _Clause("name", self._string(children[1]), self._over(children[0], children[1]))
 
-    def repeat(self, meta: Meta, children: list[Token]) -> _Clause:
-        return _Clause("repeat", self._whole(children[0], "repeat"), self._meta(meta))
+    def repeat(self, children: list[Token]) -> _Clause:
+        value = self._whole(str(children[1]), children[1], "repeat")
+        return _Clause("repeat", value, self._over(children[0], children[1]))
 
-    def origin(self, meta: Meta, children: list[Token]) -> _Clause:
-        return _Clause("origin", self._origin(children[0]), self._meta(meta))
+    def origin(self, children: list[Token]) -> _Clause:
+        return _Clause("origin", self._origin(children[1]), self._over(children[0], children[1]))
 
-    def estimate(self, meta: Meta, children: list[_Qty]) -> _Clause:
-        start, duration = (self._quantity(q, "time") for q in children)
-        return _Clause("estimate", m.Estimate(start, duration), self._meta(meta))
+    def estimate(self, children: list[Token]) -> _Clause:
+        start, duration = self._quantity(children[2], "time"), self._quantity(children[4], "time")
+        return _Clause(
+            "estimate", m.Estimate(start, duration), self._over(children[0], children[4])
+        )
 
-    def children(self, meta: Meta, children: list[Token]) -> _Clause:
-        keys = tuple(self._string(t) for t in children)
-        spans = tuple(("children", i, self._span(t)) for i, t in enumerate(children))
-        return _Clause("children", keys, self._meta(meta), spans)
+    def children(self, children: list[Token]) -> _Clause:
+        keys = tuple(self._string(t) for t in children[1:])
+        spans = tuple(("children", i, self._span(t)) for i, t in enumerate(children[1:]))
+        return _Clause("children", keys, self._over(children[0], children[-1]), spans)
 
-    def track(self, meta: Meta, children: list[Token]) -> _Clause:
-        coarticulated = len(children) > 1
-        chain = cast(m.Chain, str(children[0]))
-        spans = (("chain", WHOLE, self._span(children[0])),)
-        return _Clause("track", (chain, coarticulated), self._meta(meta), spans)
+    def track(self, children: list[Token]) -> _Clause:
+        chain = cast(m.Chain, str(children[1]))
+        spans = (("chain", WHOLE, self._span(children[1])),)
+        value = (chain, len(children) > 2)
+        return _Clause("track", value, self._over(children[0], children[-1]), spans)
 
     # ---- triggers -----------------------------------------------------------------
 
-    def start_clause(self, meta: Meta, children: list[_Clause]) -> _Clause:
-        inner = children[0]
-        return _Clause("start", inner.value, self._meta(meta), inner.spans)
+    def start_clause(self, children: list[Any]) -> _Clause:
+        inner = cast(_Clause, children[1])
+        return _Clause("start", inner.value, self._over(children[0], inner.span), inner.spans)
 
-    def with_parent(self, meta: Meta, children: list[Any]) -> _Clause:
-        return _Clause("start", m.WithParent(), self._meta(meta))
+    def with_parent(self, children: list[Token]) -> _Clause:
+        return _Clause("start", m.WithParent(), self._span(children[0]))
 
-    def after_end(self, meta: Meta, children: list[Token]) -> _Clause:
-        ref = ("start.ref", WHOLE, self._span(children[0]))
-        return _Clause("start", m.AfterEnd(self._string(children[0])), self._meta(meta), (ref,))
+    def after_end(self, children: list[Token]) -> _Clause:
+        ref = ("start.ref", WHOLE, self._span(children[1]))
+        value = m.AfterEnd(self._string(children[1]))
+        return _Clause("start", value, self._over(children[0], children[1]), (ref,))
 
-    def after_start(self, meta: Meta, children: list[Any]) -> _Clause:
-        spans = [("start.ref", WHOLE, self._span(children[0]))]
+    def after_start(self, children: list[Token]) -> _Clause:
+        spans = [("start.ref", WHOLE, self._span(children[1]))]
         delay = 0.0
-        if len(children) > 1:
-            delay = self._quantity(children[1], "time")
-            spans.append(("start.delay", WHOLE, self._span(children[1].number)))
-        value = m.AfterStart(self._string(children[0]), delay)
-        return _Clause("start", value, self._meta(meta), tuple(spans))
+        if len(children) > 2:
+            delay = self._quantity(children[3], "time")
+            spans.append(("start.delay", WHOLE, self._span(children[3])))
+        value = m.AfterStart(self._string(children[1]), delay)
+        return _Clause("start", value, self._over(children[0], children[-1]), tuple(spans))
 
-    def at_progress(self, meta: Meta, children: list[Any]) -> _Clause:
+    def at_progress(self, children: list[Token]) -> _Clause:
         spans = (
-            ("start.ref", WHOLE, self._span(children[0])),
-            ("start.fraction", WHOLE, self._span(children[1].number)),
+            ("start.ref", WHOLE, self._span(children[1])),
+            ("start.fraction", WHOLE, self._span(children[2])),
         )
-        fraction = self._quantity(children[1], "fraction")
-        value = m.AtProgress(self._string(children[0]), fraction)
-        return _Clause("start", value, self._meta(meta), spans)
+        value = m.AtProgress(self._string(children[1]), self._quantity(children[2], "fraction"))
+        return _Clause("start", value, self._over(children[0], children[2]), spans)
 
-    def at_time(self, meta: Meta, children: list[_Qty]) -> _Clause:
-        spans = (("start.seconds", WHOLE, self._span(children[0].number)),)
-        value = m.AtTime(self._quantity(children[0], "time"))
-        return _Clause("start", value, self._meta(meta), spans)
+    def at_time(self, children: list[Token]) -> _Clause:
+        spans = (("start.seconds", WHOLE, self._span(children[1])),)
+        value = m.AtTime(self._quantity(children[1], "time"))
+        return _Clause("start", value, self._over(children[0], children[1]), spans)
 
     # ---- targets ------------------------------------------------------------------
 
+    def accuracy(self, children: list[Token]) -> _Clause:
+        return _Clause("accuracy", children[1], self._over(children[0], children[1]))
+
+    def window(self, children: list[Token]) -> _Clause:
+        return _Clause("window", children[1], self._over(children[0], children[1]))
+
     def _options(self, options: list[_Clause], angular: bool) -> dict[str, Any]:
         """accuracy, window and from, each at most once, converted to SI units."""
-        found: dict[str, Any] = {}
+        found: dict[str, _Clause] = {}
         for opt in options:
             if opt.aspect in found:
-                self._error(f"'{opt.aspect}' is given twice for this target", opt.span)
-                continue
-            found[opt.aspect] = opt
+                word = "from" if opt.aspect == "origin" else opt.aspect
+                self._error(f"'{word}' is given twice for this target", opt.span)
+            else:
+                found[opt.aspect] = opt
         values: dict[str, Any] = {}
         if "accuracy" in found:
-            values["accuracy"] = self._quantity(found["accuracy"].value, _acc_dim(angular))
+            dim: Dimension = "angle" if angular else "length"
+            values["accuracy"] = self._quantity(found["accuracy"].value, dim)
         if "window" in found:
             values["window"] = self._quantity(found["window"].value, "time")
         if "origin" in found:
             values["origin"] = found["origin"].value
         return values
 
-    def _option_spans(self, options: list[_Clause]) -> list[tuple[str, Span]]:
-        return [("target." + o.aspect, o.span) for o in options]
+    def _line(
+        self, children: list[Any], target: m.Target, spans: list[tuple[str, Where]]
+    ) -> _TargetLine:
+        options = [c for c in children if isinstance(c, _Clause)]
+        spans += [("target." + o.aspect, o.span) for o in options]
+        last = options[-1].span if options else children[-1]
+        return _TargetLine(target, self._over(children[0], last), tuple(spans))
 
-    def accuracy(self, meta: Meta, children: list[_Qty]) -> _Clause:
-        return _Clause("accuracy", children[0], self._meta(meta))
-
-    def window(self, meta: Meta, children: list[_Qty]) -> _Clause:
-        return _Clause("window", children[0], self._meta(meta))
-
-    def spatial(self, meta: Meta, children: list[Any]) -> _TargetLine:
-        vec, unit, options = children[0], children[1], children[2:]
-        x, y, z = (self._quantity(_Qty(t, unit), "length") for t in self._three(vec, "a position"))
-        position = (x, y, z)
+    def spatial(self, children: list[Any]) -> _TargetLine:
+        options = children[3:]
+        position = self._vector(children[1], "a position", "length", children[2])
         values = self._options(options, angular=False)
-        span = self._meta(meta)
         if "accuracy" not in values:
+            span = self._over(children[0], children[-1] if not options else options[-1].span)
             self._error("a spatial target needs an accuracy (e.g. 'accuracy 0.02 m')", span)
             values["accuracy"] = 0.01
-        spans = [("target.position", vec[1]), *self._option_spans(options)]
-        return _TargetLine(m.SpatialTarget(position, **values), span, tuple(spans))
+        target = m.SpatialTarget(position, **values)
+        return self._line(children, target, [("target.position", self._span(children[1]))])
 
-    def orientation(self, meta: Meta, children: list[Any]) -> _TargetLine:
-        palm_vec, meta_vec, rest = children[0], children[1], children[2:]
+    def orientation(self, children: list[Any]) -> _TargetLine:
+        palm = self._vector(children[2], "a palm direction", None, None)
+        metacarpus = self._vector(children[4], "a metacarpus direction", None, None)
+        rest = children[5:]
         frame: m.Frame = "relative"
         if rest and isinstance(rest[0], Token):
             frame = cast(m.Frame, str(rest[0]))
-            rest = rest[1:]
-        palm = self._vector(palm_vec, "a palm direction")
-        metacarpus = self._vector(meta_vec, "a metacarpus direction")
-        values = self._options(rest, angular=True)
+        options = [c for c in rest if isinstance(c, _Clause)]
+        target = m.OrientationTarget(palm, metacarpus, frame, **self._options(options, True))
         spans = [
-            ("target.palm", palm_vec[1]),
-            ("target.metacarpus", meta_vec[1]),
-            *self._option_spans(rest),
+            ("target.palm", self._span(children[2])),
+            ("target.metacarpus", self._span(children[4])),
         ]
-        target = m.OrientationTarget(palm, metacarpus, frame, **values)
-        return _TargetLine(target, self._meta(meta), tuple(spans))
+        return self._line(children, target, spans)
 
-    def configuration(self, meta: Meta, children: list[Any]) -> _TargetLine:
-        vec, unit, options = children[0], children[1], children[2:]
-        angles = tuple(self._quantity(_Qty(t, unit), "angle") for t in vec[0])
-        values = self._options(options, angular=True)
-        spans = [("target.angles", vec[1]), *self._option_spans(options)]
-        return _TargetLine(m.ConfigurationTarget(angles, **values), self._meta(meta), tuple(spans))
+    def configuration(self, children: list[Any]) -> _TargetLine:
+        vec, unit = children[1], children[2]
+        angles = tuple(self._quantity(n, "angle", unit) for n in self._numbers(vec))
+        target = m.ConfigurationTarget(angles, **self._options(children[3:], angular=True))
+        return self._line(children, target, [("target.angles", self._span(vec))])
 
     # ---- parts and the score --------------------------------------------------------
 
-    def part(self, meta: Meta, children: list[Any]) -> m.Part:
+    def part(self, children: list[Any]) -> m.Part:
         from .assemble import assemble_part
 
-        index = self._parts
-        self._parts += 1
+        state = self.state
+        index = state.parts
+        state.parts += 1
         key_tok, level_tok, arm_tok, *items = children
-        self.table.add(index, "part", self._span(key_tok))
-        self.table.add(index, "key", self._span(key_tok))
-        self.table.add(index, "level", self._span(level_tok))
-        self.table.add(index, "arm", self._span(arm_tok))
+        for aspect, tok in (
+            ("part", key_tok),
+            ("key", key_tok),
+            ("level", level_tok),
+            ("arm", arm_tok),
+        ):
+            state.table.add(index, aspect, self._span(tok))
         head = (self._string(key_tok), str(level_tok), str(arm_tok).split("-")[0])
         return assemble_part(self, index, head, items)
 
-    def start(self, meta: Meta, children: list[Any]) -> m.Score | None:
+    def start(self, children: list[Any]) -> m.Score:
         root, *parts = children
         return m.Score(cast(str, root), tuple(cast(list[m.Part], parts)))
-
-
-def _acc_dim(angular: bool) -> Dimension:
-    return "angle" if angular else "length"
