@@ -49,16 +49,6 @@ class PartEvent:
 Action = Dispatch | PartEvent
 
 
-def segments(targets: tuple[Target, ...]) -> list[tuple[int, int]]:
-    """[start, stop) runs of a track: each ends at a target with no coarticulation window."""
-    out, begin = [], 0
-    for i, target in enumerate(targets):
-        if target.window <= 0.0 or i == len(targets) - 1:
-            out.append((begin, i + 1))
-            begin = i + 1
-    return out
-
-
 @dataclass
 class _State:
     started: float | None = None

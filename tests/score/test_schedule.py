@@ -13,7 +13,7 @@ from reactive_gest.score.model import (
     SpatialTarget,
     Track,
 )
-from reactive_gest.score.schedule import Dispatch, PartEvent, Scheduler, segments
+from reactive_gest.score.schedule import Dispatch, PartEvent, Scheduler
 
 
 def _leaf(key: str, chain: str = "right-arm", n: int = 1, **kw: object) -> Part:
@@ -142,10 +142,3 @@ def test_a_leaf_that_takes_a_busy_chain_preempts_it() -> None:
     p = Player(score, delay=1.0)
     p.run()
     assert p.time_of("ended", "a") == p.time_of("started", "b")
-
-
-def test_segments_end_at_each_settled_target() -> None:
-    flow = SpatialTarget((0, 0, 0), 0.04, window=0.1)
-    stop = SpatialTarget((0, 0, 0), 0.02)
-    assert segments((stop, flow, flow, stop, stop)) == [(0, 1), (1, 4), (4, 5)]
-    assert segments((flow, flow)) == [(0, 2)]
