@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
@@ -43,7 +45,7 @@ def test_orientation_and_configuration_tracks_keep_their_frames_and_angles() -> 
 def test_segments_cover_the_track_and_end_where_the_chain_settles(ws: list[float]) -> None:
     spans = segments(ws)
     assert spans[0][0] == 0 and spans[-1][1] == len(ws)
-    assert all(a[1] == b[0] for a, b in zip(spans, spans[1:], strict=False))
+    assert all(a[1] == b[0] for a, b in itertools.pairwise(spans))
     assert all(ws[stop - 1] == 0.0 or stop == len(ws) for _, stop in spans)
     assert all(w > 0.0 for begin, stop in spans for w in ws[begin : stop - 1])
 
