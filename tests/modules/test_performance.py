@@ -124,3 +124,21 @@ def test_two_runs_of_the_same_input_give_identical_arrays() -> None:
     b = performed(text)
     assert np.array_equal(a.t, b.t) and np.array_equal(a.q, b.q)
     assert a.events == b.events
+
+
+def test_the_motion_files_points_are_reproduced_from_q_by_an_independent_urdf_reader(
+    tmp_path: Path,
+) -> None:
+    import yourdfpy
+
+    from reactive_gest.cli import main
+
+    m = performed(TWO_ARMS)
+    urdf = tmp_path / "signer.urdf"
+    assert main(["avatar", "--urdf", str(urdf)]) == 0
+    robot = yourdfpy.URDF.load(str(urdf), build_scene_graph=True, load_meshes=False)
+    names = list(m.joint_names)
+    for k in range(0, len(m.t), max(len(m.t) // 6, 1)):
+        robot.update_cfg({n: m.q[k, names.index(n)] for n in robot.actuated_joint_names})
+        theirs = np.array([robot.get_transform(p, robot.base_link)[:3, 3] for p in m.point_names])
+        assert np.max(np.abs(theirs - m.points[k])) < 1e-9
