@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import asyncio
 
+import numpy as np
 import pytest
+from reactive_gest.protocols.messages import ChainState
 from runtime_helpers import Counter, Doubler, Failing, Log, LogEntry
 
 from reactive_gest.runtime import (
@@ -138,3 +140,44 @@ def test_the_real_time_clock_drives_the_same_modules_and_delivers_their_messages
     seen = {(e[2], e[3]) for e in log.entries}
     assert {("a", i) for i in indices} <= seen
     assert any(chain == "echo" for chain, _ in seen)
+
+
+class FailsIn(Module):
+    """Raises in the named hook."""
+
+    subscriptions = ("state",)
+
+    def __init__(self, hook: str) -> None:
+        super().__init__(f"fails-in-{hook.replace('_', '-')}")
+        self.hook = hook
+
+    async def on_start(self) -> None:
+        if self.hook == "on_start":
+            raise RuntimeError("no avatar file")
+
+    async def on_message(self, topic: str, message: object) -> None:
+        if self.hook == "on_message":
+            raise KeyError("unknown chain")
+
+
+@pytest.mark.parametrize("hook", ["on_start", "on_message"])
+def test_a_failure_in_any_hook_names_the_module_and_the_hook(hook: str) -> None:
+    async def main() -> None:
+        async with Engine([Counter("a"), FailsIn(hook)], VirtualClock(100.0)) as e:
+            await e.run(5)
+
+    with pytest.raises(ModuleFailed, match=f"module 'fails-in-.*' failed: {hook}: "):
+        asyncio.run(main())
+
+
+def test_messages_the_engine_publishes_are_delivered_at_the_next_tick() -> None:
+    log = Log()
+
+    async def main() -> None:
+        async with Engine([log], VirtualClock(100.0)) as engine:
+            await engine.run(3)
+            engine.publish("state.driver", ChainState(chain="driver", t=0.0, seq=7, q=np.ones(1)))
+            await engine.run(2)
+
+    asyncio.run(main())
+    assert log.entries == [(3, "state.driver", "driver", 7, (1.0,))]

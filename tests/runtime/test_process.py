@@ -15,7 +15,17 @@ from reactive_gest.protocols import codec
 from reactive_gest.protocols.messages import SystemEvent
 from runtime_helpers import TESTS, Counter, Doubler, Log, LogEntry, finish, spawn
 
-from reactive_gest.runtime import Engine, JoinFailed, Module, ModuleFailed, VirtualClock
+from reactive_gest.runtime import (
+    BrokerAddress,
+    Endpoint,
+    Engine,
+    JoinFailed,
+    Module,
+    ModuleFailed,
+    RealTimeClock,
+    VirtualClock,
+)
+from reactive_gest.runtime.runner import ModuleRunner
 
 
 def run_log(
@@ -118,3 +128,47 @@ def test_module_failures_are_published_on_the_system_topic(ipc_dir: Path) -> Non
         asyncio.run(main())
     assert [(e.kind, e.module) for e in seen] == [("module-failed", "faulty")]
     assert "broken joint at tick 4" in seen[0].detail and seen[0].t == 0.04
+
+
+def test_a_module_that_is_not_a_member_is_refused_under_the_virtual_clock(ipc_dir: Path) -> None:
+    address = f"ipc://{ipc_dir}/bus"
+
+    async def main() -> None:
+        async with Engine([Counter("a")], VirtualClock(100.0), broker=address) as engine:
+            ctx = zmq.asyncio.Context()
+            endpoint = Endpoint(ctx, BrokerAddress.parse(address), "intruder")
+            try:
+                joining = asyncio.ensure_future(
+                    ModuleRunner(Counter("intruder"), endpoint, where=address).run()
+                )
+                while not joining.done():  # the engine answers while it runs
+                    await engine.run(10)
+                    await asyncio.sleep(0.001)
+                await joining
+            finally:
+                endpoint.close()
+                ctx.term()
+
+    with pytest.raises(JoinFailed, match="'intruder' was refused: not a member"):
+        asyncio.run(main())
+
+
+def test_sigterm_stops_a_module_process_cleanly(ipc_dir: Path) -> None:
+    address = f"ipc://{ipc_dir}/bus"
+    proc = spawn("make_doubler", address, ipc_dir)
+    try:
+
+        async def main() -> list[SystemEvent]:
+            engine = Engine([Counter("a")], RealTimeClock(100.0), broker=address, remote=["echo"])
+            async with engine:
+                await engine.run(10)
+                proc.terminate()
+                while not engine.coordinator.events:
+                    await engine.run(5)
+                return engine.coordinator.events
+
+        events = asyncio.run(main())
+    finally:
+        code, err = finish(proc)
+    assert code == 0, err
+    assert [(e.kind, e.module) for e in events] == [("module-stopped", "echo")]
