@@ -55,3 +55,10 @@ def test_schemas_reject_what_the_codec_rejects(name: str, instance: dict[str, An
         jsonschema.validate(instance, load(name))
     with pytest.raises(codec.ProtocolError):
         codec.decode(msgspec.msgpack.encode(instance), b"\0" * 8)
+
+
+def test_protocol_md_names_every_message_type_and_the_limits() -> None:
+    text = (SCHEMAS.parent / "PROTOCOL.md").read_text(encoding="utf-8")
+    missing = [name for name in schemas() if f"`{name}`" not in text]
+    assert not missing, f"PROTOCOL.md does not describe: {missing}"
+    assert f"{codec.MAX_MESSAGE_BYTES:,}" in text
