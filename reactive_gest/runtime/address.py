@@ -2,7 +2,8 @@
 
 A single base address names both, so a module needs one ``--broker`` argument:
 ``inproc://N`` and ``ipc://PATH`` get ``.in`` / ``.out`` suffixes, ``tcp://HOST:PORT``
-uses PORT (publishers) and PORT + 1 (subscribers). Two explicit endpoints may also be
+uses PORT (publishers) and PORT + 1 (subscribers); ``tcp://HOST:*`` lets the broker
+pick two free ports (its ``address`` then says which). Two explicit endpoints may also be
 given as ``PUBLISH,SUBSCRIBE`` (what `str` of an address gives back).
 """
 
@@ -11,7 +12,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-_TCP = re.compile(r"^tcp://(?P<host>[^:/]+|\[[0-9a-fA-F:]+\]):(?P<port>\d+)$")
+_TCP = re.compile(r"^tcp://(?P<host>[^:/]+|\[[0-9a-fA-F:]+\]):(?P<port>\d+|\*)$")
 MAX_IPC_PATH = 100
 
 
@@ -44,6 +45,8 @@ class BrokerAddress:
                 )
             return cls(f"{base}.in", f"{base}.out")
         m = _TCP.match(base)
+        if m and m["port"] == "*":
+            return cls(base, base)
         if m:
             port = int(m["port"])
             if not 1 <= port <= 65534:

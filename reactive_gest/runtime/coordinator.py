@@ -43,6 +43,7 @@ class Coordinator:
         self.next_index = 0
         self.started = False
         self.stopping = False
+        self.stop_requested = False
         self._counts: Counter[str] = Counter()
         self._ended: set[str] = set()
         self._seen: dict[str, float] = {}
@@ -76,6 +77,8 @@ class Coordinator:
     async def run(self, ticks: int) -> None:
         """Advance ``ticks`` ticks (as fast as allowed, or on time under the real clock)."""
         for _ in range(ticks):
+            if self.stop_requested:
+                return
             index = await self.clock.wait(self.next_index)
             self._counts.update(self.ep.take_counts())
             tick = ctl.Tick(index=index, t=index / self.clock.rate_hz, counts=dict(self._counts))

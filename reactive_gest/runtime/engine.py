@@ -117,6 +117,11 @@ class Engine:
             raise ValueError(f"cannot run {ticks} ticks")
         await self.coordinator.run(ticks)
 
+    def stop_soon(self) -> None:
+        """Make `run` return after the tick under way, and every later `run` at once
+        (from a signal handler, say); leaving the ``async with`` then stops the modules."""
+        self.coordinator.stop_requested = True
+
     async def run_for(self, seconds: float) -> None:
         """Run for ``seconds`` of engine time (rounded to whole ticks)."""
         await self.run(round(seconds * self.clock.rate_hz))

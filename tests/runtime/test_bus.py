@@ -25,6 +25,9 @@ def test_one_base_address_names_both_broker_endpoints() -> None:
     )
     explicit = BrokerAddress("tcp://127.0.0.1:7000", "tcp://127.0.0.1:9000")
     assert BrokerAddress.parse(str(explicit)) == explicit
+    assert BrokerAddress.parse("tcp://127.0.0.1:*") == BrokerAddress(
+        "tcp://127.0.0.1:*", "tcp://127.0.0.1:*"
+    )
 
 
 @pytest.mark.parametrize(
@@ -65,9 +68,10 @@ async def receive_until(ep: Endpoint, want: int) -> list[Incoming]:
     return got
 
 
-@pytest.mark.parametrize("transport", ["inproc", "ipc"])
+@pytest.mark.parametrize("transport", ["inproc", "ipc", "tcp"])
 def test_arrays_cross_the_broker_with_their_stamp(transport: str, ipc_dir: Path) -> None:
-    base = "inproc://t" if transport == "inproc" else f"ipc://{ipc_dir}/bus"
+    bases = {"inproc": "inproc://t", "ipc": f"ipc://{ipc_dir}/bus", "tcp": "tcp://127.0.0.1:*"}
+    base = bases[transport]
 
     async def body(ctx: zmq.asyncio.Context, address: BrokerAddress) -> None:
         a, b = Endpoint(ctx, address, "a"), Endpoint(ctx, address, "b")

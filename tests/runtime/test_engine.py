@@ -181,3 +181,16 @@ def test_messages_the_engine_publishes_are_delivered_at_the_next_tick() -> None:
 
     asyncio.run(main())
     assert log.entries == [(3, "state.driver", "driver", 7, (1.0,))]
+
+
+def test_stop_soon_ends_a_long_real_time_run_cleanly() -> None:
+    log = Log()
+
+    async def main() -> int:
+        async with Engine([Counter("a"), log], RealTimeClock(100.0)) as engine:
+            asyncio.get_running_loop().call_later(0.2, engine.stop_soon)
+            await engine.run(10**9)
+            return engine.tick
+
+    ticks = asyncio.run(main())
+    assert 5 <= ticks < 10**9 and log.stopped
