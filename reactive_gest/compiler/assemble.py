@@ -172,12 +172,23 @@ class Assembler:
                 continue
             target = self.nodes[targets[0]]
             if isinstance(rule, ast.SynchroAbs):
-                target.start = AtTime(rule.delay.seconds)
+                self._retime(target, AtTime(rule.delay.seconds))
             elif (ref := scope.get(rule.reference)) and ref[0] != target.key:
                 if isinstance(rule, ast.Synchro1):
-                    target.start = AtProgress(ref[0], rule.percent / 100.0)
+                    self._retime(target, AtProgress(ref[0], rule.percent / 100.0))
                 else:
-                    target.start = AfterStart(ref[0], rule.delay.seconds)
+                    self._retime(target, AfterStart(ref[0], rule.delay.seconds))
+
+    def _retime(self, node: Node, trigger: Trigger) -> None:
+        """A rule takes a part out of its sequence: what followed it follows what it
+        followed (so `synchro1 at (50) % from A B`, A listed before B, does not make B
+        wait for A while A waits for B)."""
+        if node.parent is not None:
+            for key in self.nodes[node.parent].children:
+                sibling = self.nodes[key]
+                if sibling.start == AfterEnd(node.key):
+                    sibling.start = node.start
+        node.start = trigger
 
     def _scope(self, node: Node) -> dict[str, list[str]]:
         """Names of `node` and of every part inside it (the checks made them unique)."""

@@ -37,7 +37,10 @@ def compile_description(
     assembler = Assembler(lexicon, tracks, dominant)
     root = assembler.build(desc)
     nodes = assembler.nodes
-    times = estimate(nodes, root, timing, geometry)
+    try:
+        times = estimate(nodes, root, timing, geometry)
+    except ValueError as exc:  # rules and sequences that wait on each other
+        return Compiled(None, [*tracks.diagnostics, error(str(exc), desc.span)])
     parts = tuple(
         Part(
             key=n.key,

@@ -222,3 +222,19 @@ def test_play_picks_a_description_and_an_unknown_one_is_an_error(tmp_path: Path)
     prepared = prepare([str(path)], play="Hello")
     assert prepared.score is None
     assert "no description named 'Hello'" in prepared.render(prepared.errors[0])
+
+
+def test_a_part_tied_to_a_later_sibling_leaves_the_sequence_instead_of_deadlocking(
+    tmp_path: Path,
+) -> None:
+    text = PHRASE.replace(
+        "begin phrase P\n  Hi left-arm\n  Hi\n",
+        'begin phrase P\n  synchro1 at (50) % from "A" "B"\n  A\n  B\n',
+    ).replace("begin gesture Hi", "begin gesture A") + PHRASE.split("begin phrase")[0].replace(
+        "begin gesture Hi", "begin gesture B"
+    )
+    score = score_of(tmp_path, text)
+    a, b = named(score, "A"), named(score, "B")
+    assert a.start == AtProgress(b.key, 0.5)
+    assert b.start == WithParent()  # it took A's place at the head of the phrase
+    assert a.estimate.start == pytest.approx(0.5 * b.estimate.duration, abs=1e-3)
