@@ -172,23 +172,42 @@ class Assembler:
                 continue
             target = self.nodes[targets[0]]
             if isinstance(rule, ast.SynchroAbs):
-                self._retime(target, AtTime(rule.delay.seconds))
+                target.start = AtTime(rule.delay.seconds)
             elif (ref := scope.get(rule.reference)) and ref[0] != target.key:
                 if isinstance(rule, ast.Synchro1):
                     self._retime(target, AtProgress(ref[0], rule.percent / 100.0))
                 else:
                     self._retime(target, AfterStart(ref[0], rule.delay.seconds))
 
-    def _retime(self, node: Node, trigger: Trigger) -> None:
-        """A rule takes a part out of its sequence: what followed it follows what it
-        followed (so `synchro1 at (50) % from A B`, A listed before B, does not make B
-        wait for A while A waits for B)."""
-        if node.parent is not None:
+    def _retime(self, node: Node, trigger: AfterStart | AtProgress) -> None:
+        """Tie `node` to the part `trigger.ref`. When that part comes after `node` in a
+        sequence, `node` leaves the sequence (what followed it follows what it followed),
+        so `synchro1 at (50) % from A B`, A listed before B, does not make B wait for A
+        while A waits for B."""
+        if node.parent is not None and self._follows(node, trigger.ref):
             for key in self.nodes[node.parent].children:
                 sibling = self.nodes[key]
                 if sibling.start == AfterEnd(node.key):
                     sibling.start = node.start
         node.start = trigger
+
+    def _follows(self, node: Node, ref: str) -> bool:
+        """Whether `ref` is, or lies inside, a part that waits for `node` to end."""
+        assert node.parent is not None
+        siblings = [self.nodes[k] for k in self.nodes[node.parent].children]
+        waiting, grew = {node.key}, True
+        while grew:
+            grew = False
+            for s in siblings:
+                if (
+                    isinstance(s.start, AfterEnd)
+                    and s.start.ref in waiting
+                    and s.key not in waiting
+                ):
+                    waiting.add(s.key)
+                    grew = True
+        waiting.discard(node.key)
+        return any(ref == k or ref.startswith(k + "/") for k in waiting)
 
     def _scope(self, node: Node) -> dict[str, list[str]]:
         """Names of `node` and of every part inside it (the checks made them unique)."""
