@@ -122,7 +122,10 @@ class SignSpace:
         found = self._cache.get(key)
         if found is None:
             position = self.target(location, side, q)
-            result = self.query(side, position)
+            start = None
+            if q is not None:
+                start = np.asarray(q, dtype=np.float64)[list(self.avatar.arm_indices(side))]
+            result = self.query(side, position, start)
             found = ResolvedLocation(
                 position, result.reachable, result.nearest, format_location(location), result.q
             )
@@ -131,9 +134,10 @@ class SignSpace:
             self._cache[key] = found
         return found
 
-    def query(self, side: Side, position: Arr) -> ReachResult:
-        """Nearest reachable palm-centre position to ``position`` for the arm on ``side``."""
-        return reach(self.avatar.arm(side), np.asarray(position, dtype=np.float64))
+    def query(self, side: Side, position: Arr, start: Arr | None = None) -> ReachResult:
+        """Nearest reachable palm-centre position to ``position`` for the arm on ``side``,
+        searching first from the arm posture ``start`` (7,) if given."""
+        return reach(self.avatar.arm(side), np.asarray(position, dtype=np.float64), start)
 
     def is_reachable(self, side: Side, position: Arr) -> bool:
         """Can the arm on ``side`` put its palm centre at ``position``?"""
