@@ -51,6 +51,7 @@ class Renderer:
         self.lines = o3d.geometry.LineSet()
         self._has_mesh = self._has_lines = False
         self._triangles: NDArray[np.int32] | None = None
+        self._camera: Camera | None = None
 
     def set_mesh(self, posed: PosedMesh, triangles: NDArray[Any], colors: Arr) -> None:
         """Show a posed mesh; topology and colours are uploaded again only when they change."""
@@ -67,6 +68,8 @@ class Renderer:
         if not self._has_mesh:
             self.vis.add_geometry(self.mesh, reset_bounding_box=True)
             self._has_mesh = True
+            if self._camera is not None:  # adding the first geometry resets the view
+                self.set_camera(self._camera)
         else:
             self.vis.update_geometry(self.mesh)
 
@@ -83,6 +86,8 @@ class Renderer:
             self.vis.update_geometry(self.lines)
 
     def set_camera(self, camera: Camera) -> None:
+        """Look through ``camera`` (kept, and applied again if the view is reset)."""
+        self._camera = camera
         o3d = self.o3d
         params = o3d.camera.PinholeCameraParameters()
         f = camera.focal(self.height)

@@ -5,8 +5,10 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from ..visualizer.motion_file import Motion, MotionFileError, read_motion
+if TYPE_CHECKING:  # the visualizer is imported only by the commands that use it
+    from ..visualizer.motion_file import Motion
 
 
 def add_motion(parser: argparse.ArgumentParser) -> None:
@@ -15,6 +17,8 @@ def add_motion(parser: argparse.ArgumentParser) -> None:
 
 def load_motion(path: Path) -> Motion | None:
     """The motion, or None after printing why it cannot be read."""
+    from ..visualizer.motion_file import MotionFileError, read_motion
+
     try:
         return read_motion(path)
     except MotionFileError as exc:

@@ -17,9 +17,12 @@ def _size(text: str) -> tuple[int, int]:
     return int(match[1]), int(match[2])
 
 
-def register(sub: Any) -> None:
-    from ..visualizer.camera import CAMERAS
+#: The camera presets (visualizer.camera.CAMERAS), named here so that building the parser
+#: does not import the visualizer.
+CAMERAS = ("front", "three-quarter", "side", "top")
 
+
+def register(sub: Any) -> None:
     parser = sub.add_parser(
         "render",
         help="render a motion to .mp4, .gif, .png (contact sheet) or a folder of frames",
