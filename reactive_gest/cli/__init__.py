@@ -9,23 +9,34 @@ from collections.abc import Sequence
 from . import (
     avatar_cmd,
     check_cmd,
+    compile_cmd,
+    estimate_cmd,
     export_cmd,
     fmt_cmd,
+    laws_cmd,
     parse_cmd,
     plot_cmd,
     render_cmd,
+    score_cmd,
+    simulate_cmd,
     space_cmd,
 )
 
+#: In the order `--help` lists them: the language, performing, looking, the model.
 _COMMANDS = (
-    avatar_cmd,
     check_cmd,
-    export_cmd,
     fmt_cmd,
     parse_cmd,
-    plot_cmd,
+    score_cmd,
+    compile_cmd,
+    estimate_cmd,
+    simulate_cmd,
     render_cmd,
+    plot_cmd,
+    export_cmd,
+    avatar_cmd,
     space_cmd,
+    laws_cmd,
 )
 
 
