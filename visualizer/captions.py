@@ -2,7 +2,8 @@
 
 A caption is the chain of descriptions running at a time, outermost first
 (``Thank you for listening to me > Thank you``), from the ``started``/``ended`` events.
-Parts without a QSL id (their id is their key) are left out: a viewer reads sign names.
+Parts without a QSL id are left out (a viewer reads sign names): their id is their key, a
+path such as ``Thanks/Thank you/1``; a top-level part's key is its id, and it is kept.
 """
 
 from __future__ import annotations
@@ -19,15 +20,16 @@ MAX_CAPTION = 80  # characters; longer chains are cut in the middle
 SEPARATOR = " > "
 
 
-def _named(e: MotionEvent) -> bool:
-    return bool(e.id) and e.id != e.key
+def is_named(e: MotionEvent) -> bool:
+    """Whether the event's part has a QSL id (not only a generated key)."""
+    return bool(e.id) and (e.id != e.key or "/" not in e.id)
 
 
 def active_ids(events: Sequence[MotionEvent], t: float) -> list[str]:
     """Ids of the named parts started at or before ``t`` and not yet ended, in start order."""
     running: list[str] = []
     for e in sorted(events, key=lambda e: e.t):
-        if e.t > t + 1e-9 or not _named(e):
+        if e.t > t + 1e-9 or not is_named(e):
             continue
         if e.kind == "started":
             running.append(e.id)
@@ -51,24 +53,40 @@ def caption_at(events: Sequence[MotionEvent], t: float) -> str:
     return text
 
 
-def key_times(motion: Motion, count: int) -> list[float]:
-    """Up to ``count`` times worth a still: mid-points of named parts, else evenly spaced.
+def named_spans(events: Sequence[MotionEvent], end: float) -> list[tuple[str, float, float, int]]:
+    """(id, start, end, depth) of each named part; depth counts the parts it sits inside.
 
-    A part's middle is where its sign is most formed; when there are more parts than
-    stills, the parts are sampled evenly in start order.
+    A part still running at the last event ends at ``end``.
+    """
+    open_: list[tuple[str, float]] = []
+    spans: list[tuple[str, float, float, int]] = []
+    for e in sorted(events, key=lambda e: (e.t, e.kind != "ended")):
+        if not is_named(e):
+            continue
+        if e.kind == "started":
+            open_.append((e.id, e.t))
+        elif e.kind == "ended":
+            for k in range(len(open_) - 1, -1, -1):
+                if open_[k][0] == e.id:
+                    spans.append((e.id, open_[k][1], e.t, k))
+                    del open_[k]
+                    break
+    spans += [(name, start, end, k) for k, (name, start) in enumerate(open_)]
+    return sorted(spans, key=lambda b: (b[1], b[3]))
+
+
+def key_times(motion: Motion, count: int) -> list[float]:
+    """Up to ``count`` times worth a still: the middles of the innermost named parts (the
+    signs), sampled evenly in time order when there are more; else evenly spaced times.
     """
     count = max(1, count)
     t0, t1 = float(motion.t[0]), float(motion.t[-1])
-    starts: dict[str, float] = {}
-    mids: list[float] = []
-    for e in sorted(motion.events, key=lambda e: e.t):
-        if not _named(e):
-            continue
-        if e.kind == "started":
-            starts.setdefault(e.id, e.t)
-        elif e.kind == "ended" and e.id in starts:
-            mids.append((starts.pop(e.id) + e.t) / 2)
-    mids = sorted({round(m, 6) for m in mids if t0 <= m <= t1})
+    spans = named_spans(motion.events, t1)
+    inner = [
+        (a, b) for _, a, b, _ in spans
+        if not any(a <= c and d <= b and (c, d) != (a, b) for _, c, d, _ in spans)
+    ]  # fmt: skip
+    mids = sorted({round((a + b) / 2, 6) for a, b in inner if t0 <= (a + b) / 2 <= t1})
     if len(mids) >= 2:
         pick = np.linspace(0, len(mids) - 1, min(count, len(mids))).round().astype(int)
         return [mids[i] for i in sorted(set(pick.tolist()))]

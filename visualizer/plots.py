@@ -16,6 +16,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from numpy.typing import NDArray
 
+from .captions import named_spans
 from .motion_file import Motion
 
 Arr = NDArray[np.float64]
@@ -32,23 +33,8 @@ def palm_speed(motion: Motion, side: str) -> Arr:
 
 
 def timeline(motion: Motion) -> list[tuple[str, float, float, int]]:
-    """(id, start, end, depth) of each named part; depth counts the parts it sits inside."""
-    open_: list[tuple[str, float]] = []
-    bars: list[tuple[str, float, float, int]] = []
-    for e in sorted(motion.events, key=lambda e: (e.t, e.kind != "ended")):
-        if not e.id or e.id == e.key:
-            continue
-        if e.kind == "started":
-            open_.append((e.id, e.t))
-        elif e.kind == "ended":
-            for k in range(len(open_) - 1, -1, -1):
-                if open_[k][0] == e.id:
-                    bars.append((e.id, open_[k][1], e.t, k))
-                    del open_[k]
-                    break
-    end = float(motion.t[-1])
-    bars += [(name, start, end, k) for k, (name, start) in enumerate(open_)]
-    return sorted(bars, key=lambda b: (b[1], b[3]))[:MAX_BARS]
+    """(id, start, end, depth) of the named parts, at most MAX_BARS of them."""
+    return named_spans(motion.events, float(motion.t[-1]))[:MAX_BARS]
 
 
 def plot_motion(motion: Motion, out: Path | str, dpi: int = 110) -> None:

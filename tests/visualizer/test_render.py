@@ -116,16 +116,16 @@ def test_video_mp4_and_gif_are_readable_with_the_expected_frames(
         assert _figure(video[len(video) // 2][..., :3]).mean() > 0.05
 
 
-def test_contact_sheet_has_one_still_per_named_part_and_frames_folder_every_frame(
+def test_contact_sheet_has_one_still_per_sign_and_frames_folder_every_frame(
     phrase: Motion, tmp_path: Path
 ) -> None:
     import imageio.v3 as iio
 
     options = FrameOptions(320, 240)
     sheet = render_motion(phrase, tmp_path / "sheet.png", options)
-    assert sheet.frames == 3  # point, Thank you, fist: each at its middle
+    assert sheet.frames == 2  # point and fist, the signs inside 'Thank you', at their middles
     image = iio.imread(tmp_path / "sheet.png")
-    assert image.shape[1] > 3 * 320 and image.shape[0] > 240
+    assert image.shape[1] > 2 * 320 and image.shape[0] > 240
     folder = render_motion(phrase, tmp_path / "frames", options, fps=5.0)
     assert len(list((tmp_path / "frames").glob("frame_*.png"))) == folder.frames
 
