@@ -12,12 +12,13 @@ from ..compiler.pipeline import Prepared, prepare
 SHOWN = 100
 
 
-def add_performance_args(parser: argparse.ArgumentParser) -> None:
+def add_performance_args(parser: argparse.ArgumentParser, motion: bool = False) -> None:
+    what = "QSL files (what the last one performs is played), or one .score file"
     parser.add_argument(
         "files",
         nargs="+",
         metavar="FILE",
-        help="QSL files (what the last one performs is played), or one .score file",
+        help=what + (", or one motion file (.npz)" if motion else ""),
     )
     parser.add_argument(
         "--lexicon",

@@ -1,13 +1,19 @@
-"""``reactive-gest render``: a motion file to a video, a GIF, a contact sheet or PNG frames."""
+"""``reactive-gest render``: QSL (performed offline) or a motion file to a video, a GIF, a
+contact sheet or PNG frames."""
 
 from __future__ import annotations
 
 import argparse
+import asyncio
 import re
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from .motion_args import add_motion, fail, load_motion
+from .motion_args import fail, load_motion
+from .performing import add_performance_args, prepare_from
+
+if TYPE_CHECKING:
+    from ..visualizer.motion_file import Motion
 
 
 def _size(text: str) -> tuple[int, int]:
@@ -25,13 +31,16 @@ CAMERAS = ("front", "three-quarter", "side", "top")
 def register(sub: Any) -> None:
     parser = sub.add_parser(
         "render",
-        help="render a motion to .mp4, .gif, .png (contact sheet) or a folder of frames",
-        description="Render a motion file offscreen. OUT ending in .mp4 or .gif is a video, "
-        ".png a contact sheet of key frames labelled with sign names and times, anything "
-        "else a folder of PNG frames.",
+        help="render QSL or a motion to .mp4, .gif, .png (contact sheet) or PNG frames",
+        description="Render offscreen what FILE performs (simulated first, as `simulate` "
+        "does) or a motion file (MOTION.npz). OUT ending in .mp4 or .gif is a video, .png a "
+        "contact sheet of key frames labelled with sign names and times, anything else a "
+        "folder of PNG frames; -o may be given several times.",
     )
-    add_motion(parser)
-    parser.add_argument("-o", "--output", type=Path, required=True, metavar="OUT")
+    add_performance_args(parser, motion=True)
+    parser.add_argument("-o", "--output", type=Path, action="append", required=True, metavar="OUT")
+    parser.add_argument("--rate", type=float, default=100.0, metavar="HZ",
+                        help="simulation ticks per second (100)")  # fmt: skip
     parser.add_argument("--size", type=_size, default=(640, 480), metavar="WxH",
                         help="frame size in pixels (640x480)")  # fmt: skip
     parser.add_argument("--fps", type=float, default=25.0, help="video frames per second (25)")
@@ -47,18 +56,33 @@ def run(args: argparse.Namespace) -> int:
     from ..visualizer.render import output_kind, render_motion
 
     try:
-        output_kind(args.output)
+        for out in args.output:
+            output_kind(out)
     except ValueError as exc:
         return fail(str(exc))
-    motion = load_motion(args.motion)
+    motion = _motion(args)
     if motion is None:
         return 1
     width, height = args.size
     options = FrameOptions(width, height, args.camera, not args.no_trail, not args.no_captions)
-    try:
-        result = render_motion(motion, args.output, options, args.fps, progress=True)
-    except (ValueError, MotionFileError, OSError, RuntimeError) as exc:
-        return fail(str(exc))
-    what = "stills" if result.kind == "sheet" else "frames"
-    print(f"wrote {result.path} ({result.frames} {what})")
+    for out in args.output:
+        try:
+            out.parent.mkdir(parents=True, exist_ok=True)
+            result = render_motion(motion, out, options, args.fps, progress=True)
+        except (ValueError, MotionFileError, OSError, RuntimeError) as exc:
+            return fail(str(exc))
+        what = "stills" if result.kind == "sheet" else "frames"
+        print(f"wrote {result.path} ({result.frames} {what})")
     return 0
+
+
+def _motion(args: argparse.Namespace) -> Motion | None:
+    """The motion file given, or the performance of the QSL (or .score) files given."""
+    if len(args.files) == 1 and Path(args.files[0]).suffix == ".npz":
+        return load_motion(Path(args.files[0]))
+    from ..modules.assembly import simulate
+
+    prepared = prepare_from(args)
+    if prepared is None or prepared.score is None:
+        return None
+    return asyncio.run(simulate(prepared.score, prepared.avatar, args.rate))
