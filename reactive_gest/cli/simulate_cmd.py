@@ -8,9 +8,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from ..modules.assembly import simulate
 from ..runtime.clock import MAX_RATE_HZ, MIN_RATE_HZ
-from ..visualizer.motion_file import write_motion
 from .performing import add_performance_args, prepare_from
 
 
@@ -39,6 +37,9 @@ def run(args: argparse.Namespace) -> int:
     prepared = prepare_from(args)
     if prepared is None or prepared.score is None:
         return 1
+    from ..modules.assembly import simulate
+    from ..visualizer.motion_file import write_motion
+
     motion = asyncio.run(simulate(prepared.score, prepared.avatar, args.rate))
     if out.suffix == ".bvh":
         from ..visualizer.bvh import write_bvh

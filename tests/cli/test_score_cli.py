@@ -14,7 +14,7 @@ BAD = ROOT / "tests" / "score" / "bad"
 
 def run(*args: str) -> subprocess.CompletedProcess[str]:
     return subprocess.run(
-        [sys.executable, "-m", "reactive_gest", "score", *args],
+        [str(Path(sys.executable).with_name("reactive-gest")), "score", *args],
         capture_output=True,
         text=True,
         timeout=60,
