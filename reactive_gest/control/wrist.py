@@ -67,6 +67,8 @@ class WristSms:
         self._bell = Bell(self._p.loop.bell)
         self._seq = Sequencer(self._bell, self._p.loop.sequence)
         self._frames: list[bool] = []
+        self._arm_prev = self._full[POSITION_JOINTS].copy()
+        self._arm_seen = False
         self._t = 0.0
         self._rot = np.asarray(chain.fk(self._full).rotation, dtype=np.float64)
         self._seq.load(np.zeros((0, 10)), [], [], False, self._goal_now(), self._dist, 0.0)
@@ -133,10 +135,16 @@ class WristSms:
         loop = self._p.loop
         f = self._filter
         j = jw[:, ORIENTATION_JOINTS]
+        arm_now = self._full[POSITION_JOINTS].copy()
+        arm_rate = (arm_now - self._arm_prev) / dt if self._arm_seen else np.zeros(4)
+        self._arm_prev, self._arm_seen = arm_now, True
         if self._absolute(leg.goal):
+            # feedback on the hand frame's error, plus feedforward cancelling the turn the
+            # arm gives the hand (the arm's rate estimated from its last two postures)
+            arm_turn = jw[:, POSITION_JOINTS] @ arm_rate
             e = rotation_error(rotation, self._target_frame(leg.goal))
-            ep = e - loop.lead * (j @ f.v)
-            w = self._command(leg.movement, ep)
+            ep = e - loop.lead * (j @ f.v + arm_turn)
+            w = self._command(leg.movement, ep) - arm_turn
             c = constraint_weights(f.q, j.T @ e, self._lo, self._hi, self._p.limit_margin)
             qd = damped_inverse_apply(j * c, j, self._p.damping, w)
         else:
