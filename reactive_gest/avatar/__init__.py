@@ -5,8 +5,10 @@ from __future__ import annotations
 from .arm import ArmChain, HandPose, metacarpus_direction, palm_normal
 from .arm_chain import Side
 from .errors import AvatarError
-from .hand import REST_HAND
+from .hand import REST_HAND, hand_angles
 from .model import Avatar, load_avatar
+from .orientation import WristSolution, orientation_target, wrist_angles_for
+from .space import ResolvedLocation, SignSpace
 
 __all__ = [
     "REST_HAND",
@@ -14,8 +16,14 @@ __all__ = [
     "Avatar",
     "AvatarError",
     "HandPose",
+    "ResolvedLocation",
     "Side",
+    "SignSpace",
+    "WristSolution",
+    "hand_angles",
     "load_avatar",
     "metacarpus_direction",
+    "orientation_target",
     "palm_normal",
+    "wrist_angles_for",
 ]
