@@ -47,7 +47,7 @@ def rest_tracks(avatar: Avatar) -> dict[Chain, Track]:
         pose = arm.fk(arm.rest)
         spot = SpatialTarget(_vec(pose.position), 0.02)
         palm, meta = _vec(palm_normal(pose.rotation)), _vec(metacarpus_direction(pose.rotation))
-        turn = OrientationTarget(palm, meta, "relative", 0.12)
+        turn = OrientationTarget(palm, meta, "absolute", 0.12)
         shape = ConfigurationTarget(tuple(float(a) for a in REST_HAND), 0.06)
         out[f"{side}-arm"] = Track(f"{side}-arm", (spot,))  # type: ignore[index]
         out[f"{side}-wrist"] = Track(f"{side}-wrist", (turn,))  # type: ignore[index]

@@ -33,6 +33,9 @@ Array = npt.NDArray[np.float64]
 #: rotation, elbow flexion; rad): upper arm forward and out, elbow bent, below the
 #: shoulder-hand line.
 NATURAL_POSTURE = (0.45, 0.45, 0.0, 1.4)
+#: Distance (m) of a hand goal from the rest hand position over which the redundancy's
+#: posture goes from the rest posture to the natural one.
+_REST_BLEND = 0.25
 
 
 @dataclass(frozen=True)
@@ -67,6 +70,9 @@ class ArmSms:
         self._hi4 = self._upper[POSITION_JOINTS]
         posture = self._p.posture or NATURAL_POSTURE
         self._posture = np.clip(np.array(posture, dtype=np.float64), self._lo4, self._hi4)
+        rest = np.array(chain.rest, dtype=np.float64)
+        self._rest4 = np.clip(rest[POSITION_JOINTS], self._lo4, self._hi4)
+        self._rest_palm = np.asarray(chain.fk(rest).position, dtype=np.float64)
         self._bell = Bell(loop.bell)
         self._seq = Sequencer(self._bell, loop.sequence)
         reach = getattr(chain, "reach", None)
@@ -159,7 +165,9 @@ class ArmSms:
         c = constraint_weights(f.q, -(j.T @ e), self._lo4, self._hi4, self._p.limit_margin)
         jc = j * c
         # task and posture in one solve: pull + C J^T (J C J^T + mu^2)^-1 (xd - J pull)
-        pull = (self._p.posture_gain * c) * (self._posture - f.q)
+        pull = (self._p.posture_gain * c) * (self._posture_for(leg.goal) - f.q)
+        if self._seq.done:
+            pull *= 0.0  # holding: the posture stays as the movement left it
         qd = pull + damped_inverse_apply(
             jc, j, p.damping, xd - j @ pull, p.singular_damping, p.manipulability
         )
@@ -188,6 +196,15 @@ class ArmSms:
         along = max(float(v @ to) / n, 0.0) if n > 1e-12 else 0.0
         self._carry = v - (along / n) * to if n > 1e-12 else v
         self._carry_t = self._t
+
+    def _posture_for(self, goal: Array) -> Array:
+        """The posture the redundancy resolves towards for a hand goal: the natural signing
+        posture in the sign space, the rest posture (arm hanging) for a goal at the hand's
+        rest position, blended over the `_REST_BLEND` metres between."""
+        d = self._rest_palm - goal
+        w = min(float(np.sqrt(d @ d)) / _REST_BLEND, 1.0)
+        out: Array = self._rest4 + w * (self._posture - self._rest4)
+        return out
 
     def _speed_towards(self, goal: Array) -> float:
         """The palm's current speed along the direction to `goal` (m/s)."""

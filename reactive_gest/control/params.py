@@ -59,7 +59,7 @@ class ArmParams:
     loop: LoopParams = field(default_factory=LoopParams)
     damping: float = 0.01
     singular_damping: float = 0.1
-    manipulability: float = 0.02
+    manipulability: float = 0.006
     max_hand_speed: float = 2.0
     carry_time: float = 0.08
     posture_gain: float = 3.0
@@ -81,11 +81,14 @@ class ArmParams:
 
 @dataclass(frozen=True)
 class WristParams:
-    """The wrist SMS: damping (rad) of the orientation Jacobian inverse and C's margin."""
+    """The wrist SMS: damping (rad) of the orientation Jacobian inverse, C's margin (rad),
+    and the arm posture (4 angles, rad) whose forearm frame `relative` targets are read in:
+    upper arm hanging, elbow at a right angle, forearm pointing forward."""
 
     loop: LoopParams = field(default_factory=LoopParams)
     damping: float = 0.1
     limit_margin: float = 0.1
+    reference_posture: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 1.5707963267948966)
 
     def __post_init__(self) -> None:
         _positive("wrist", damping=self.damping, margin=self.limit_margin)

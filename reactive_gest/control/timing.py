@@ -34,7 +34,7 @@ class FittsFit:
 
 
 #: Pointing with the arm SMS: 48 movements, D 0.1-0.4 m, W 0.5-4 cm, r = 0.999.
-POINTING = FittsFit(a=0.1315, b=0.1043)
+POINTING = FittsFit(a=0.1300, b=0.1047)
 #: The wrist SMS turning the hand: 12 rotations, 0.3-1.4 rad, W 0.03-0.12 rad, r = 0.999.
 ORIENTATION = FittsFit(a=0.1300, b=0.1049)
 #: The finger SMS: 12 configuration changes, 0.2-1.0 rad, W 0.03-0.12 rad, r = 0.9996.

@@ -7,9 +7,11 @@ whole arm gives now. Two ways to hold an orientation (paper section 4.1):
 - `absolute`: eq. (1) on the hand frame: the rotation error between the hand and the
   target frame, through the angular-velocity Jacobian, every step; when the arm moves,
   the wrist compensates and the hand keeps its orientation in the body frame.
-- `relative`: when the sequence is taken, the wrist angles that give the orientation at
-  the arm's posture of that moment are found (a short damped Gauss-Newton solve), and the
-  loop then drives those angles directly; the hand turns with the forearm afterwards.
+- `relative`: the directions are read in the forearm's frame: the wrist angles that give
+  the orientation when the forearm is in its reference pose (pointing forward, level, the
+  upper arm hanging: `WristParams.reference_posture`) are found once (a short damped
+  Gauss-Newton solve), and the loop drives those angles directly; the hand then turns
+  with the forearm wherever the arm goes.
 
 Reached: absolute when palm and metacarpus are each within `accuracy` rad of the
 target's; relative when every wrist angle is within `accuracy` of its goal.
@@ -94,7 +96,8 @@ class WristSms:
     def set_targets(
         self, targets: Sequence[OrientationTarget], coarticulated: bool, arm_q: Array | None = None
     ) -> None:
-        """Take a new sequence now; `arm_q` (7,) is the arm's posture (default: last seen)."""
+        """Take a new sequence now; `arm_q` (7,) is the arm's posture (default: last seen;
+        it is where absolute targets start from)."""
         for k, target in enumerate(targets):
             if not isinstance(target, OrientationTarget):
                 kind = type(target).__name__
@@ -196,9 +199,10 @@ class WristSms:
         return np.concatenate((palm, meta, joints, [1.0 if target.frame == "absolute" else 0.0]))
 
     def _solve(self, goal: Array) -> Array:
-        """Wrist angles nearest to the frame `goal` at the arm's current posture, in limits."""
+        """Wrist angles nearest to the frame `goal` at the reference forearm, in limits."""
         full = self._full.copy()
-        q = full[ORIENTATION_JOINTS].copy()
+        full[POSITION_JOINTS] = self._p.reference_posture
+        q = np.zeros(3)
         for _ in range(_SOLVE_ITERATIONS):
             full[ORIENTATION_JOINTS] = q
             e = rotation_error(np.asarray(self._chain.fk(full).rotation), goal)

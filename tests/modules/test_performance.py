@@ -9,10 +9,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
-from reactive_gest.compiler.pipeline import prepare
 from reactive_gest.modules.assembly import simulate
 from reactive_gest.visualizer.motion_file import Motion
+
+from reactive_gest.compiler.pipeline import prepare
 
 ROOT = Path(__file__).parents[2]
 
