@@ -14,6 +14,7 @@ from typing import Any
 
 from ..qsl.diagnostics import render
 from ..score import model as m
+from ..score.comments import Comments
 from ..score.json_form import ScoreJsonError, score_from_json, score_to_json
 from ..score.loading import read_score_file, read_score_text
 from ..score.printer import format_score
@@ -58,6 +59,7 @@ class _Read:
     score: m.Score | None
     text: str | None
     errors: int
+    comments: Comments | None = None
 
 
 def _read(name: str) -> _Read:
@@ -71,7 +73,7 @@ def _read(name: str) -> _Read:
     if len(parsed.diagnostics) > len(shown):
         print(f"... and {len(parsed.diagnostics) - len(shown)} more", file=sys.stderr)
     errors = sum(d.is_error for d in parsed.diagnostics)
-    return _Read(parsed.score if parsed.ok else None, src.text, errors)
+    return _Read(parsed.score if parsed.ok else None, src.text, errors, parsed.comments)
 
 
 def _read_json(name: str) -> _Read:
@@ -118,7 +120,7 @@ def run_fmt(args: argparse.Namespace) -> int:
         json.dump(score_to_json(read.score), sys.stdout, indent=2)
         sys.stdout.write("\n")
         return 0
-    text = format_score(read.score)
+    text = format_score(read.score, read.comments)
     if args.check:
         if text != read.text:
             print(f"would reformat {args.file}")

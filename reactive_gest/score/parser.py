@@ -17,6 +17,7 @@ from lark.exceptions import UnexpectedInput
 from lark.lexer import PatternStr
 
 from ..qsl.diagnostics import Diagnostic, QslError, error, point_span
+from .comments import Comments, collect_comments
 from .locate import SpanTable
 from .model import Score
 from .syntax import Names, explain
@@ -59,6 +60,12 @@ class ParsedScore:
     score: Score | None
     spans: SpanTable
     diagnostics: tuple[Diagnostic, ...]
+    text: str = ""
+
+    @property
+    def comments(self) -> Comments:
+        """The text's comments, placed for :func:`format_score`."""
+        return collect_comments(self.text, self.spans)
 
     @property
     def ok(self) -> bool:
@@ -83,11 +90,9 @@ def read_score(text: str, source: str = "<string>", validate: bool = True) -> Pa
     finally:
         CURRENT.reset(token)
     diagnostics = list(state.diagnostics)
-    if diagnostics:
-        return ParsedScore(score, state.table, tuple(diagnostics))
-    if validate:
+    if validate and not diagnostics:
         diagnostics += validate_score(score, state.table)
-    return ParsedScore(score, state.table, tuple(diagnostics))
+    return ParsedScore(score, state.table, tuple(diagnostics), text)
 
 
 def parse_score(text: str, source: str = "<string>", validate: bool = True) -> Score:

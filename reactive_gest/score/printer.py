@@ -13,11 +13,15 @@ import re
 from collections.abc import Iterator
 
 from . import model as m
+from .comments import Comments
+from .locate import SCORE, WHOLE, Place
 from .units import format_number, format_quantity
 
 #: Child keys are wrapped onto further `children` lines past this width.
 _WIDTH = 100
 _BARE_PATH = re.compile(r'[^\s"#]+')
+#: The item of a `children` line after the first (comments go with the first).
+_CONTINUED = -2
 
 
 def quote(text: str) -> str:
@@ -63,34 +67,61 @@ def format_target(target: m.Target) -> str:
     return line + (f" from {format_origin(target.origin)}" if target.origin else "")
 
 
-def format_score(score: m.Score) -> str:
-    """The whole score, one block per part in the order of ``score.parts``."""
-    out = [f"score root {quote(score.root)}"]
-    for part in score.parts:
-        out.append("")
-        out += _part_lines(part)
+def format_score(score: m.Score, comments: Comments | None = None) -> str:
+    """The whole score, one block per part in the order of ``score.parts``.
+
+    ``comments`` (from :func:`read_score` of a file) are put back beside the lines they
+    annotated.
+    """
+    head = f"score root {quote(score.root)}"
+    lines: list[tuple[Place, str] | None] = [((SCORE, "root", WHOLE), head)]
+    for i, part in enumerate(score.parts):
+        lines.append(None)
+        lines += (((i, aspect, item), text) for aspect, item, text in _part_lines(part))
+    if comments is None:
+        return "\n".join("" if ln is None else ln[1] for ln in lines) + "\n"
+    return _with_comments(lines, comments)
+
+
+def _with_comments(lines: list[tuple[Place, str] | None], comments: Comments) -> str:
+    out: list[str] = []
+    for line in lines:
+        if line is None:
+            out.append("")
+            continue
+        place, text = line
+        indent = text[: len(text) - len(text.lstrip())]
+        out += (indent + c for c in comments.before.get(place, ()))
+        trailing = comments.trailing.get(place)
+        out.append(f"{text}  {trailing}" if trailing else text)
+    if comments.tail:
+        out += ["", *comments.tail]
     return "\n".join(out) + "\n"
 
 
-def _part_lines(part: m.Part) -> Iterator[str]:
-    yield f"part {quote(part.key)} {part.level} {part.arm}-arm"
+def _part_lines(part: m.Part) -> Iterator[tuple[str, int, str]]:
+    """(aspect, item, text) of each line of one part block."""
+    yield "part", WHOLE, f"part {quote(part.key)} {part.level} {part.arm}-arm"
     if part.name is not None:
-        yield f"  name {quote(part.name)}"
+        yield "name", WHOLE, f"  name {quote(part.name)}"
     if not isinstance(part.start, m.WithParent):
-        yield f"  start {format_trigger(part.start)}"
+        yield "start", WHOLE, f"  start {format_trigger(part.start)}"
     if part.repeat != 1:
-        yield f"  repeat {part.repeat}"
+        yield "repeat", WHOLE, f"  repeat {part.repeat}"
     if not _is_zero(part.estimate.start) or not _is_zero(part.estimate.duration):
         start = format_quantity(part.estimate.start, "time")
-        yield f"  estimate at {start} for {format_quantity(part.estimate.duration, 'time')}"
+        duration = format_quantity(part.estimate.duration, "time")
+        yield "estimate", WHOLE, f"  estimate at {start} for {duration}"
     if part.origin is not None:
-        yield f"  from {format_origin(part.origin)}"
-    yield from _children_lines(part.children)
+        yield "origin", WHOLE, f"  from {format_origin(part.origin)}"
+    for n, text in enumerate(_children_lines(part.children)):
+        yield "children", WHOLE if n == 0 else _CONTINUED, text
     if part.track is not None:
         track = part.track
-        yield f"  track {track.chain}" + (" coarticulated" if track.coarticulated else "")
-        for target in track.targets:
-            yield f"    {format_target(target)}"
+        coarticulated = " coarticulated" if track.coarticulated else ""
+        yield "track", WHOLE, f"  track {track.chain}{coarticulated}"
+        for t, target in enumerate(track.targets):
+            yield "target", t, f"    {format_target(target)}"
 
 
 def _children_lines(children: tuple[str, ...]) -> Iterator[str]:

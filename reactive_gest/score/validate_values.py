@@ -8,9 +8,11 @@ from __future__ import annotations
 
 import math
 import unicodedata
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
+from functools import lru_cache
 from typing import Any
 
+from ..qsl.ast import Span
 from ..qsl.diagnostics import Diagnostic, error
 from . import model as m
 from .limits import MAX_KEY_CHARS, MAX_LINE, MAX_PATH_CHARS, MIN_NORM, MIN_SINE
@@ -33,6 +35,12 @@ def text_problem(text: Any, limit: int) -> str | None:
     """Why a key, name or path cannot be written in a .score line, if it cannot."""
     if not isinstance(text, str):
         return f"must be text, not {type(text).__name__}"
+    return _str_problem(text, limit)
+
+
+@lru_cache(maxsize=4096)
+def _str_problem(text: str, limit: int) -> str | None:
+    """Cached: the same origin path recurs on every target of a compiled score."""
     if len(text) > limit:
         return f"has {len(text)} characters (limit {limit})"
     for ch in text:
@@ -50,21 +58,22 @@ def check_strings(part: m.Part, i: int, at: Locator) -> Iterator[Diagnostic]:
         problem = text_problem(part.name, MAX_KEY_CHARS)
         if problem:
             yield error(f"part {name}: its name {problem}", at.locate(i, "name"))
-    yield from check_origin(part.origin, f"part {name}", at.locate(i, "origin"))
+    yield from check_origin(part.origin, f"part {name}", lambda: at.locate(i, "origin"))
 
 
-def check_origin(origin: Any, owner: str, where: Any) -> Iterator[Diagnostic]:
+def check_origin(origin: Any, owner: str, where: Callable[[], Span]) -> Iterator[Diagnostic]:
+    """``where`` is called only when there is something to report (locating costs)."""
     if origin is None:
         return
     if not isinstance(origin, m.Origin):
-        yield error(f"{owner}: its origin is not an Origin", where)
+        yield error(f"{owner}: its origin is not an Origin", where())
         return
     problem = text_problem(origin.path, MAX_PATH_CHARS)
     if problem:
-        yield error(f"{owner}: its origin's path {problem}", where)
+        yield error(f"{owner}: its origin's path {problem}", where())
     for value, what in ((origin.line, "line"), (origin.column, "column")):
         if not isinstance(value, int) or isinstance(value, bool) or not 1 <= value <= MAX_LINE:
-            yield error(f"{owner}: origin {what} must be 1 to {MAX_LINE}, found {value}", where)
+            yield error(f"{owner}: origin {what} must be 1 to {MAX_LINE}, found {value}", where())
 
 
 def check_track(part: m.Part, i: int, at: Locator) -> Iterator[Diagnostic]:
@@ -106,7 +115,7 @@ def check_target(target: m.Target, owner: str, where: Any) -> Iterator[Diagnosti
             f"{owner}: window must be a finite number >= 0, found {target.window}",
             where("target.window"),
         )
-    yield from check_origin(target.origin, owner, where("target"))
+    yield from check_origin(target.origin, owner, lambda: where("target"))
     if isinstance(target, m.SpatialTarget):
         yield from _vector(target.position, f"{owner}: position", where("target.position"))
     elif isinstance(target, m.ConfigurationTarget):

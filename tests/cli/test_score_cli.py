@@ -25,6 +25,7 @@ def test_check_passes_on_the_example() -> None:
     result = run("check", str(EXAMPLE))
     assert result.returncode == 0, result.stderr
     assert result.stdout == "ok: 1 file, 9 parts, 6 targets\n"
+    assert run("fmt", "--check", str(EXAMPLE)).returncode == 0  # comments and all
 
 
 def test_check_reports_every_bad_file_with_position_and_fails() -> None:
