@@ -6,9 +6,38 @@ import argparse
 import sys
 from collections.abc import Sequence
 
-from . import check_cmd, fmt_cmd, parse_cmd, score_cmd
+from . import (
+    avatar_cmd,
+    check_cmd,
+    compile_cmd,
+    estimate_cmd,
+    export_cmd,
+    fmt_cmd,
+    laws_cmd,
+    parse_cmd,
+    plot_cmd,
+    render_cmd,
+    score_cmd,
+    simulate_cmd,
+    space_cmd,
+)
 
-_COMMANDS = (check_cmd, fmt_cmd, parse_cmd, score_cmd)
+#: In the order `--help` lists them: the language, performing, looking, the model.
+_COMMANDS = (
+    check_cmd,
+    fmt_cmd,
+    parse_cmd,
+    score_cmd,
+    compile_cmd,
+    estimate_cmd,
+    simulate_cmd,
+    render_cmd,
+    plot_cmd,
+    export_cmd,
+    avatar_cmd,
+    space_cmd,
+    laws_cmd,
+)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -1,0 +1,122 @@
+"""Forward kinematics of every frame of the avatar, vectorised over many poses.
+
+The tree is flattened at load time into links in parent-before-child order, each with
+its fixed origin and, for a revolute joint, its axis and its index in ``q``; a pose
+is then a plain loop over links with numpy doing all poses at once.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .urdf import JointSpec, UrdfModel
+
+Arr = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class TreeLink:
+    """One link: where its frame sits on its parent's, and what moves it."""
+
+    name: str
+    parent: int  # index into the flattened links, -1 for the root
+    rotation: Arr  # fixed part of the joint that carries this link
+    translation: Arr
+    axis: Arr
+    q_index: int  # index into q of the joint carrying this link, -1 if fixed
+
+
+def _skew(axis: Arr) -> Arr:
+    """The cross-product matrix of ``axis``: rotations about it are I + sin K + (1-cos) K^2."""
+    x, y, z = axis
+    return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+
+
+class KinematicTree:
+    """The avatar's links as a flat parent-before-child list, and their world poses."""
+
+    def __init__(self, model: UrdfModel, scale: float) -> None:
+        self.joints: tuple[JointSpec, ...] = tuple(j for j in model.joints if j.kind != "fixed")
+        self.joint_names = tuple(j.name for j in self.joints)
+        q_index = {name: i for i, name in enumerate(self.joint_names)}
+        by_child = {j.child: j for j in model.joints}
+        children: dict[str, list[str]] = {}
+        for j in model.joints:
+            children.setdefault(j.parent, []).append(j.child)
+        root = next(link for link in model.links if link not in by_child)
+        order = [root]
+        for name in order:  # breadth first: parents before children
+            order.extend(children.get(name, ()))
+        index = {name: i for i, name in enumerate(order)}
+        links = [TreeLink(root, -1, np.eye(3), np.zeros(3), np.zeros(3), -1)]
+        for name in order[1:]:
+            j = by_child[name]
+            links.append(
+                TreeLink(
+                    name,
+                    index[j.parent],
+                    j.rotation,
+                    j.translation * scale,
+                    j.axis,
+                    q_index.get(j.name, -1),
+                )
+            )
+        self.links = tuple(links)
+        self.index = index
+        self.joint_by_name = {j.name: j for j in self.joints}
+        self._stacked = self._levels()
+
+    def chain(self, link: str) -> list[TreeLink]:
+        """The links from the root's first child down to ``link``, in order."""
+        out: list[TreeLink] = []
+        i = self.index[link]
+        while i > 0:
+            out.append(self.links[i])
+            i = self.links[i].parent
+        return out[::-1]
+
+    def _levels(self) -> list[tuple[Arr, Arr, Arr, Arr, Arr, Arr, Arr]]:
+        """Links grouped by depth, with their fixed parts stacked, for poses()."""
+        depth = [0] * len(self.links)
+        for i, link in enumerate(self.links[1:], start=1):
+            depth[i] = depth[link.parent] + 1
+        levels = []
+        fixed_q = len(self.joints)  # fixed links read an extra, always-zero angle
+        for d in range(1, max(depth) + 1):
+            idx = [i for i in range(len(self.links)) if depth[i] == d]
+            links = [self.links[i] for i in idx]
+            k = np.array([_skew(link.axis) for link in links])
+            levels.append(
+                (
+                    np.array(idx),
+                    np.array([link.parent for link in links]),
+                    np.array([link.rotation for link in links]),
+                    np.array([link.translation for link in links]),
+                    k,
+                    k @ k,
+                    np.array([link.q_index if link.q_index >= 0 else fixed_q for link in links]),
+                )
+            )
+        return levels
+
+    def poses(self, q: Arr) -> tuple[Arr, Arr]:
+        """World rotations (N, P, 3, 3) and positions (N, P, 3) of every link for q (N, J).
+
+        Links of one depth are done together, so the cost is per tree level, not per link.
+        """
+        n = q.shape[0]
+        qx = np.concatenate([q, np.zeros((n, 1))], axis=1)
+        rot = np.empty((n, len(self.links), 3, 3))
+        pos = np.empty((n, len(self.links), 3))
+        rot[:, 0] = np.eye(3)
+        pos[:, 0] = 0.0
+        for idx, parents, fixed, trans, k, k2, q_idx in self._stacked:
+            angles = qx[:, q_idx][:, :, None, None]
+            turn = np.eye(3) + np.sin(angles) * k + (1.0 - np.cos(angles)) * k2
+            r_parent = rot[:, parents]
+            pos[:, idx] = pos[:, parents] + np.einsum("nlij,lj->nli", r_parent, trans)
+            rot[:, idx] = r_parent @ (fixed @ turn)
+        return rot, pos
