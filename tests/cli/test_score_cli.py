@@ -18,6 +18,9 @@ def run(*args: str) -> subprocess.CompletedProcess[str]:
         capture_output=True,
         text=True,
         timeout=60,
+        # Not the repository root, whose reactive_gest/ folder would shadow the installed
+        # package (and its folders mapped from modules/, protocols/, visualizer/).
+        cwd=Path(__file__).parent,
     )
 
 
