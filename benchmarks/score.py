@@ -54,13 +54,15 @@ def phrase(targets: int) -> m.Score:
     return m.Score("Phrase", tuple(parts))
 
 
-def best_of(repeats: int, fn: Callable[[], object]) -> tuple[float, float]:
-    times = []
+def best_of(repeats: int, fn: Callable[[], object]) -> tuple[float, float, float]:
+    """Best and median wall time, and best CPU time (steadier on a busy machine)."""
+    times, cpu = [], []
     for _ in range(repeats):
-        start = time.perf_counter()
+        start, start_cpu = time.perf_counter(), time.process_time()
         fn()
         times.append(time.perf_counter() - start)
-    return min(times), statistics.median(times)
+        cpu.append(time.process_time() - start_cpu)
+    return min(times), statistics.median(times), min(cpu)
 
 
 def main() -> None:
@@ -91,15 +93,18 @@ def main() -> None:
         "text_bytes": len(text.encode()),
         "json_bytes": len(wire),
         "grammar_build_s": round(build, 4),
-        **{f"{k}_s": {"min": round(a, 4), "median": round(b, 4)} for k, (a, b) in figures.items()},
+        **{
+            f"{k}_s": {"min": round(a, 4), "median": round(b, 4), "cpu_min": round(c, 4)}
+            for k, (a, b, c) in figures.items()
+        },
         "parse_targets_per_s": round(n_targets / figures["parse"][0]),
         "python": platform.python_version(),
         "machine": platform.machine(),
     }
     print(f"score: {n_targets} targets, {len(score.parts)} parts, {len(text) / 1e6:.2f} MB text")
     print(f"grammar build (once per process): {build * 1e3:.1f} ms")
-    for name, (best, median) in figures.items():
-        print(f"{name:9s} {best * 1e3:8.1f} ms  (median {median * 1e3:.1f})")
+    for name, (best, median, cpu) in figures.items():
+        print(f"{name:9s} {best * 1e3:8.1f} ms  (median {median * 1e3:.1f}, cpu {cpu * 1e3:.1f})")
     print(f"parse + validate: {n_targets / figures['parse'][0]:,.0f} targets/s")
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(json.dumps(result, indent=2) + "\n")

@@ -8,6 +8,7 @@ controller can run.
 
 from __future__ import annotations
 
+import gc
 from dataclasses import dataclass
 from functools import lru_cache
 from typing import Final, cast
@@ -27,6 +28,7 @@ from .validate import validate_score
 #: Longer texts are refused before parsing (about 100,000 targets; see docs).
 MAX_SCORE_CHARS: Final = 16 * 1024 * 1024
 SCORE_SUFFIX: Final = ".score"
+_GC_PAUSE_CHARS: Final = 100_000
 
 
 class ScoreError(QslError):
@@ -83,12 +85,19 @@ def read_score(text: str, source: str = "<string>", validate: bool = True) -> Pa
     padded = text if text.endswith("\n") else text + "\n"
     state = ParseState(source)
     token = CURRENT.set(state)
+    # A large file makes many small objects and no cycles: the collector's passes over
+    # them cost about a fifth of the parse, so it waits until the parse is done.
+    pause = len(text) > _GC_PAUSE_CHARS and gc.isenabled()
+    if pause:
+        gc.disable()
     try:
         score = cast(Score, _lark().parse(padded))
     except UnexpectedInput as exc:
         return ParsedScore(None, table, (explain(exc, source, text, _names()),))
     finally:
         CURRENT.reset(token)
+        if pause:
+            gc.enable()
     diagnostics = list(state.diagnostics)
     if validate and not diagnostics:
         diagnostics += validate_score(score, state.table)
