@@ -101,11 +101,14 @@ class Renderer:
         ctr.set_constant_z_far(20.0)
 
     def capture(self) -> Image:
-        """The current frame as (H, W, 3) uint8."""
-        self.vis.poll_events()
-        self.vis.update_renderer()
+        """The current frame as (H, W, 3) uint8.
+
+        One draw per frame: the read-back draws (do_render=True). Polling events and
+        update_renderer first would draw a second time; update_renderer alone, with a
+        read-back that does not draw, sometimes returns the previous frame.
+        """
         buf = np.asarray(self.vis.capture_screen_float_buffer(do_render=True))
-        return np.asarray(np.clip(buf * 255.0 + 0.5, 0, 255).astype(np.uint8))
+        return (buf * 255.0 + 0.5).astype(np.uint8)
 
     def poll(self) -> bool:
         """Process window events; False once a visible window was closed."""
