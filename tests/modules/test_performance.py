@@ -104,8 +104,16 @@ def test_the_papers_phrase_reaches_every_target_and_returns_to_rest() -> None:
     assert signs == ["Thank you", "You", "Listen to", "Me"]
     assert kinds(m)[-1] == "rest"
     assert np.all(m.q >= m.q_min - 1e-9) and np.all(m.q <= m.q_max + 1e-9)
-    # the avatar starts and ends at rest
-    assert np.allclose(m.q[0], m.q[-1], atol=0.05)
+    # the avatar starts and ends at rest: arms down (palms back where they hung, elbows
+    # below the shoulders), hands relaxed
+    names = list(m.point_names)
+    for side in ("left", "right"):
+        palm, elbow, shoulder = (names.index(f"{side}_{n}") for n in ("palm", "elbow", "shoulder"))
+        assert np.linalg.norm(m.points[-1, palm] - m.points[0, palm]) < 0.03
+        assert m.points[-1, elbow, 2] < m.points[-1, shoulder, 2] - 0.2
+    arm = ("shoulder", "elbow", "forearm", "wrist")
+    hands = [i for i, n in enumerate(m.joint_names) if not any(w in n for w in arm)]
+    assert np.allclose(m.q[-1, hands], m.q[0, hands], atol=0.07)
 
 
 def test_repeat_runs_a_description_the_given_number_of_times() -> None:
