@@ -6,7 +6,14 @@ from functools import cached_property
 
 import numpy as np
 
-from ..avatar import Avatar, SignSpace, hand_angles, orientation_target
+from ..avatar import (
+    Avatar,
+    SignSpace,
+    hand_angles,
+    metacarpus_direction,
+    orientation_target,
+    palm_normal,
+)
 from ..avatar.hand import REST_HAND
 from ..qsl import ast
 from ..score.model import Side, Vec3
@@ -43,6 +50,11 @@ class AvatarGeometry:
 
     def rest_hand(self) -> tuple[float, ...]:
         return tuple(float(a) for a in np.asarray(REST_HAND).reshape(-1))
+
+    def rest_orientation(self, side: Side) -> tuple[Vec3, Vec3]:
+        arm = self.avatar.arm(side)
+        rotation = arm.fk(arm.rest).rotation
+        return _vec(palm_normal(rotation)), _vec(metacarpus_direction(rotation))
 
     @cached_property
     def _rest_palms(self) -> dict[Side, Vec3]:

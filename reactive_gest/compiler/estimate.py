@@ -37,11 +37,31 @@ def estimate(
     nodes: Mapping[str, Node], root: str, timing: TimingModel, geometry: Geometry
 ) -> dict[str, Estimate]:
     leaves = [k for k, n in nodes.items() if n.track is not None]
-    durations = _leaf_durations(nodes, leaves, timing, geometry)
+    durations = _held_with_the_arm(nodes, _leaf_durations(nodes, leaves, timing, geometry))
     times = _Times(nodes, root, durations).all()
     leaves.sort(key=lambda k: times[k].start)
-    durations = _leaf_durations(nodes, leaves, timing, geometry)
+    durations = _held_with_the_arm(nodes, _leaf_durations(nodes, leaves, timing, geometry))
     return _Times(nodes, root, durations).all()
+
+
+def _held_with_the_arm(nodes: Mapping[str, Node], durations: dict[str, float]) -> dict[str, float]:
+    """An absolute orientation is held in the body frame while the arm moves: the wrist
+    settles into it only as the arm does, so it lasts at least as long as the movement
+    seq-gestems of its elementary gesture."""
+    out = dict(durations)
+    for key, node in nodes.items():
+        track = node.track
+        if track is None or node.parent is None or not track.chain.endswith("wrist"):
+            continue
+        if not any(
+            isinstance(t, OrientationTarget) and t.frame == "absolute" for t in track.targets
+        ):
+            continue
+        for sibling in nodes[node.parent].children:
+            other = nodes[sibling].track
+            if other is not None and other.chain.endswith("arm") and sibling in durations:
+                out[key] = max(out[key], durations[sibling])
+    return out
 
 
 def _leaf_durations(
@@ -71,8 +91,10 @@ def _track_time(track: Track, state: ChainState, timing: TimingModel, geo: Geome
             state[track.chain] = target.position
         elif isinstance(target, OrientationTarget):
             held = state.get(track.chain)
-            angle = _turn(held, target) if held else math.pi / 2
-            total += timing.orientation_time(angle, target.accuracy)
+            if held is None:
+                palm, metacarpus = geo.rest_orientation(side)
+                held = (*palm, *metacarpus)
+            total += timing.orientation_time(_turn(held, target), target.accuracy)
             state[track.chain] = (*target.palm, *target.metacarpus)
         elif isinstance(target, ConfigurationTarget):
             old = np.asarray(state.get(track.chain) or geo.rest_hand())
@@ -86,14 +108,20 @@ def _distance(a: tuple[float, ...], b: Vec3) -> float:
     return math.dist(a, b)
 
 
-def _angle(u: tuple[float, ...], v: tuple[float, ...]) -> float:
-    dot = sum(x * y for x, y in zip(u, v, strict=True))
-    norms = math.hypot(*u) * math.hypot(*v)
-    return math.acos(max(-1.0, min(1.0, dot / norms))) if norms > 0 else 0.0
+def _frame(palm: tuple[float, ...], metacarpus: tuple[float, ...]) -> np.ndarray:
+    """The hand frame (columns metacarpus, palm x metacarpus, palm), orthonormalised."""
+    z = np.asarray(palm, dtype=np.float64)
+    z = z / np.linalg.norm(z)
+    x = np.asarray(metacarpus, dtype=np.float64)
+    x = x - z * float(x @ z)
+    x = x / np.linalg.norm(x)
+    return np.stack([x, np.cross(z, x), z], axis=1)
 
 
 def _turn(before: tuple[float, ...], target: OrientationTarget) -> float:
-    return max(_angle(before[:3], target.palm), _angle(before[3:], target.metacarpus))
+    """The angle of the rotation from one hand frame to the other (rad)."""
+    r = _frame(before[:3], before[3:]).T @ _frame(target.palm, target.metacarpus)
+    return math.acos(max(-1.0, min(1.0, (float(np.trace(r)) - 1.0) / 2.0)))
 
 
 class _Times:

@@ -38,6 +38,8 @@ class Geometry(Protocol):
 
     def rest_hand(self) -> tuple[float, ...]: ...
 
+    def rest_orientation(self, side: Side) -> tuple[Vec3, Vec3]: ...
+
 
 class TimingModel(Protocol):
     """Durations (s) of the SMS's movements, as fitted on the SMS themselves."""

@@ -3,27 +3,14 @@ QSL under the virtual clock: timing through events, every target reached, determ
 
 from __future__ import annotations
 
-import asyncio
-from functools import cache
 from pathlib import Path
 
 import numpy as np
 import pytest
-from reactive_gest.modules.assembly import simulate
+from perform_helpers import performed
 from reactive_gest.visualizer.motion_file import Motion
 
-from reactive_gest.compiler.pipeline import prepare
-
 ROOT = Path(__file__).parents[2]
-
-
-@cache
-def performed(text: str, rate: float = 100.0) -> Motion:
-    path = Path(f"/tmp/reactive-gest-test-{abs(hash(text))}.qsl")
-    path.write_text(text)
-    prepared = prepare([str(path)])
-    assert prepared.score is not None, [prepared.render(d) for d in prepared.errors]
-    return asyncio.run(simulate(prepared.score, prepared.avatar, rate))
 
 
 def first(motion: Motion, kind: str, name: str) -> float:
