@@ -25,8 +25,8 @@ from typing import Any
 import numpy as np
 import zmq
 import zmq.asyncio
-from reactive_gest.protocols.messages import PoseFrame
 
+from reactive_gest.protocols.messages import PoseFrame
 from reactive_gest.runtime import (
     Broker,
     BrokerAddress,

@@ -21,6 +21,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+
 from reactive_gest.visualizer.camera import preset
 from reactive_gest.visualizer.character import Character
 from reactive_gest.visualizer.frames import FrameOptions, Scene, avatar_for, sample_q

@@ -9,6 +9,7 @@ import msgspec.inspect as mi
 import numpy as np
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
+
 from reactive_gest.protocols.schema import message_types
 
 _TEXT = st.text(st.characters(codec="utf-8", exclude_categories=("Cs",)), max_size=40)

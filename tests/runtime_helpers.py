@@ -11,8 +11,8 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from reactive_gest.protocols.messages import ChainState
 
+from reactive_gest.protocols.messages import ChainState
 from reactive_gest.runtime import Module, Tick
 
 LogEntry = tuple[int, str, str, int, tuple[float, ...]]

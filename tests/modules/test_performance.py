@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from perform_helpers import performed
+
 from reactive_gest.visualizer.motion_file import Motion
 
 ROOT = Path(__file__).parents[2]

@@ -7,11 +7,11 @@ import itertools
 import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
+
+from reactive_gest.control.targets import PositionTarget, SmsEvent
 from reactive_gest.modules.feeder import Feeder
 from reactive_gest.modules.tracks import loop_targets, segments, track_message
 from reactive_gest.protocols.codec import decode_frames, encode_frames
-
-from reactive_gest.control.targets import PositionTarget, SmsEvent
 from reactive_gest.score.model import (
     ConfigurationTarget,
     OrientationTarget,

@@ -10,6 +10,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from protocols_strategies import any_message
+
 from reactive_gest.protocols import codec
 from reactive_gest.protocols.codec import ProtocolError
 from reactive_gest.protocols.messages import Command, Perform, PoseFrame, Status

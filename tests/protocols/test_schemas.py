@@ -10,6 +10,7 @@ import msgspec
 import pytest
 from hypothesis import given, settings
 from protocols_strategies import any_message
+
 from reactive_gest.protocols import codec
 from reactive_gest.protocols.schema import render, schemas, tag
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
+
 from reactive_gest.protocols import topics
 
 WORD = st.from_regex(r"\A[a-z][a-z0-9\-]{0,6}\Z")

@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 import zmq
 import zmq.asyncio
-from reactive_gest.protocols.messages import PoseFrame
 
+from reactive_gest.protocols.messages import PoseFrame
 from reactive_gest.runtime import AddressError, Broker, BrokerAddress, Endpoint, Incoming
 from reactive_gest.runtime.wiring import wire
 

@@ -11,10 +11,10 @@ from pathlib import Path
 import pytest
 import zmq
 import zmq.asyncio
-from reactive_gest.protocols import codec
-from reactive_gest.protocols.messages import SystemEvent
 from runtime_helpers import TESTS, Counter, Doubler, Log, LogEntry, finish, spawn
 
+from reactive_gest.protocols import codec
+from reactive_gest.protocols.messages import SystemEvent
 from reactive_gest.runtime import Engine, JoinFailed, Module, ModuleFailed, VirtualClock
 
 

@@ -5,9 +5,9 @@ from __future__ import annotations
 import asyncio
 from pathlib import Path
 
-from reactive_gest.protocols.messages import SystemEvent
 from runtime_helpers import Counter, Log, finish, spawn
 
+from reactive_gest.protocols.messages import SystemEvent
 from reactive_gest.runtime import Engine, RealTimeClock, VirtualClock
 
 

@@ -6,8 +6,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from reactive_gest.visualizer.bvh import TO_BVH, UNITS, euler_zxy, write_bvh
 from visualizer_motions import phrase_motion
+
+from reactive_gest.visualizer.bvh import TO_BVH, UNITS, euler_zxy, write_bvh
 
 bvhio = pytest.importorskip("bvhio")
 

@@ -8,13 +8,14 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from visualizer_motions import phrase_motion
+
 from reactive_gest.visualizer.motion_file import (
     Motion,
     MotionFileError,
     read_motion,
     write_motion,
 )
-from visualizer_motions import phrase_motion
 
 ARRAYS = ("t", "q", "q_min", "q_max", "points", "palm_normal", "metacarpus", "locations")
 
