@@ -138,3 +138,31 @@ def test_the_motion_files_points_are_reproduced_from_q_by_an_independent_urdf_re
         robot.update_cfg({n: m.q[k, names.index(n)] for n in robot.actuated_joint_names})
         theirs = np.array([robot.get_transform(p, robot.base_link)[:3, 3] for p in m.point_names])
         assert np.max(np.abs(theirs - m.points[k])) < 1e-9
+
+
+PROGRESS = """
+begin gesture G
+  synchro1 at (50) % from shape B
+  parbegin elementary-gesture B right-arm
+    begin seq-gestem
+      pointing(point(right-forward-up, distal))
+    end seq-gestem
+  parend elementary-gesture
+  parbegin elementary-gesture left-arm
+    begin seq-gestem shape
+      configuration(fist)
+    end seq-gestem
+  parend elementary-gesture
+end gesture
+"""
+
+
+def test_synchro1_starts_when_its_reference_is_so_far_through_its_estimate() -> None:
+    from perform_helpers import prepared
+
+    m = performed(PROGRESS)
+    score = prepared(PROGRESS).score
+    assert score is not None
+    (b,) = [p for p in score.parts if p.name == "B"]
+    due = first(m, "started", "B") + 0.5 * b.estimate.duration
+    assert first(m, "started", "shape") == pytest.approx(due, abs=0.011)
