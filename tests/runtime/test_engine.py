@@ -6,9 +6,9 @@ import asyncio
 
 import numpy as np
 import pytest
-from reactive_gest.protocols.messages import ChainState
 from runtime_helpers import Counter, Doubler, Failing, Log, LogEntry
 
+from reactive_gest.protocols.messages import ChainState
 from reactive_gest.runtime import (
     Engine,
     Module,
