@@ -23,6 +23,7 @@ from .bus import Endpoint
 from .clock import Clock
 from .coordinator import ENGINE, Coordinator
 from .errors import ModuleFailed, RuntimeFailure
+from .loop_broker import LoopBroker
 from .module import Module
 from .runner import ModuleRunner
 from .tap import Tap
@@ -48,12 +49,13 @@ class Engine:
         if duplicates:
             raise ValueError(f"module names must be unique: {', '.join(duplicates)}")
         self.modules, self.clock = list(modules), clock
+        self._embedded = broker is None
         self._base = broker or f"inproc://bus-{uuid.uuid4().hex}"
         self._members = set(names)
         self._stall, self._join, self._hwm = stall_timeout, join_timeout, hwm
         self._liveness = liveness
         self._ctx: zmq.asyncio.Context | None = None
-        self._broker: Broker | None = None
+        self._broker: Broker | LoopBroker | None = None
         self._endpoints: list[Endpoint] = []
         self._tg: asyncio.TaskGroup | None = None
         self._coordinator: Coordinator | None = None
@@ -81,8 +83,7 @@ class Engine:
     async def __aenter__(self) -> Engine:
         self._ctx = zmq.asyncio.Context()
         try:
-            sync_ctx: zmq.Context[zmq.Socket[bytes]] = zmq.Context.shadow(self._ctx.underlying)
-            self._broker = Broker(sync_ctx, BrokerAddress.parse(self._base), hwm=self._hwm)
+            self._broker = self._make_broker(self._ctx)
             where = str(self._broker.address)
             self._coordinator = Coordinator(
                 self._endpoint(ENGINE),
@@ -155,6 +156,14 @@ class Engine:
         except RuntimeFailure:
             if graceful:
                 raise
+
+    def _make_broker(self, ctx: zmq.asyncio.Context) -> Broker | LoopBroker:
+        """On the loop for the private inproc bus; a thread when other processes join."""
+        address = BrokerAddress.parse(self._base)
+        if self._embedded:
+            return LoopBroker(ctx, address, hwm=self._hwm)
+        sync_ctx: zmq.Context[zmq.Socket[bytes]] = zmq.Context.shadow(ctx.underlying)
+        return Broker(sync_ctx, address, hwm=self._hwm)
 
     def _endpoint(self, name: str) -> Endpoint:
         assert self._ctx is not None and self._broker is not None

@@ -13,6 +13,7 @@ import zmq.asyncio
 
 from reactive_gest.protocols.messages import PoseFrame
 from reactive_gest.runtime import AddressError, Broker, BrokerAddress, Endpoint, Incoming
+from reactive_gest.runtime.loop_broker import LoopBroker
 from reactive_gest.runtime.wiring import wire
 
 
@@ -44,12 +45,20 @@ def test_bad_broker_addresses_say_what_is_wrong(bad: str, why: str) -> None:
         BrokerAddress.parse(bad)
 
 
-def on_bus(base: str, body: Callable[[zmq.asyncio.Context, BrokerAddress], object]) -> None:
-    """Run ``body`` with a broker on ``base`` and a context; everything closed afterwards."""
+def on_bus(
+    base: str, body: Callable[[zmq.asyncio.Context, BrokerAddress], object], on_loop: bool = False
+) -> None:
+    """Run ``body`` with a broker (a thread, or a task ``on_loop``) on ``base`` and a
+    context; everything closed afterwards."""
 
     async def main() -> None:
         ctx = zmq.asyncio.Context()
-        broker = Broker(zmq.Context.shadow(ctx.underlying), BrokerAddress.parse(base))
+        address = BrokerAddress.parse(base)
+        broker: Broker | LoopBroker = (
+            LoopBroker(ctx, address)
+            if on_loop
+            else Broker(zmq.Context.shadow(ctx.underlying), address)
+        )
         try:
             await body(ctx, broker.address)  # type: ignore[misc]
         finally:
@@ -68,8 +77,11 @@ async def receive_until(ep: Endpoint, want: int) -> list[Incoming]:
     return got
 
 
+@pytest.mark.parametrize("on_loop", [False, True], ids=["thread-broker", "loop-broker"])
 @pytest.mark.parametrize("transport", ["inproc", "ipc", "tcp"])
-def test_arrays_cross_the_broker_with_their_stamp(transport: str, ipc_dir: Path) -> None:
+def test_arrays_cross_the_broker_with_their_stamp(
+    transport: str, on_loop: bool, ipc_dir: Path
+) -> None:
     bases = {"inproc": "inproc://t", "ipc": f"ipc://{ipc_dir}/bus", "tcp": "tcp://127.0.0.1:*"}
     base = bases[transport]
 
@@ -90,7 +102,7 @@ def test_arrays_cross_the_broker_with_their_stamp(transport: str, ipc_dir: Path)
             a.close()
             b.close()
 
-    on_bus(base, body)
+    on_bus(base, body, on_loop)
 
 
 def test_garbage_from_a_raw_client_is_counted_and_the_subscriber_keeps_going() -> None:
