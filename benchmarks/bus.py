@@ -3,8 +3,9 @@
 Prints the figures and writes them as JSON (``--out``, default benchmarks/results/bus.json):
 - one-way latency through the broker, inproc (one process) and ipc (to another process),
   p50/p99, from the sender's perf_counter stamp (CLOCK_MONOTONIC, shared by processes);
-- messages per second, inproc, a 27-joint pose frame each;
-- virtual-clock cost of one tick per module (modules that do nothing but take part);
+- messages per second, inproc, a 27-joint pose frame each (both broker kinds);
+- virtual-clock cost of one tick per module (modules that do nothing but take part, and
+  modules that each publish a frame every other module takes), embedded engine;
 - real-time clock at 100 Hz with a few modules: tick lateness p50/p99 and CPU share.
 """
 
@@ -37,6 +38,7 @@ from reactive_gest.runtime import (
     Tick,
     VirtualClock,
 )
+from reactive_gest.runtime.loop_broker import LoopBroker
 from reactive_gest.runtime.wiring import wire
 
 Q = np.zeros(27)
@@ -47,17 +49,22 @@ def pct(values: list[float]) -> dict[str, float]:
     return {"p50_us": float(np.percentile(a, 50)), "p99_us": float(np.percentile(a, 99))}
 
 
-async def _pair(base: str) -> tuple[zmq.asyncio.Context, Broker, Endpoint, Endpoint]:
+async def _pair(
+    base: str, on_loop: bool = False
+) -> tuple[zmq.asyncio.Context, Broker | LoopBroker, Endpoint, Endpoint]:
     ctx = zmq.asyncio.Context()
-    broker = Broker(zmq.Context.shadow(ctx.underlying), BrokerAddress.parse(base))
+    address = BrokerAddress.parse(base)
+    broker: Broker | LoopBroker = (
+        LoopBroker(ctx, address) if on_loop else Broker(zmq.Context.shadow(ctx.underlying), address)
+    )
     a, b = Endpoint(ctx, broker.address, "a"), Endpoint(ctx, broker.address, "b")
     await wire(a, (), 5.0, base)
     await wire(b, ("pose",), 5.0, base)
     return ctx, broker, a, b
 
 
-async def latency_inproc(n: int) -> dict[str, float]:
-    ctx, broker, a, b = await _pair("inproc://bench")
+async def latency_inproc(n: int, on_loop: bool) -> dict[str, float]:
+    ctx, broker, a, b = await _pair("inproc://bench", on_loop)
     samples = []
     for i in range(n):
         a.publish("pose", PoseFrame(t=time.perf_counter(), seq=i, q=Q))
@@ -75,6 +82,7 @@ RECEIVER = """
 import asyncio, json, sys, time
 import zmq.asyncio
 from reactive_gest.runtime import BrokerAddress, Endpoint
+from reactive_gest.runtime.loop_broker import LoopBroker
 from reactive_gest.runtime.wiring import wire
 async def main():
     ctx = zmq.asyncio.Context()
@@ -118,8 +126,8 @@ async def latency_ipc(n: int, folder: Path) -> dict[str, float]:
     return pct(samples)
 
 
-async def throughput(n: int) -> float:
-    ctx, broker, a, b = await _pair("inproc://rate")
+async def throughput(n: int, on_loop: bool) -> float:
+    ctx, broker, a, b = await _pair("inproc://rate", on_loop)
     frame = PoseFrame(t=0.0, seq=0, q=Q)
     got = 0
     start = time.perf_counter()
@@ -151,9 +159,9 @@ class Chatty(Module):
         self.publish(f"state.{self.name}", PoseFrame(t=tick.t, seq=tick.index, q=Q))
 
 
-async def tick_cost(kind: type[Module], n_modules: int, ticks: int) -> float:
+async def tick_cost(kind: type[Module], n_modules: int, ticks: int, on_loop: bool = True) -> float:
     modules = [kind(f"m{i}") for i in range(n_modules)]
-    async with Engine(modules, VirtualClock(100.0)) as engine:
+    async with Engine(modules, VirtualClock(100.0), broker_on_loop=on_loop) as engine:
         await engine.run(10)
         start = time.perf_counter()
         await engine.run(ticks)
@@ -181,10 +189,13 @@ async def realtime(seconds: float, n_modules: int) -> dict[str, float]:
 async def main(quick: bool) -> dict[str, Any]:
     n = 500 if quick else 3000
     results: dict[str, Any] = {"machine": platform.platform(), "cpus": os.cpu_count()}
-    results["latency_inproc"] = await latency_inproc(n)
+    results["latency_inproc"] = await latency_inproc(n, on_loop=False)
+    results["latency_inproc_loop_broker"] = await latency_inproc(n, on_loop=True)
     with tempfile.TemporaryDirectory(prefix="rgb-", dir="/tmp") as folder:
         results["latency_ipc_process"] = await latency_ipc(n, Path(folder))
-    results["messages_per_s_inproc"] = await throughput(20_000 if quick else 100_000)
+    m = 20_000 if quick else 100_000
+    results["messages_per_s_inproc"] = await throughput(m, on_loop=False)
+    results["messages_per_s_inproc_loop_broker"] = await throughput(m, on_loop=True)
     ticks = 200 if quick else 1000
     results["virtual_tick_s"] = {
         f"{kind.__name__.lower()}_{m}": await tick_cost(kind, m, ticks)
@@ -197,17 +208,29 @@ async def main(quick: bool) -> dict[str, Any]:
 
 def report(r: dict[str, Any]) -> None:
     li, lp = r["latency_inproc"], r["latency_ipc_process"]
-    print(f"one-way latency inproc:  p50 {li['p50_us']:.0f} us  p99 {li['p99_us']:.0f} us")
+    ll = r["latency_inproc_loop_broker"]
+    print(
+        f"one-way latency inproc, thread broker:  p50 {li['p50_us']:.0f} us  "
+        f"p99 {li['p99_us']:.0f} us"
+    )
+    print(
+        f"one-way latency inproc, loop broker:  p50 {ll['p50_us']:.0f} us  "
+        f"p99 {ll['p99_us']:.0f} us"
+    )
     print(
         f"one-way latency ipc (other process):  p50 {lp['p50_us']:.0f} us  "
         f"p99 {lp['p99_us']:.0f} us"
     )
-    print(f"throughput inproc: {r['messages_per_s_inproc']:.0f} messages/s")
+    print(
+        f"throughput inproc: {r['messages_per_s_inproc']:.0f} messages/s (thread broker), "
+        f"{r['messages_per_s_inproc_loop_broker']:.0f} (loop broker)"
+    )
     for key, s in r["virtual_tick_s"].items():
         kind, m = key.rsplit("_", 1)
+        t = r["virtual_tick_s_thread_broker"][key]
         print(
             f"virtual tick, {m:>2} {kind} modules: {s * 1e6:7.0f} us/tick  "
-            f"{s * 1e6 / int(m):6.0f} us per module"
+            f"{s * 1e6 / int(m):6.0f} us per module  (thread broker {t * 1e6:7.0f} us/tick)"
         )
     rt = r["realtime_100hz"]
     print(

@@ -43,13 +43,14 @@ class Engine:
         join_timeout: float = 10.0,
         liveness: float = 2.0,
         hwm: int = DEFAULT_HWM,
+        broker_on_loop: bool | None = None,
     ) -> None:
         names = [m.name for m in modules] + list(remote)
         duplicates = sorted({n for n in names if names.count(n) > 1})
         if duplicates:
             raise ValueError(f"module names must be unique: {', '.join(duplicates)}")
         self.modules, self.clock = list(modules), clock
-        self._embedded = broker is None
+        self._on_loop = broker is None if broker_on_loop is None else broker_on_loop
         self._base = broker or f"inproc://bus-{uuid.uuid4().hex}"
         self._members = set(names)
         self._stall, self._join, self._hwm = stall_timeout, join_timeout, hwm
@@ -158,9 +159,10 @@ class Engine:
                 raise
 
     def _make_broker(self, ctx: zmq.asyncio.Context) -> Broker | LoopBroker:
-        """On the loop for the private inproc bus; a thread when other processes join."""
+        """On the loop for the private inproc bus, a thread for an ipc/tcp address (unless
+        ``broker_on_loop`` says otherwise)."""
         address = BrokerAddress.parse(self._base)
-        if self._embedded:
+        if self._on_loop:
             return LoopBroker(ctx, address, hwm=self._hwm)
         sync_ctx: zmq.Context[zmq.Socket[bytes]] = zmq.Context.shadow(ctx.underlying)
         return Broker(sync_ctx, address, hwm=self._hwm)
