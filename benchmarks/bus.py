@@ -202,6 +202,11 @@ async def main(quick: bool) -> dict[str, Any]:
         for kind in (Idle, Chatty)
         for m in (1, 4, 16)
     }
+    results["virtual_tick_s_thread_broker"] = {
+        f"{kind.__name__.lower()}_{m}": await tick_cost(kind, m, ticks, on_loop=False)
+        for kind in (Idle, Chatty)
+        for m in (1, 4, 16)
+    }
     results["realtime_100hz"] = await realtime(2.0 if quick else 10.0, 4)
     return results
 
