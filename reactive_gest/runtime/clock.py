@@ -2,14 +2,16 @@
 
 Modules see only `Tick` (index, t = index / rate): the same module code runs under both.
 The real-time clock is one master task: it sleeps until shortly before each deadline and
-then spins (yielding to the loop) to it, because a plain ``asyncio.sleep`` wakes up to a
-few milliseconds late. The spin margin adapts to how late the sleeps have been.
+then spins (yielding to the loop) to it. The sleep is a ``time.sleep`` on a helper thread
+(the loop's own timers wake about 2 ms late here: epoll rounds up to whole milliseconds),
+and the spin margin adapts to how late those sleeps have been.
 """
 
 from __future__ import annotations
 
 import asyncio
 import time
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from typing import Literal, Protocol
 
@@ -94,7 +96,7 @@ class RealTimeClock:
 
     kind: Literal["real"] = "real"
 
-    def __init__(self, rate_hz: float, *, spin_min: float = 2e-4, spin_max: float = 3e-3) -> None:
+    def __init__(self, rate_hz: float, *, spin_min: float = 2e-4, spin_max: float = 1.5e-3) -> None:
         self.rate_hz = _check_rate(rate_hz)
         self._spin_min, self._spin_max = spin_min, spin_max
         self._spin = spin_max
@@ -103,6 +105,7 @@ class RealTimeClock:
         self._over = np.zeros(_WINDOW)
         self._n = 0
         self._skipped = 0
+        self._sleeper = ThreadPoolExecutor(1, thread_name_prefix="clock")
 
     def start(self) -> None:
         self._t0 = time.perf_counter()
@@ -117,7 +120,7 @@ class RealTimeClock:
         deadline = self._t0 + index * period
         nap = deadline - now - self._spin
         if nap > 0:
-            await asyncio.sleep(nap)
+            await asyncio.get_running_loop().run_in_executor(self._sleeper, time.sleep, nap)
             self._over[self._n % _WINDOW] = time.perf_counter() - (now + nap)
         while time.perf_counter() < deadline:
             await asyncio.sleep(0)
