@@ -18,11 +18,11 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from .arm_command import ArmInputs, arm_command
 from .bell import Bell
 from .chain import ORIENTATION_JOINTS, POSITION_JOINTS, ArmLike, arm_kinematics
 from .errors import ControlError
 from .filter import JointFilter
-from .limits import constraint_weights, damped_inverse_apply
 from .params import ArmParams
 from .sequence import Sequencer
 from .targets import PositionTarget, SmsEvent
@@ -68,6 +68,8 @@ class ArmSms:
         self._filter = JointFilter(q[POSITION_JOINTS], loop.omega)
         self._lo4 = self._lower[POSITION_JOINTS]
         self._hi4 = self._upper[POSITION_JOINTS]
+        self._lo4_list: list[float] = self._lo4.tolist()
+        self._hi4_list: list[float] = self._hi4.tolist()
         posture = self._p.posture or NATURAL_POSTURE
         self._posture = np.clip(np.array(posture, dtype=np.float64), self._lo4, self._hi4)
         rest = np.array(chain.rest, dtype=np.float64)
@@ -137,41 +139,26 @@ class ArmSms:
         self._jp = jp
         events = self._seq.update(self._t, self._dist, x)
         leg = self._seq.leg(self._t)
-        loop = self._p.loop
         p = self._p
         f = self._filter
-        j = jp[:, POSITION_JOINTS]
-        e = x - leg.goal
-        ep = e + loop.lead * (j @ f.v)
-        if leg.movement is not None:
-            # the bell reads the distance to the reachable point nearest the goal, so a
-            # target out of reach is approached at the pace of what can be covered
-            rp = x - self._proxy(leg.goal) + (ep - e)
-            dp = float(np.sqrt(rp @ rp))
-            if dp > leg.movement.distance:
-                self._seq.stretch(dp)
-            norm = float(np.sqrt(ep @ ep))
-            speed = min(self._bell.speed(leg.movement, dp), p.max_hand_speed)
-            xd = ep * (-speed / norm) if norm > 1e-12 else np.zeros(3)
-        else:
-            xd = -loop.track_gain * ep
         age = self._t - self._carry_t
-        if age < 6.0 * p.carry_time:
-            xd = xd + self._carry * math.exp(-age / p.carry_time)
-        if leg.movement is None or age < 6.0 * p.carry_time:
-            fast = float(np.sqrt(xd @ xd))
-            if fast > p.max_hand_speed:
-                xd *= p.max_hand_speed / fast
-        c = constraint_weights(f.q, -(j.T @ e), self._lo4, self._hi4, self._p.limit_margin)
-        jc = j * c
-        # task and posture in one solve: pull + C J^T (J C J^T + mu^2)^-1 (xd - J pull)
-        pull = (self._p.posture_gain * c) * (self._posture_for(leg.goal) - f.q)
-        if self._seq.done:
-            pull *= 0.0  # holding: the posture stays as the movement left it
-        qd = pull + damped_inverse_apply(
-            jc, j, p.damping, xd - j @ pull, p.singular_damping, p.manipulability
+        fade = math.exp(-age / p.carry_time) if age < 6.0 * p.carry_time else 0.0
+        goal = leg.goal
+        inputs = ArmInputs(
+            x.tolist(),
+            goal.tolist(),
+            self._proxy(goal).tolist(),
+            jp[:, POSITION_JOINTS].tolist(),
+            f.q.tolist(),
+            f.v.tolist(),
+            self._posture_for(goal).tolist(),
+            (self._carry * fade).tolist() if fade > 0.0 else None,
+            self._seq.done,
         )
-        np.clip(qd, -loop.max_speed, loop.max_speed, out=qd)
+        cmd, dp = arm_command(inputs, leg.movement, self._bell, p, self._lo4_list, self._hi4_list)
+        if leg.movement is not None and dp > leg.movement.distance:
+            self._seq.stretch(dp)
+        qd = np.array(cmd)
         f.step(qd, dt)
         f.clamp(self._lo4, self._hi4)
         self._t += dt

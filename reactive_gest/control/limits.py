@@ -45,6 +45,24 @@ def damped_inverse_apply(
     by its adjugate in plain floats, several times faster than a general solver here.
     """
     (a, b, c), (_, d, e), (_, _, f) = (jc @ j.T).tolist()
+    w = solve_damped3(a, b, c, d, e, f, v.tolist(), damping, singular, threshold)
+    out: Array = jc.T @ np.array(w)
+    return out
+
+
+def solve_damped3(
+    a: float,
+    b: float,
+    c: float,
+    d: float,
+    e: float,
+    f: float,
+    v: list[float],
+    damping: float,
+    singular: float,
+    threshold: float,
+) -> tuple[float, float, float]:
+    """(A + mu^2 I)^-1 v for the symmetric A = [[a, b, c], [b, d, e], [c, e, f]]."""
     mu2 = damping * damping
     if singular > 0.0:
         det0 = a * (d * f - e * e) - b * (b * f - c * e) + c * (b * e - c * d)
@@ -57,13 +75,9 @@ def damped_inverse_apply(
     c00, c01, c02 = d * f - e * e, c * e - b * f, b * e - c * d
     c11, c12, c22 = a * f - c * c, b * c - a * e, a * d - b * b
     det = a * c00 + b * c01 + c * c02
-    x, y, z = v.tolist()
-    w = np.array(
-        (
-            (c00 * x + c01 * y + c02 * z) / det,
-            (c01 * x + c11 * y + c12 * z) / det,
-            (c02 * x + c12 * y + c22 * z) / det,
-        )
+    x, y, z = v
+    return (
+        (c00 * x + c01 * y + c02 * z) / det,
+        (c01 * x + c11 * y + c12 * z) / det,
+        (c02 * x + c12 * y + c22 * z) / det,
     )
-    out: Array = jc.T @ w
-    return out

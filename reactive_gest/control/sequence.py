@@ -98,6 +98,10 @@ class Sequencer:
         self._points: Array = np.zeros((1, 1))
         self._ptimes: Array = np.zeros(1)
         self._pwin: Array = np.ones(1)
+        self._ptimes_list: list[float] = []
+        self._pwin_list: list[float] = []
+        self._points_list: list[list[float]] = []
+        self._small = True
 
     @property
     def index(self) -> int:
@@ -134,6 +138,10 @@ class Sequencer:
         self._points = np.vstack((self._start[None, :], self._goals))
         self._ptimes = np.array([0.0, *self._times])
         self._pwin = np.array([self._windows[0] if self._windows else 1.0, *self._windows])
+        self._ptimes_list: list[float] = self._ptimes.tolist()
+        self._pwin_list: list[float] = self._pwin.tolist()
+        self._points_list: list[list[float]] = self._points.tolist()
+        self._small = self._points.shape[1] <= 10
         self._offset = self._blend(0.0, 0) - self._start if self._co else self._start * 0.0
         self._begin(distance, t)
 
@@ -189,7 +197,9 @@ class Sequencer:
         # the pull starts where the chain is: the blend's offset at s = 0 fades out with
         # the start point's own weight, so the target of the loop does not jump
         fade = math.exp(-((s / self._windows[0]) ** 2))
-        return Leg(goal - self._offset * fade, i, None, self._serial)
+        if fade > 1e-9:
+            goal = goal - self._offset * fade
+        return Leg(goal, i, None, self._serial)
 
     def _blend(self, s: float, i: int) -> Array:
         """Eq. (2)'s weighted sum over the targets whose times are near s.
@@ -201,6 +211,8 @@ class Sequencer:
         """
         k = bisect.bisect_left(self._times, s) + 1  # rows of the tables: start first
         lo, hi = max(k - _REACH, 0), min(k + _REACH, len(self._ptimes))
+        if self._small:  # a few short rows: plain floats beat numpy's per-call cost
+            return self._blend_floats(s, lo, hi, i)
         lam = np.exp(-(((s - self._ptimes[lo:hi]) / self._pwin[lo:hi]) ** 2))
         total = float(lam.sum())
         if total < 1e-12:  # far past the last time: the last target alone
@@ -215,6 +227,24 @@ class Sequencer:
         m = self._movement
         if m is not None and distance > m.distance and not self.done:
             self._movement = dataclasses.replace(m, distance=distance)
+
+    def _blend_floats(self, s: float, lo: int, hi: int, i: int) -> Array:
+        times, wins, rows = self._ptimes_list, self._pwin_list, self._points_list
+        total = 0.0
+        acc = [0.0] * len(rows[0])
+        for r in range(lo, hi):
+            z = (s - times[r]) / wins[r]
+            lam = math.exp(-z * z)
+            if lam < 1e-300:
+                continue
+            total += lam
+            row = rows[r]
+            for c in range(len(acc)):
+                acc[c] += lam * row[c]
+        if total < 1e-12:
+            last: Array = self._goals[min(i, len(self._acc) - 1)]
+            return last
+        return np.array([a / total for a in acc])
 
     def update(self, t: float, distance: Distance, here: Array | None = None) -> list[SmsEvent]:
         """Check the state at time t against the current target; advance and report.
