@@ -138,9 +138,9 @@ class Sequencer:
         self._points = np.vstack((self._start[None, :], self._goals))
         self._ptimes = np.array([0.0, *self._times])
         self._pwin = np.array([self._windows[0] if self._windows else 1.0, *self._windows])
-        self._ptimes_list: list[float] = self._ptimes.tolist()
-        self._pwin_list: list[float] = self._pwin.tolist()
-        self._points_list: list[list[float]] = self._points.tolist()
+        self._ptimes_list = self._ptimes.tolist()
+        self._pwin_list = self._pwin.tolist()
+        self._points_list = self._points.tolist()
         self._small = self._points.shape[1] <= 10
         self._offset = self._blend(0.0, 0) - self._start if self._co else self._start * 0.0
         self._begin(distance, t)
