@@ -27,7 +27,7 @@ DT = 0.01
 
 
 def _busy_avatar() -> AvatarSms:
-    """Every chain with a long coarticulated sequence (about a minute of motion)."""
+    """Every chain with a long coarticulated sequence (a few minutes of motion)."""
     avatar = load_avatar()
     body = AvatarSms(avatar, palm_normal, metacarpus_direction)
     for side in SIDES:
@@ -37,27 +37,27 @@ def _busy_avatar() -> AvatarSms:
             PositionTarget(
                 tuple(centre + 0.1 * np.array((math.cos(a), 0.0, math.sin(a)))), 0.03, 0.12
             )
-            for a in np.linspace(0.0, 32 * math.pi, 256)
+            for a in np.linspace(0.0, 128 * math.pi, 1024)
         ]
         body.set_targets(f"{side}-arm", ring, True)
         palms = ((0.0, 0.0, -1.0), (-sign, 0.0, 0.0))
         turn = [
             OrientationTarget(palms[k % 2], (0.0, 1.0, 0.0), "absolute", 0.05, 0.12)
-            for k in range(60)
+            for k in range(400)
         ]
         body.set_targets(f"{side}-wrist", turn, True)
         hand = body.hands[side].q
-        shape = [ConfigurationTarget(tuple(hand + 0.4 * (k % 2)), 0.05, 0.12) for k in range(80)]
+        shape = [ConfigurationTarget(tuple(hand + 0.4 * (k % 2)), 0.05, 0.12) for k in range(600)]
         body.set_targets(f"{side}-hand", shape, True)
     return body
 
 
-def _per_step(step: object, n: int) -> float:
-    fn = step  # a bound method taking dt
-    t0 = time.perf_counter()
+def _per_step(step: object, n: int, clock: object = time.perf_counter) -> float:
+    fn, now = step, clock  # a bound method taking dt; a clock
+    t0 = now()  # type: ignore[operator]
     for _ in range(n):
         fn(DT)  # type: ignore[operator]
-    return (time.perf_counter() - t0) / n
+    return (now() - t0) / n  # type: ignore[operator]
 
 
 def main() -> None:
@@ -71,6 +71,7 @@ def main() -> None:
     for _ in range(50):
         body.step(DT)
     full = [_per_step(body.step, args.steps) for _ in range(args.repeats)]
+    cpu = [_per_step(body.step, args.steps, time.process_time) for _ in range(args.repeats)]
     busy = not body.idle
 
     chain = load_avatar().arm("right")
@@ -90,6 +91,7 @@ def main() -> None:
     best = min(full)
     figures = {
         "full_avatar_step_us": {"best": best * 1e6, "median": statistics.median(full) * 1e6},
+        "full_avatar_step_cpu_us": {"best": min(cpu) * 1e6, "median": statistics.median(cpu) * 1e6},
         "real_time_factor_at_100hz": DT / best,
         "all_chains_busy_to_the_end": busy,
         "arm_sms_step_us": arm_only * 1e6,
