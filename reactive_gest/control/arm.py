@@ -75,11 +75,15 @@ class ArmSms:
         rest = np.array(chain.rest, dtype=np.float64)
         self._rest4 = np.clip(rest[POSITION_JOINTS], self._lo4, self._hi4)
         self._rest_palm = np.asarray(chain.fk(rest).position, dtype=np.float64)
+        self._rest_palm_list: list[float] = self._rest_palm.tolist()
+        self._rest4_list: list[float] = self._rest4.tolist()
+        self._posture_list: list[float] = self._posture.tolist()
         self._bell = Bell(loop.bell)
         self._seq = Sequencer(self._bell, loop.sequence)
         reach = getattr(chain, "reach", None)
         self._reach: float | None = None if reach is None else float(reach)
         self._shoulder = np.asarray(getattr(chain, "shoulder", np.zeros(3)), dtype=np.float64)
+        self._shoulder_list: list[float] = self._shoulder.tolist()
         self._seq.plan_distance = self._plan_dist
         self._seq.plan_speed = self._speed_towards
         self._jp = np.zeros((3, 7))
@@ -147,11 +151,11 @@ class ArmSms:
         inputs = ArmInputs(
             x.tolist(),
             goal.tolist(),
-            self._proxy(goal).tolist(),
+            self._proxy_list(goal),
             jp[:, POSITION_JOINTS].tolist(),
             f.q.tolist(),
             f.v.tolist(),
-            self._posture_for(goal).tolist(),
+            self._posture_for(goal),
             (self._carry * fade).tolist() if fade > 0.0 else None,
             self._seq.done,
         )
@@ -184,14 +188,14 @@ class ArmSms:
         self._carry = v - (along / n) * to if n > 1e-12 else v
         self._carry_t = self._t
 
-    def _posture_for(self, goal: Array) -> Array:
+    def _posture_for(self, goal: Array) -> list[float]:
         """The posture the redundancy resolves towards for a hand goal: the natural signing
         posture in the sign space, the rest posture (arm hanging) for a goal at the hand's
         rest position, blended over the `_REST_BLEND` metres between."""
-        d = self._rest_palm - goal
-        w = min(float(np.sqrt(d @ d)) / _REST_BLEND, 1.0)
-        out: Array = self._rest4 + w * (self._posture - self._rest4)
-        return out
+        gx, gy, gz = goal.tolist()
+        rx, ry, rz = self._rest_palm_list
+        w = min(math.sqrt((rx - gx) ** 2 + (ry - gy) ** 2 + (rz - gz) ** 2) / _REST_BLEND, 1.0)
+        return [r + w * (n - r) for r, n in zip(self._rest4_list, self._posture_list, strict=True)]
 
     def _speed_towards(self, goal: Array) -> float:
         """The palm's current speed along the direction to `goal` (m/s)."""
@@ -205,6 +209,19 @@ class ArmSms:
     def _plan_dist(self, goal: Array) -> float:
         d = self._x - self._proxy(goal)
         return float(np.sqrt(d @ d))
+
+    def _proxy_list(self, goal: Array) -> list[float]:
+        """`_proxy` in plain floats."""
+        g: list[float] = goal.tolist()
+        if self._reach is None:
+            return g
+        sx, sy, sz = self._shoulder_list
+        rx, ry, rz = g[0] - sx, g[1] - sy, g[2] - sz
+        n = math.sqrt(rx * rx + ry * ry + rz * rz)
+        if n <= self._reach:
+            return g
+        k = self._reach / n
+        return [sx + k * rx, sy + k * ry, sz + k * rz]
 
     def _proxy(self, goal: Array) -> Array:
         """The goal, or the point of the reach sphere towards it if it lies beyond."""

@@ -109,6 +109,12 @@ class JointFilter:
     def clamp(self, lower: Array, upper: Array) -> None:
         """Hold the joint limits: a joint on a limit keeps no velocity into it."""
         x = self.x
+        if x.shape[1] <= 4:  # a few joints: plain floats
+            q = x[0].tolist()
+            if all(
+                lo <= v <= hi for v, lo, hi in zip(q, lower.tolist(), upper.tolist(), strict=True)
+            ):
+                return
         low = x[0] < lower
         high = x[0] > upper
         if low.any() or high.any():

@@ -25,7 +25,7 @@ from collections.abc import Sequence
 import numpy as np
 import numpy.typing as npt
 
-from .bell import Bell, Movement
+from .bell import Bell
 from .chain import ORIENTATION_JOINTS, POSITION_JOINTS, ArmLike, arm_kinematics
 from .errors import ControlError
 from .filter import JointFilter
@@ -34,6 +34,7 @@ from .params import WristParams
 from .rotation import DirectionOf, hand_axes, rotation_error, target_rotation
 from .sequence import Sequencer
 from .targets import OrientationTarget, SmsEvent
+from .wrist_command import absolute_command, relative_command, rotation_vector, target_frame
 
 Array = npt.NDArray[np.float64]
 _SOLVE_ITERATIONS = 30
@@ -69,7 +70,10 @@ class WristSms:
         self._bell = Bell(self._p.loop.bell)
         self._seq = Sequencer(self._bell, self._p.loop.sequence)
         self._frames: list[bool] = []
-        self._arm_prev = self._full[POSITION_JOINTS].copy()
+        self._arm_prev: list[float] = self._full[POSITION_JOINTS].tolist()
+        self._axes_list: list[list[float]] = self._axes.tolist()
+        self._lo_list: list[float] = self._lo.tolist()
+        self._hi_list: list[float] = self._hi.tolist()
         self._arm_seen = False
         self._t = 0.0
         self._rot = np.asarray(chain.fk(self._full).rotation, dtype=np.float64)
@@ -137,22 +141,30 @@ class WristSms:
         leg = self._seq.leg(self._t)
         loop = self._p.loop
         f = self._filter
-        j = jw[:, ORIENTATION_JOINTS]
-        arm_now = self._full[POSITION_JOINTS].copy()
-        arm_rate = (arm_now - self._arm_prev) / dt if self._arm_seen else np.zeros(4)
+        arm_now = self._full[POSITION_JOINTS].tolist()
+        prev = self._arm_prev
+        if self._arm_seen:
+            arm_rate = [(arm_now[k] - prev[k]) / dt for k in range(4)]
+        else:
+            arm_rate = [0.0, 0.0, 0.0, 0.0]
         self._arm_prev, self._arm_seen = arm_now, True
-        if self._absolute(leg.goal):
+        goal = leg.goal.tolist()
+        q, v = f.q.tolist(), f.v.tolist()
+        if goal[9] > 0.5:
             # feedback on the hand frame's error, plus feedforward cancelling the turn the
             # arm gives the hand (the arm's rate estimated from its last two postures)
-            arm_turn = jw[:, POSITION_JOINTS] @ arm_rate
-            e = rotation_error(rotation, self._target_frame(leg.goal))
-            ep = e - loop.lead * (j @ f.v + arm_turn)
-            w = self._command(leg.movement, ep) - arm_turn
-            c = constraint_weights(f.q, j.T @ e, self._lo, self._hi, self._p.limit_margin)
-            qd = damped_inverse_apply(j * c, j, self._p.damping, w)
+            current = rotation.tolist()
+            aim = target_frame(goal, self._axes_list)
+            e = rotation_vector(current, aim)
+            if e is None:  # half a turn: the array form finds the axis
+                e = rotation_error(rotation, np.array(aim)).tolist()
+            cmd = absolute_command(
+                e, jw.tolist(), q, v, arm_rate, leg.movement, self._bell, self._p,
+                self._lo_list, self._hi_list,
+            )  # fmt: skip
         else:
-            ep = (leg.goal[6:9] - f.q) - loop.lead * f.v
-            qd = self._command(leg.movement, ep, inf_norm=True)
+            cmd = relative_command(goal, q, v, leg.movement, self._bell, self._p)
+        qd = np.array(cmd)
         np.clip(qd, -loop.max_speed, loop.max_speed, out=qd)
         f.step(qd, dt)
         f.clamp(self._lo, self._hi)
@@ -160,14 +172,6 @@ class WristSms:
         return events
 
     # -- internals ------------------------------------------------------------------
-    def _command(self, movement: Movement | None, ep: Array, inf_norm: bool = False) -> Array:
-        if movement is None:
-            return self._p.loop.track_gain * ep
-        d = float(np.max(np.abs(ep))) if inf_norm else float(np.sqrt(ep @ ep))
-        if d < 1e-12:
-            return np.zeros(3)
-        return ep * (self._bell.speed(movement, d) / d)
-
     @staticmethod
     def _absolute(goal: Array) -> bool:
         return bool(goal[9] > 0.5)
