@@ -51,6 +51,7 @@ class Renderer:
         self.lines = o3d.geometry.LineSet()
         self._has_mesh = self._has_lines = False
         self._triangles: NDArray[np.int32] | None = None
+        self._camera: Camera | None = None
 
     def set_mesh(self, posed: PosedMesh, triangles: NDArray[Any], colors: Arr) -> None:
         """Show a posed mesh; topology and colours are uploaded again only when they change."""
@@ -67,6 +68,8 @@ class Renderer:
         if not self._has_mesh:
             self.vis.add_geometry(self.mesh, reset_bounding_box=True)
             self._has_mesh = True
+            if self._camera is not None:  # adding the first geometry resets the view
+                self.set_camera(self._camera)
         else:
             self.vis.update_geometry(self.mesh)
 
@@ -83,6 +86,8 @@ class Renderer:
             self.vis.update_geometry(self.lines)
 
     def set_camera(self, camera: Camera) -> None:
+        """Look through ``camera`` (kept, and applied again if the view is reset)."""
+        self._camera = camera
         o3d = self.o3d
         params = o3d.camera.PinholeCameraParameters()
         f = camera.focal(self.height)
@@ -96,11 +101,14 @@ class Renderer:
         ctr.set_constant_z_far(20.0)
 
     def capture(self) -> Image:
-        """The current frame as (H, W, 3) uint8."""
-        self.vis.poll_events()
-        self.vis.update_renderer()
+        """The current frame as (H, W, 3) uint8.
+
+        One draw per frame: the read-back draws (do_render=True). Polling events and
+        update_renderer first would draw a second time; update_renderer alone, with a
+        read-back that does not draw, sometimes returns the previous frame.
+        """
         buf = np.asarray(self.vis.capture_screen_float_buffer(do_render=True))
-        return np.asarray(np.clip(buf * 255.0 + 0.5, 0, 255).astype(np.uint8))
+        return (buf * 255.0 + 0.5).astype(np.uint8)
 
     def poll(self) -> bool:
         """Process window events; False once a visible window was closed."""

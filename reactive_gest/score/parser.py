@@ -8,6 +8,7 @@ controller can run.
 
 from __future__ import annotations
 
+import gc
 from dataclasses import dataclass
 from functools import lru_cache
 from typing import Final, cast
@@ -17,6 +18,7 @@ from lark.exceptions import UnexpectedInput
 from lark.lexer import PatternStr
 
 from ..qsl.diagnostics import Diagnostic, QslError, error, point_span
+from .comments import Comments, collect_comments
 from .locate import SpanTable
 from .model import Score
 from .syntax import Names, explain
@@ -26,6 +28,7 @@ from .validate import validate_score
 #: Longer texts are refused before parsing (about 100,000 targets; see docs).
 MAX_SCORE_CHARS: Final = 16 * 1024 * 1024
 SCORE_SUFFIX: Final = ".score"
+_GC_PAUSE_CHARS: Final = 100_000
 
 
 class ScoreError(QslError):
@@ -59,6 +62,12 @@ class ParsedScore:
     score: Score | None
     spans: SpanTable
     diagnostics: tuple[Diagnostic, ...]
+    text: str = ""
+
+    @property
+    def comments(self) -> Comments:
+        """The text's comments, placed for :func:`format_score`."""
+        return collect_comments(self.text, self.spans)
 
     @property
     def ok(self) -> bool:
@@ -76,18 +85,23 @@ def read_score(text: str, source: str = "<string>", validate: bool = True) -> Pa
     padded = text if text.endswith("\n") else text + "\n"
     state = ParseState(source)
     token = CURRENT.set(state)
+    # A large file makes many small objects and no cycles: the collector's passes over
+    # them cost about a fifth of the parse, so it waits until the parse is done.
+    pause = len(text) > _GC_PAUSE_CHARS and gc.isenabled()
+    if pause:
+        gc.disable()
     try:
         score = cast(Score, _lark().parse(padded))
     except UnexpectedInput as exc:
         return ParsedScore(None, table, (explain(exc, source, text, _names()),))
     finally:
         CURRENT.reset(token)
+        if pause:
+            gc.enable()
     diagnostics = list(state.diagnostics)
-    if diagnostics:
-        return ParsedScore(score, state.table, tuple(diagnostics))
-    if validate:
+    if validate and not diagnostics:
         diagnostics += validate_score(score, state.table)
-    return ParsedScore(score, state.table, tuple(diagnostics))
+    return ParsedScore(score, state.table, tuple(diagnostics), text)
 
 
 def parse_score(text: str, source: str = "<string>", validate: bool = True) -> Score:

@@ -104,8 +104,16 @@ def test_the_papers_phrase_reaches_every_target_and_returns_to_rest() -> None:
     assert signs == ["Thank you", "You", "Listen to", "Me"]
     assert kinds(m)[-1] == "rest"
     assert np.all(m.q >= m.q_min - 1e-9) and np.all(m.q <= m.q_max + 1e-9)
-    # the avatar starts and ends at rest
-    assert np.allclose(m.q[0], m.q[-1], atol=0.05)
+    # the avatar starts and ends at rest: arms down (palms back where they hung, elbows
+    # below the shoulders), hands relaxed
+    names = list(m.point_names)
+    for side in ("left", "right"):
+        palm, elbow, shoulder = (names.index(f"{side}_{n}") for n in ("palm", "elbow", "shoulder"))
+        assert np.linalg.norm(m.points[-1, palm] - m.points[0, palm]) < 0.03
+        assert m.points[-1, elbow, 2] < m.points[-1, shoulder, 2] - 0.2
+    arm = ("shoulder", "elbow", "forearm", "wrist")
+    hands = [i for i, n in enumerate(m.joint_names) if not any(w in n for w in arm)]
+    assert np.allclose(m.q[-1, hands], m.q[0, hands], atol=0.07)
 
 
 def test_repeat_runs_a_description_the_given_number_of_times() -> None:
@@ -124,3 +132,21 @@ def test_two_runs_of_the_same_input_give_identical_arrays() -> None:
     b = performed(text)
     assert np.array_equal(a.t, b.t) and np.array_equal(a.q, b.q)
     assert a.events == b.events
+
+
+def test_the_motion_files_points_are_reproduced_from_q_by_an_independent_urdf_reader(
+    tmp_path: Path,
+) -> None:
+    import yourdfpy
+
+    from reactive_gest.cli import main
+
+    m = performed(TWO_ARMS)
+    urdf = tmp_path / "signer.urdf"
+    assert main(["avatar", "--urdf", str(urdf)]) == 0
+    robot = yourdfpy.URDF.load(str(urdf), build_scene_graph=True, load_meshes=False)
+    names = list(m.joint_names)
+    for k in range(0, len(m.t), max(len(m.t) // 6, 1)):
+        robot.update_cfg({n: m.q[k, names.index(n)] for n in robot.actuated_joint_names})
+        theirs = np.array([robot.get_transform(p, robot.base_link)[:3, 3] for p in m.point_names])
+        assert np.max(np.abs(theirs - m.points[k])) < 1e-9
