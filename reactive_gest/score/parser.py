@@ -29,6 +29,9 @@ from .validate import validate_score
 MAX_SCORE_CHARS: Final = 16 * 1024 * 1024
 SCORE_SUFFIX: Final = ".score"
 _GC_PAUSE_CHARS: Final = 100_000
+#: Syntax errors reported per text, and the largest text read again to find more than one.
+MAX_SYNTAX_ERRORS: Final = 20
+_RECOVER_CHARS: Final = 1_000_000
 
 
 class ScoreError(QslError):
@@ -81,9 +84,21 @@ def read_score(text: str, source: str = "<string>", validate: bool = True) -> Pa
         limit = MAX_SCORE_CHARS // (1024 * 1024)
         message = f"score text too large ({len(text)} characters; limit {limit} Mi)"
         return ParsedScore(None, table, (error(message, point_span(source, 1, 1)),))
+    state = ParseState(source)
+    try:
+        score = _parse(text, state)
+    except UnexpectedInput as exc:
+        first = explain(exc, source, text, _names())
+        return ParsedScore(None, table, (first, *_more_syntax_errors(text, source, first)))
+    diagnostics = list(state.diagnostics)
+    if validate and not diagnostics:
+        diagnostics += validate_score(score, state.table)
+    return ParsedScore(score, state.table, tuple(diagnostics), text)
+
+
+def _parse(text: str, state: ParseState) -> Score:
     # A last line without its new line still ends its clause.
     padded = text if text.endswith("\n") else text + "\n"
-    state = ParseState(source)
     token = CURRENT.set(state)
     # A large file makes many small objects and no cycles: the collector's passes over
     # them cost about a fifth of the parse, so it waits until the parse is done.
@@ -91,17 +106,40 @@ def read_score(text: str, source: str = "<string>", validate: bool = True) -> Pa
     if pause:
         gc.disable()
     try:
-        score = cast(Score, _lark().parse(padded))
-    except UnexpectedInput as exc:
-        return ParsedScore(None, table, (explain(exc, source, text, _names()),))
+        return cast(Score, _lark().parse(padded))
     finally:
         CURRENT.reset(token)
         if pause:
             gc.enable()
-    diagnostics = list(state.diagnostics)
-    if validate and not diagnostics:
-        diagnostics += validate_score(score, state.table)
-    return ParsedScore(score, state.table, tuple(diagnostics), text)
+
+
+def _more_syntax_errors(text: str, source: str, first: Diagnostic) -> list[Diagnostic]:
+    """The syntax errors after the first, found by blanking each bad line and reading again.
+
+    Blanking a line keeps the line numbers of the rest, and the lines that follow a blanked
+    header read as clauses of the part above, which is syntax the parser accepts: so this
+    finds further mistakes without cascades. Not tried on large texts (each try is a parse)
+    nor past an error in the `score` line or at the end of the file.
+    """
+    found: list[Diagnostic] = []
+    lines = text.split("\n")
+    last = first
+    while len(text) <= _RECOVER_CHARS and len(found) < MAX_SYNTAX_ERRORS - 1:
+        line = last.span.start.line
+        if line >= len(lines) or "'score'" in last.message or not lines[line - 1].strip():
+            break
+        lines[line - 1] = ""
+        blanked = "\n".join(lines)  # the same lines and columns, other offsets
+        try:
+            _parse(blanked, ParseState(source))
+            break
+        except UnexpectedInput as exc:
+            nxt = explain(exc, source, blanked, _names())
+        if nxt.span.start.line <= line or "'score'" in nxt.message:
+            break
+        found.append(nxt)
+        last = nxt
+    return found
 
 
 def parse_score(text: str, source: str = "<string>", validate: bool = True) -> Score:

@@ -115,10 +115,13 @@ def _token(exc: UnexpectedToken, source: str, text: str, names: Names) -> Diagno
     expected = set(exc.accepts or exc.expected)
     if tok.type == "$END":
         return _end(expected, source, text, names)
-    found = "end of line" if tok.type == "_NL" else _shown(str(tok))
-    span = point_span(source, tok.line or 1, tok.column or 1, len(str(tok).split("\n")[0]))
-    hint = did_you_mean(str(tok), names.words(expected)) if tok.type != "_NL" else None
-    hint = _hint(str(tok), expected) or hint
+    # The whole word the token begins (`rigth-arm`, of which the lexer read `rigth`).
+    match = _WORD.match(text, tok.start_pos or 0) if tok.type != "_NL" else None
+    word = match.group() if match and str(tok) and match.group().startswith(str(tok)) else str(tok)
+    found = "end of line" if tok.type == "_NL" else _shown(word)
+    span = point_span(source, tok.line or 1, tok.column or 1, len(word.split("\n")[0]))
+    hint = did_you_mean(word, names.words(expected)) if tok.type != "_NL" else None
+    hint = _hint(word, expected) or hint
     if "SCORE" in expected:
         hint = 'a score file begins with the line: score root "KEY"'
     return error(f"unexpected {found}; expected {names.describe(expected)}", span, hint=hint)
