@@ -81,8 +81,7 @@ def read_score(text: str, source: str = "<string>", validate: bool = True) -> Pa
     """Parse (and by default validate) ``text``; ``source`` names it in diagnostics."""
     table = SpanTable(source)
     if len(text) > MAX_SCORE_CHARS:
-        limit = MAX_SCORE_CHARS // (1024 * 1024)
-        message = f"score text too large ({len(text)} characters; limit {limit} Mi)"
+        message = f"score text too large ({len(text)} characters; limit {MAX_SCORE_CHARS})"
         return ParsedScore(None, table, (error(message, point_span(source, 1, 1)),))
     state = ParseState(source)
     try:

@@ -58,6 +58,8 @@ def _only_score_errors(text: str) -> None:
     except ScoreError as exc:
         assert exc.diagnostics
         assert all(d.span.source == "fuzz.score" for d in exc.diagnostics)
+        last_line = text.count("\n") + 1
+        assert all(1 <= d.span.start.line <= last_line for d in exc.diagnostics)
 
 
 @settings(max_examples=300, deadline=None)
