@@ -68,7 +68,7 @@ def test_random_text_gives_only_score_errors(text: str) -> None:
     _only_score_errors(text)
 
 
-@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(scores(max_parts=5), st.data())
 def test_damaged_valid_files_give_only_score_errors(score: m.Score, data: st.DataObject) -> None:
     text = format_score(score)

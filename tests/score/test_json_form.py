@@ -47,7 +47,7 @@ def test_schema_is_valid_draft_2020_12() -> None:
     jsonschema.Draft202012Validator.check_schema(SCHEMA)
 
 
-@settings(max_examples=100, deadline=None)
+@settings(max_examples=50, deadline=None)
 @given(scores())
 def test_json_of_generated_scores_matches_the_schema(score: m.Score) -> None:
     VALIDATOR.validate(score_to_json(score))

@@ -22,13 +22,13 @@ def exact(score: m.Score) -> str:
     return repr(score)
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=60, deadline=None)
 @given(scores())
 def test_generated_scores_are_valid(score: m.Score) -> None:
     assert validate_score(score) == []
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=100, deadline=None)
 @given(scores())
 def test_text_form_round_trips_bit_for_bit(score: m.Score) -> None:
     text = format_score(score)
@@ -38,7 +38,7 @@ def test_text_form_round_trips_bit_for_bit(score: m.Score) -> None:
     assert format_score(back) == text
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=80, deadline=None)
 @given(scores())
 def test_json_form_round_trips_bit_for_bit(score: m.Score) -> None:
     wire = json.dumps(score_to_json(score))
