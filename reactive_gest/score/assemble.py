@@ -6,34 +6,32 @@ belong to the `track` line above them.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any, cast
+from typing import Any, cast
 
 from . import model as m
-from .locate import WHOLE
-
-if TYPE_CHECKING:
-    from .transformer import ToScore, _Clause
+from .printer import quote
+from .reading import Clause, TargetLine, TokenReader
 
 #: Clauses a part may hold once; the value of each when it is left out.
 _ONCE = ("name", "start", "repeat", "estimate", "origin", "track")
 
 
-def assemble_part(tf: ToScore, index: int, head: tuple[str, str, str], items: list[Any]) -> m.Part:
-    from .transformer import _Clause, _TargetLine
-
+def assemble_part(
+    tf: TokenReader, index: int, head: tuple[str, str, str], items: list[Any]
+) -> m.Part:
     key, level, arm = head
-    seen: dict[str, _Clause] = {}
+    seen: dict[str, Clause] = {}
     children: list[str] = []
     targets: list[m.Target] = []
     for item in items:
-        if isinstance(item, _TargetLine):
+        if isinstance(item, TargetLine):
             if "track" not in seen:
                 tf._error(f"part {_quote(key)}: a target needs a 'track' line above it", item.span)
                 continue
             _record_target(tf, index, len(targets), item)
             targets.append(item.target)
             continue
-        clause = cast(_Clause, item)
+        clause = cast(Clause, item)
         if clause.aspect in _ONCE and clause.aspect in seen:
             first = seen[clause.aspect].span[0]
             tf._error(
@@ -60,7 +58,7 @@ def _build(
     key: str,
     level: str,
     arm: str,
-    seen: dict[str, _Clause],
+    seen: dict[str, Clause],
     children: tuple[str, ...],
     targets: tuple[m.Target, ...],
 ) -> m.Part:
@@ -85,7 +83,7 @@ def _build(
     )
 
 
-def _record_target(tf: ToScore, index: int, number: int, line: Any) -> None:
+def _record_target(tf: TokenReader, index: int, number: int, line: Any) -> None:
     tf.state.table.add(index, "target", line.span, number)
     for aspect, span in line.spans:
         tf.state.table.add(index, aspect, span, number)
@@ -96,9 +94,4 @@ def _word(aspect: str) -> str:
 
 
 def _quote(key: str) -> str:
-    from .printer import quote
-
     return quote(key)
-
-
-__all__ = ["WHOLE", "assemble_part"]

@@ -21,8 +21,9 @@ from ..qsl.diagnostics import Diagnostic, QslError, error, point_span
 from .comments import Comments, collect_comments
 from .locate import SpanTable
 from .model import Score
+from .reading import CURRENT, ParseState
 from .syntax import Names, explain
-from .transformer import CURRENT, ParseState, ToScore
+from .transformer import ToScore
 from .validate import validate_score
 
 #: Longer texts are refused before parsing (about 100,000 targets; see docs).
