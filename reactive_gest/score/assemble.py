@@ -12,7 +12,7 @@ from . import model as m
 from .printer import quote
 from .reading import Clause, TargetLine, TokenReader
 
-#: Clauses a part may hold once; the value of each when it is left out.
+#: Clauses a part may hold at most once.
 _ONCE = ("name", "start", "repeat", "estimate", "origin", "track")
 
 
@@ -26,7 +26,7 @@ def assemble_part(
     for item in items:
         if isinstance(item, TargetLine):
             if "track" not in seen:
-                tf._error(f"part {_quote(key)}: a target needs a 'track' line above it", item.span)
+                tf.report(f"part {_quote(key)}: a target needs a 'track' line above it", item.span)
                 continue
             _record_target(tf, index, len(targets), item)
             targets.append(item.target)
@@ -34,7 +34,7 @@ def assemble_part(
         clause = cast(Clause, item)
         if clause.aspect in _ONCE and clause.aspect in seen:
             first = seen[clause.aspect].span[0]
-            tf._error(
+            tf.report(
                 f"part {_quote(key)} has a second '{_word(clause.aspect)}' clause "
                 f"(the first is at line {first.line})",
                 clause.span,

@@ -87,7 +87,7 @@ class TokenReader:
     def _over(self, first: Token, last: Token | Where) -> Where:
         return (first, last if isinstance(last, Token) else last[1])
 
-    def _error(self, message: str, where: Span | Where, hint: str | None = None) -> None:
+    def report(self, message: str, where: Span | Where, hint: str | None = None) -> None:
         span = where if isinstance(where, Span) else self.state.table.resolve(where)
         self.state.diagnostics.append(error(message, span, hint=hint))
 
@@ -95,7 +95,7 @@ class TokenReader:
         try:
             return read_number(text)
         except ValueError as exc:
-            self._error(str(exc), self._span(tok))
+            self.report(str(exc), self._span(tok))
             return 0.0
 
     def _quantity(self, tok: Token, dimension: Dimension, unit: Token | None = None) -> float:
@@ -112,20 +112,20 @@ class TokenReader:
         except UnitError as exc:
             if unit is None:
                 start = len(text) - len(unit_text)
-                self._error(str(exc), tok_span(self.state.source, tok, start, len(unit_text)))
+                self.report(str(exc), tok_span(self.state.source, tok, start, len(unit_text)))
             else:
-                self._error(str(exc), self._span(unit))
+                self.report(str(exc), self._span(unit))
         except ValueError as exc:
-            self._error(str(exc), tok_span(self.state.source, tok, 0, len(number)))
+            self.report(str(exc), tok_span(self.state.source, tok, 0, len(number)))
         return 0.0
 
     def _whole(self, text: str, tok: Token, what: str) -> int:
         digits = text.lstrip("+-")
         if not digits.isdigit() or text.startswith("-+") or text.startswith("+-"):
-            self._error(f"{what} must be a whole number, not {text}", self._span(tok))
+            self.report(f"{what} must be a whole number, not {text}", self._span(tok))
             return 1
         if len(digits) > _MAX_INT_DIGITS:
-            self._error(f"{what} {text} is too large", self._span(tok))
+            self.report(f"{what} {text} is too large", self._span(tok))
             return 1
         return int(text)
 
@@ -153,7 +153,7 @@ class TokenReader:
     ) -> m.Vec3:
         numbers = self._numbers(tok)
         if len(numbers) != 3:
-            self._error(f"{what} takes 3 numbers (x, y, z), found {len(numbers)}", self._span(tok))
+            self.report(f"{what} takes 3 numbers (x, y, z), found {len(numbers)}", self._span(tok))
             return (0.0, 0.0, 0.0)
         if dimension is None or unit is None:
             x, y, z = (self._number(str(n), n) for n in numbers)

@@ -104,7 +104,7 @@ class ToScore(TokenReader, Transformer[Token, m.Score | None]):
         for opt in options:
             if opt.aspect in found:
                 word = "from" if opt.aspect == "origin" else opt.aspect
-                self._error(f"'{word}' is given twice for this target", opt.span)
+                self.report(f"'{word}' is given twice for this target", opt.span)
             else:
                 found[opt.aspect] = opt
         values: dict[str, Any] = {}
@@ -131,7 +131,7 @@ class ToScore(TokenReader, Transformer[Token, m.Score | None]):
         values = self._options(options, angular=False)
         if "accuracy" not in values:
             span = self._over(children[0], children[-1] if not options else options[-1].span)
-            self._error("a spatial target needs an accuracy (e.g. 'accuracy 0.02 m')", span)
+            self.report("a spatial target needs an accuracy (e.g. 'accuracy 0.02 m')", span)
             values["accuracy"] = 0.01
         target = m.SpatialTarget(position, **values)
         return self._line(children, target, [("target.position", self._span(children[1]))])
