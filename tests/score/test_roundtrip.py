@@ -60,3 +60,29 @@ def test_origins_take_no_part_in_equality_but_survive() -> None:
     assert score.parts[0].origin == m.Origin("a.qsl", 1, 2)
     assert target.origin == m.Origin("my file.qsl", 3, 4)
     assert score_from_json(score_to_json(score)).parts[0].origin == m.Origin("a.qsl", 1, 2)
+
+
+def test_negative_zero_subnormals_and_huge_numbers_keep_their_bits() -> None:
+    tiny, huge = 5e-324, 1.7976931348623157e308
+    target = m.SpatialTarget((-0.0, tiny, -huge), tiny, -0.0)
+    hand = m.ConfigurationTarget((-0.0, 0.1, 1e-7, 123456789.123) + (0.0,) * 16, 1e-300)
+    parts = (
+        m.Part(
+            "E",
+            "elementary-gesture",
+            "left",
+            m.AtTime(-0.0),
+            ("A", "H"),
+            estimate=m.Estimate(-0.0, tiny),
+        ),
+        m.Part(
+            "A", "seq-gestem", "left", m.AtProgress("H", tiny), track=m.Track("left-arm", (target,))
+        ),
+        m.Part("H", "seq-gestem", "left", m.AtTime(0.07), track=m.Track("left-hand", (hand,))),
+    )
+    score = m.Score("E", parts)
+    assert validate_score(score) == []
+    text = format_score(score)
+    assert "at -0 s" in text and 'at-progress "H" 5e-322 %' in text and "at 0.07 s" in text
+    assert exact(parse_score(text)) == exact(score)
+    assert exact(score_from_json(json.loads(json.dumps(score_to_json(score))))) == exact(score)
