@@ -41,6 +41,9 @@ _WORDS: Final[dict[str, tuple[str, ...]]] = {
 }
 _WORD = re.compile(r"[^\s(),\"#]+")
 _NUMBER = re.compile(r"[+-]?(\d+(\.\d*)?|\.\d+)([eE][+-]?\d+)?")
+_UNITLESS_VECTOR = re.compile(
+    r"(?:spatial|configuration)\s*(\([^)]*\))\s+(?:accuracy|window|from)\b"
+)
 _HINTS = {
     "QUANTITY": "write the unit after the number: m, cm or mm; s or ms; rad or deg; %",
     "VECTOR": "a vector is numbers in parentheses, separated by commas: (0.1, 0.3, 1.2)",
@@ -106,7 +109,8 @@ def _characters(exc: UnexpectedCharacters, source: str, text: str, names: Names)
         return error(f"unexpected character {shown}; expected {expected}", span, hint=hint)
     word = match.group()
     span = point_span(source, exc.line, exc.column, len(word))
-    hint = _hint(word, allowed) or did_you_mean(word, names.words(allowed))
+    line = lines_of(text)[exc.line - 1] if 0 < exc.line <= len(lines_of(text)) else ""
+    hint = _hint(word, allowed, line) or did_you_mean(word, names.words(allowed))
     return error(f"unexpected {_shown(word)}; expected {expected}", span, hint=hint)
 
 
@@ -121,16 +125,22 @@ def _token(exc: UnexpectedToken, source: str, text: str, names: Names) -> Diagno
     found = "end of line" if tok.type == "_NL" else _shown(word)
     span = point_span(source, tok.line or 1, tok.column or 1, len(word.split("\n")[0]))
     hint = did_you_mean(word, names.words(expected)) if tok.type != "_NL" else None
-    hint = _hint(word, expected) or hint
+    line_no = tok.line or 1
+    line = lines_of(text)[line_no - 1] if line_no <= len(lines_of(text)) else ""
+    hint = _hint(word, expected, line) or hint
     if "SCORE" in expected:
         hint = 'a score file begins with the line: score root "KEY"'
     return error(f"unexpected {found}; expected {names.describe(expected)}", span, hint=hint)
 
 
-def _hint(word: str, expected: set[str]) -> str | None:
-    """A bare number where a quantity belongs: the unit is missing."""
+def _hint(word: str, expected: set[str], line: str) -> str | None:
+    """A missing unit: after a number where a quantity belongs, or after a vector (whose
+    unit slot then took the next keyword)."""
     if "QUANTITY" in expected and _NUMBER.fullmatch(word):
         return _HINTS["QUANTITY"]
+    match = _UNITLESS_VECTOR.search(line)
+    if match:
+        return f"write the unit after the vector: {match[1]} {'m' if match[0][0] == 's' else 'rad'}"
     return None
 
 
