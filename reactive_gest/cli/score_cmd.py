@@ -87,6 +87,9 @@ def _read_json(name: str) -> _Read:
     except json.JSONDecodeError as exc:
         print(f"{name}:{exc.lineno}:{exc.colno}: error: not JSON: {exc.msg}", file=sys.stderr)
         return _Read(None, src.text, 1)
+    except RecursionError:
+        print(f"{name}:1:1: error: the JSON is nested too deeply", file=sys.stderr)
+        return _Read(None, src.text, 1)
     except ScoreJsonError as exc:
         for path, message in exc.problems[:_SHOWN]:
             print(f"{name}: error: {path}: {message}", file=sys.stderr)

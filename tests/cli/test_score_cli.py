@@ -83,6 +83,15 @@ def test_fmt_refuses_a_bad_file_and_leaves_it_intact() -> None:
     assert path.read_text() == before
 
 
+def test_json_that_is_not_a_score_fails_cleanly(tmp_path: Path) -> None:
+    for n, content in enumerate(["{", "[]", "[" * 100_000, '{"format": 1}']):
+        path = tmp_path / f"junk{n}.json"
+        path.write_text(content)
+        result = run("check", str(path))
+        assert result.returncode == 1, content[:10]
+        assert f"{path}" in result.stderr and "Traceback" not in result.stderr
+
+
 def test_missing_file_folder_and_usage_errors(tmp_path: Path) -> None:
     result = run("check", str(tmp_path / "none.score"), str(tmp_path))
     assert result.returncode == 1
