@@ -24,6 +24,7 @@ Arr = NDArray[np.float64]
 MAX_TICKS = 2_000_000
 MAX_NAMES = 10_000
 MAX_EVENTS = 1_000_000
+MAX_BYTES = 4 << 30  # uncompressed, all arrays together
 EVENT_KINDS = ("started", "ended", "reached", "unreachable", "rest")
 _HAND_SIDES = 2
 
@@ -196,6 +197,10 @@ def read_motion(path: Path | str) -> Motion:
     """Read and check a motion file; any fault is a MotionFileError naming the file."""
     source = str(path)
     try:
+        with zipfile.ZipFile(path) as archive:
+            size = sum(info.file_size for info in archive.infolist())
+        if size > MAX_BYTES:
+            raise _fail(source, f"holds {size} bytes of arrays, more than {MAX_BYTES}")
         with np.load(path, allow_pickle=False) as data:
             missing = [k for k in (*_FLOATS, *_NAMES, *_SCALARS) if k not in data.files]
             if missing:
