@@ -47,6 +47,9 @@ def register(sub: Any) -> None:
     parser.add_argument("--camera", choices=CAMERAS, default="front", help="view (front)")
     parser.add_argument("--no-trail", action="store_true", help="do not draw the hands' trails")
     parser.add_argument("--no-captions", action="store_true", help="do not caption the signs")
+    parser.add_argument(
+        "--targets", action="store_true", help="draw the current target as a sphere of its accuracy"
+    )
     parser.set_defaults(run=run)
 
 
@@ -54,6 +57,7 @@ def run(args: argparse.Namespace) -> int:
     from ..visualizer.frames import FrameOptions
     from ..visualizer.motion_file import MotionFileError
     from ..visualizer.render import output_kind, render_motion
+    from ..visualizer.targets import motion_targets
 
     try:
         for out in args.output:
@@ -64,7 +68,10 @@ def run(args: argparse.Namespace) -> int:
     if motion is None:
         return 1
     width, height = args.size
-    options = FrameOptions(width, height, args.camera, not args.no_trail, not args.no_captions)
+    targets = motion_targets(motion) if args.targets else ()
+    options = FrameOptions(
+        width, height, args.camera, not args.no_trail, not args.no_captions, targets
+    )
     for out in args.output:
         try:
             out.parent.mkdir(parents=True, exist_ok=True)

@@ -9,8 +9,6 @@ import pytest
 from reactive_gest.visualizer.bvh import TO_BVH, UNITS, euler_zxy, write_bvh
 from visualizer_motions import phrase_motion
 
-bvhio = pytest.importorskip("bvhio")
-
 
 def _walk(joint: object) -> list[object]:
     out = [joint]
@@ -20,6 +18,7 @@ def _walk(joint: object) -> list[object]:
 
 
 def test_independent_reader_reproduces_points_within_a_millimetre(tmp_path: Path) -> None:
+    bvhio = pytest.importorskip("bvhio")
     motion = phrase_motion(16, 20.0)
     path = tmp_path / "phrase.bvh"
     write_bvh(path, motion)
@@ -60,3 +59,77 @@ def test_euler_angles_rebuild_their_rotation() -> None:
 
     mats = np.array([r(2, z) @ r(0, x) @ r(1, y) for z, x, y in angles])
     assert np.allclose(euler_zxy(mats), angles, atol=1e-9)
+
+
+def _read_bvh(text: str) -> tuple[list[dict[str, object]], np.ndarray]:  # type: ignore[type-arg]
+    """A minimal BVH reader written from the format alone: joints, offsets, channels."""
+    toks = text.split()
+    joints: list[dict[str, object]] = []
+    stack: list[int] = []
+    i = 1
+    while toks[i] != "MOTION":
+        tok = toks[i]
+        if tok in ("ROOT", "JOINT", "End"):
+            name = None if tok == "End" else toks[i + 1]
+            joints.append({"name": name, "parent": stack[-1] if stack else -1, "channels": []})
+            i += 2
+        elif tok == "{":
+            stack.append(len(joints) - 1)
+            i += 1
+        elif tok == "}":
+            stack.pop()
+            i += 1
+        elif tok == "OFFSET":
+            joints[-1]["offset"] = np.array([float(x) for x in toks[i + 1 : i + 4]])
+            i += 4
+        else:  # CHANNELS n names...
+            n = int(toks[i + 1])
+            joints[-1]["channels"] = toks[i + 2 : i + 2 + n]
+            i += 2 + n
+    frames = int(toks[i + 2])
+    values = np.array([float(x) for x in toks[i + 6 :]]).reshape(frames, -1)
+    return joints, values
+
+
+def _axis(name: str, degrees: float) -> np.ndarray:  # type: ignore[type-arg]
+    a = np.radians(degrees)
+    c, s = np.cos(a), np.sin(a)
+    return {
+        "X": np.array([[1, 0, 0], [0, c, -s], [0, s, c]]),
+        "Y": np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]]),
+        "Z": np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]]),
+    }[name]
+
+
+def test_a_reader_written_from_the_format_agrees_too(tmp_path: Path) -> None:
+    motion = phrase_motion(12, 20.0)
+    path = tmp_path / "m.bvh"
+    write_bvh(path, motion)
+    joints, values = _read_bvh(path.read_text())
+    worst = 0.0
+    for frame in range(motion.frames):
+        k = 0
+        world: list[np.ndarray] = []  # type: ignore[type-arg]
+        pos: list[np.ndarray] = []  # type: ignore[type-arg]
+        seen: dict[str, np.ndarray] = {}  # type: ignore[type-arg]
+        for j in joints:
+            local, here = np.eye(3), np.array(j["offset"], dtype=float)
+            for channel in j["channels"]:  # type: ignore[attr-defined]
+                if channel.endswith("position"):
+                    here["XYZ".index(channel[0])] += values[frame, k]
+                else:
+                    local = local @ _axis(channel[0], values[frame, k])
+                k += 1
+            parent = int(j["parent"])  # type: ignore[call-overload]
+            if parent >= 0:
+                here = pos[parent] + world[parent] @ np.array(j["offset"], dtype=float)
+                local = world[parent] @ local
+            world.append(local)
+            pos.append(here)
+            if j["name"]:
+                seen[str(j["name"])] = here
+        for i, name in enumerate(motion.point_names):
+            worst = max(
+                worst, float(np.abs(seen[name] / UNITS - TO_BVH @ motion.points[frame, i]).max())
+            )
+    assert worst < 1e-3
