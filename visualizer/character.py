@@ -60,6 +60,11 @@ class Character:
         self._spheres: list[tuple[int, float, tuple[float, float, float]]] = []
         self._bones: list[tuple[int, int, float, tuple[float, float, float]]] = []
         self._plan()
+        self._sphere_at = np.array([i for i, _, _ in self._spheres])
+        self._sphere_scale = np.eye(3) * np.array([r for _, r, _ in self._spheres])[:, None, None]
+        self._bone_from = np.array([x[0] for x in self._bones])
+        self._bone_to = np.array([x[1] for x in self._bones])
+        self._bone_r = np.array([x[2] for x in self._bones])
         parts = (
             [(self._sphere, c) for _, _, c in self._spheres]
             + [(self._cyl, c) for *_, c in self._bones]
@@ -69,9 +74,13 @@ class Character:
         )
         self.parts = len(parts)
         sizes = [len(t.vertices) for t, _ in parts]
-        self._part_of = np.repeat(np.arange(len(parts)), sizes)
-        self._local = np.concatenate([t.vertices for t, _ in parts])
-        self._local_n = np.concatenate([t.normals for t, _ in parts])
+        # runs of consecutive parts sharing a template: posed with one batched product each
+        self._runs: list[tuple[int, int, shapes.Template]] = []
+        for k, (template, _) in enumerate(parts):
+            if self._runs and self._runs[-1][2] is template:
+                self._runs[-1] = (self._runs[-1][0], k + 1, template)
+            else:
+                self._runs.append((k, k + 1, template))
         offsets = np.cumsum([0, *sizes[:-1]])
         self.triangles = np.concatenate(
             [t.triangles + o for (t, _), o in zip(parts, offsets, strict=True)]
@@ -108,15 +117,12 @@ class Character:
         """The mesh for the avatar's frame positions ``p`` (P, 3)."""
         a = np.empty((self.parts, 3, 3))
         b = np.empty((self.parts, 3))
-        k = len(self._spheres)
-        idx = np.array([i for i, _, _ in self._spheres])
-        a[:k] = np.eye(3) * np.array([r for _, r, _ in self._spheres])[:, None, None]
-        b[:k] = p[idx]
-        m = len(self._bones)
-        ia = np.array([x[0] for x in self._bones])
-        ib = np.array([x[1] for x in self._bones])
-        radius = np.array([x[2] for x in self._bones])
-        a[k : k + m], b[k : k + m] = _segments(p[ia], p[ib], radius, radius)
+        k, m = len(self._spheres), len(self._bones)
+        a[:k] = self._sphere_scale
+        b[:k] = p[self._sphere_at]
+        a[k : k + m], b[k : k + m] = _segments(
+            p[self._bone_from], p[self._bone_to], self._bone_r, self._bone_r
+        )
         k += m
         for hand in self.layout.hands:
             a[k], b[k] = _palm_map(p, hand.wrist, hand.fingers, self.layout.scale)
@@ -158,10 +164,13 @@ class Character:
         return np.array(mats), np.array(centres)
 
     def _apply(self, a: Arr, b: Arr) -> PosedMesh:
-        per = self._part_of
-        v = np.einsum("vij,vj->vi", a[per], self._local) + b[per]
         normal_maps = np.linalg.inv(a).transpose(0, 2, 1)
-        n = np.einsum("vij,vj->vi", normal_maps[per], self._local_n)
+        vs, ns = [], []
+        for start, end, t in self._runs:
+            vs.append((a[start:end] @ t.vertices.T).transpose(0, 2, 1) + b[start:end, None, :])
+            ns.append((normal_maps[start:end] @ t.normals.T).transpose(0, 2, 1))
+        v = np.concatenate([x.reshape(-1, 3) for x in vs])
+        n = np.concatenate([x.reshape(-1, 3) for x in ns])
         n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-12)
         return PosedMesh(v, n)
 
