@@ -7,9 +7,11 @@ whole arm gives now. Two ways to hold an orientation (paper section 4.1):
 - `absolute`: eq. (1) on the hand frame: the rotation error between the hand and the
   target frame, through the angular-velocity Jacobian, every step; when the arm moves,
   the wrist compensates and the hand keeps its orientation in the body frame.
-- `relative`: when the sequence is taken, the wrist angles that give the orientation at
-  the arm's posture of that moment are found (a short damped Gauss-Newton solve), and the
-  loop then drives those angles directly; the hand turns with the forearm afterwards.
+- `relative`: the directions are read in the forearm's frame: the wrist angles that give
+  the orientation when the forearm is in its reference pose (pointing forward, level, the
+  upper arm hanging: `WristParams.reference_posture`) are found once (a short damped
+  Gauss-Newton solve), and the loop drives those angles directly; the hand then turns
+  with the forearm wherever the arm goes.
 
 Reached: absolute when palm and metacarpus are each within `accuracy` rad of the
 target's; relative when every wrist angle is within `accuracy` of its goal.
@@ -67,6 +69,8 @@ class WristSms:
         self._bell = Bell(self._p.loop.bell)
         self._seq = Sequencer(self._bell, self._p.loop.sequence)
         self._frames: list[bool] = []
+        self._arm_prev = self._full[POSITION_JOINTS].copy()
+        self._arm_seen = False
         self._t = 0.0
         self._rot = np.asarray(chain.fk(self._full).rotation, dtype=np.float64)
         self._seq.load(np.zeros((0, 10)), [], [], False, self._goal_now(), self._dist, 0.0)
@@ -92,7 +96,8 @@ class WristSms:
     def set_targets(
         self, targets: Sequence[OrientationTarget], coarticulated: bool, arm_q: Array | None = None
     ) -> None:
-        """Take a new sequence now; `arm_q` (7,) is the arm's posture (default: last seen)."""
+        """Take a new sequence now; `arm_q` (7,) is the arm's posture (default: last seen;
+        it is where absolute targets start from)."""
         for k, target in enumerate(targets):
             if not isinstance(target, OrientationTarget):
                 kind = type(target).__name__
@@ -133,10 +138,16 @@ class WristSms:
         loop = self._p.loop
         f = self._filter
         j = jw[:, ORIENTATION_JOINTS]
+        arm_now = self._full[POSITION_JOINTS].copy()
+        arm_rate = (arm_now - self._arm_prev) / dt if self._arm_seen else np.zeros(4)
+        self._arm_prev, self._arm_seen = arm_now, True
         if self._absolute(leg.goal):
+            # feedback on the hand frame's error, plus feedforward cancelling the turn the
+            # arm gives the hand (the arm's rate estimated from its last two postures)
+            arm_turn = jw[:, POSITION_JOINTS] @ arm_rate
             e = rotation_error(rotation, self._target_frame(leg.goal))
-            ep = e - loop.lead * (j @ f.v)
-            w = self._command(leg.movement, ep)
+            ep = e - loop.lead * (j @ f.v + arm_turn)
+            w = self._command(leg.movement, ep) - arm_turn
             c = constraint_weights(f.q, j.T @ e, self._lo, self._hi, self._p.limit_margin)
             qd = damped_inverse_apply(j * c, j, self._p.damping, w)
         else:
@@ -188,9 +199,10 @@ class WristSms:
         return np.concatenate((palm, meta, joints, [1.0 if target.frame == "absolute" else 0.0]))
 
     def _solve(self, goal: Array) -> Array:
-        """Wrist angles nearest to the frame `goal` at the arm's current posture, in limits."""
+        """Wrist angles nearest to the frame `goal` at the reference forearm, in limits."""
         full = self._full.copy()
-        q = full[ORIENTATION_JOINTS].copy()
+        full[POSITION_JOINTS] = self._p.reference_posture
+        q = np.zeros(3)
         for _ in range(_SOLVE_ITERATIONS):
             full[ORIENTATION_JOINTS] = q
             e = rotation_error(np.asarray(self._chain.fk(full).rotation), goal)

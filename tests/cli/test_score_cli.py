@@ -14,10 +14,13 @@ BAD = ROOT / "tests" / "score" / "bad"
 
 def run(*args: str) -> subprocess.CompletedProcess[str]:
     return subprocess.run(
-        [sys.executable, "-m", "reactive_gest", "score", *args],
+        [str(Path(sys.executable).with_name("reactive-gest")), "score", *args],
         capture_output=True,
         text=True,
         timeout=60,
+        # Not the repository root, whose reactive_gest/ folder would shadow the installed
+        # package (and its folders mapped from modules/, protocols/, visualizer/).
+        cwd=Path(__file__).parent,
     )
 
 
@@ -25,6 +28,7 @@ def test_check_passes_on_the_example() -> None:
     result = run("check", str(EXAMPLE))
     assert result.returncode == 0, result.stderr
     assert result.stdout == "ok: 1 file, 9 parts, 6 targets\n"
+    assert run("fmt", "--check", str(EXAMPLE)).returncode == 0  # comments and all
 
 
 def test_check_reports_every_bad_file_with_position_and_fails() -> None:
