@@ -28,7 +28,7 @@ def is_named(e: MotionEvent) -> bool:
 def active_ids(events: Sequence[MotionEvent], t: float) -> list[str]:
     """Ids of the named parts started at or before ``t`` and not yet ended, in start order."""
     running: list[str] = []
-    for e in sorted(events, key=lambda e: e.t):
+    for e in events:  # in the order they happened (the file keeps it)
         if e.t > t + 1e-9 or not is_named(e):
             continue
         if e.kind == "started":
@@ -60,7 +60,7 @@ def named_spans(events: Sequence[MotionEvent], end: float) -> list[tuple[str, fl
     """
     open_: list[tuple[str, float]] = []
     spans: list[tuple[str, float, float, int]] = []
-    for e in sorted(events, key=lambda e: (e.t, e.kind != "ended")):
+    for e in events:  # in the order they happened: times may tie or differ by rounding
         if not is_named(e):
             continue
         if e.kind == "started":

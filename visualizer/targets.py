@@ -42,7 +42,7 @@ def motion_targets(motion: Motion) -> list[TargetSphere]:
     taken: dict[str, int] = {}  # targets of the current run of each part that have had an event
     out: list[TargetSphere] = []
     end = float(motion.t[-1])
-    for e in sorted(motion.events, key=lambda e: (e.t, e.kind != "started")):
+    for e in motion.events:  # in the order they happened: times may tie or differ by rounding
         key = e.key or e.id
         if key not in tracks:
             continue
