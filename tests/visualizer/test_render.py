@@ -135,3 +135,27 @@ def test_rest_motion_renders_without_events() -> None:
     still = motion_from_q(avatar, np.tile(avatar.rest_q, (2, 1)))
     image = next(motion_frames(still, still.t[:1], FrameOptions(320, 240, "side")))
     assert _figure(image).mean() > 0.05
+
+
+def test_the_papers_phrase_moves_the_hand_between_its_signs(thanks: Motion) -> None:
+    """Stills at the middle of each sign of the simulated phrase: the right hand's region
+    differs from sign to sign, while the resting left hand's region stays the same."""
+    from reactive_gest.visualizer.captions import key_times
+
+    times = np.array(key_times(thanks, 12))
+    assert len(times) == 4  # Thank you, You, Listen to, Me
+    options = FrameOptions(W, H, "front", trail=False, captions=False)
+    images = [im.astype(int) for im in motion_frames(thanks, times, options)]
+    camera = preset("front")
+
+    def region(side: str, t: float) -> tuple[slice, slice]:
+        track = thanks.point(f"{side}_palm")
+        palm = np.array([[np.interp(t, thanks.t, track[:, i]) for i in range(3)]])
+        x, y = camera.project(palm, W, H)[0].astype(int)
+        return slice(max(0, y - 50), y + 50), slice(max(0, x - 50), x + 50)
+
+    for k in range(len(images) - 1):
+        right = region("right", times[k])
+        assert np.abs(images[k][right] - images[k + 1][right]).mean() > 5.0
+        left = region("left", times[k])
+        assert np.abs(images[k][left] - images[k + 1][left]).mean() < 1.0

@@ -3,28 +3,12 @@ current from the previous event to its own, drawn where it is."""
 
 from __future__ import annotations
 
-import subprocess
-import sys
-from pathlib import Path
-
 import numpy as np
 import pytest
 from reactive_gest.visualizer.camera import preset
 from reactive_gest.visualizer.frames import FrameOptions, motion_frames
-from reactive_gest.visualizer.motion_file import Motion, read_motion
+from reactive_gest.visualizer.motion_file import Motion
 from reactive_gest.visualizer.targets import motion_targets, spatial_tracks
-
-ROOT = Path(__file__).resolve().parents[2]
-
-
-@pytest.fixture(scope="module")
-def thanks(tmp_path_factory: pytest.TempPathFactory) -> Motion:
-    tmp = tmp_path_factory.mktemp("thanks")
-    out = tmp / "thanks.npz"
-    cmd = [sys.executable, "-m", "reactive_gest", "simulate", str(ROOT / "examples/thanks.qsl"),
-           "-o", str(out)]  # fmt: skip
-    subprocess.run(cmd, check=True, cwd=tmp, capture_output=True, timeout=120)
-    return read_motion(out)
 
 
 def test_one_sphere_per_arm_target_event_in_time_order(thanks: Motion) -> None:
