@@ -1,4 +1,12 @@
-"""The open3d viewer process and the offscreen renderer.
+"""What a person looks at: the signer drawn offscreen or live, plots, BVH, motion files.
 
-Installed as ``reactive_gest.visualizer``; the renderer arrives with the visualizer.
+Public entry points (import them from their modules, so that reading a motion file does
+not load open3d or matplotlib):
+
+- ``motion_file``: ``Motion``, ``MotionEvent``, ``read_motion``, ``write_motion``
+- ``render``: ``render_motion(motion, out, FrameOptions(...), fps)``
+- ``frames``: ``FrameOptions``, ``TargetSphere``, ``Scene``, ``motion_frames``
+- ``targets``: ``motion_targets(motion)``
+- ``plots``: ``plot_motion(motion, out)``; ``bvh``: ``write_bvh(path, motion)``
+- ``viewer``: ``LatestPose``, ``PoseViewer``, ``ViewPose``
 """
