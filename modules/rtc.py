@@ -5,23 +5,33 @@ tracks they start on `target.<chain>`, and `started` / `ended` events for every 
 chains' `reached` / `unreachable` events end the parts they finish. Scores queue up and
 play one after the other; when none is left the avatar goes back to rest (arms down,
 hands relaxed) and `rest` is published.
+
+Live commands arrive on the `command` topic (`Play`, `Interrupt`, from the gateway).
+`now` and `interrupt` cut what plays short: its running parts end at once (`ended`, detail
+``interrupted``), queued Scores are dropped (their root gets `ended`, detail
+``cancelled``) and the chains it held take new targets from where they are, so nothing
+jumps: the SMS loops start every new track from their current state.
 """
 
 from __future__ import annotations
 
+import json
 from collections import deque
 from dataclasses import dataclass
 from typing import Any
 
 from ..protocols import topics
-from ..protocols.messages import Event
+from ..protocols.messages import Event, Interrupt, Play
 from ..runtime.clock import Tick
 from ..runtime.module import Module
+from ..score.json_form import ScoreJsonError, score_from_json
 from ..score.model import Chain, Score, Track
 from ..score.schedule import Action, Dispatch, PartEvent, Scheduler
 from .tracks import track_message
 
 REST_KEY = "rest"
+#: Scores waiting behind the one that plays; a `Play` past this is refused with `error`.
+MAX_QUEUED = 256
 
 
 @dataclass
@@ -33,7 +43,7 @@ class _Playing:
 class RtcModule(Module):
     """Plays queued Scores; `rest` holds the track that takes each chain back to rest."""
 
-    subscriptions = (topics.EVENT,)
+    subscriptions = (topics.EVENT, topics.COMMAND)
 
     def __init__(self, rest: dict[Chain, Track], name: str = "rtc") -> None:
         super().__init__(name)
@@ -44,10 +54,28 @@ class RtcModule(Module):
         self.at_rest = True
         self.performed: list[int] = []
 
-    def perform(self, score: Score, request_id: int = 0) -> None:
-        """Queue `score`: it starts when what is playing ends."""
-        self.queue.append((request_id, score))
+    def perform(
+        self, score: Score, request_id: int = 0, mode: str = "queue", after: int | None = None
+    ) -> None:
+        """Queue `score` (``queue``), put it right behind request ``after`` (``after``), or
+        cut everything short and play it at once (``now``)."""
+        if mode == "now":
+            self._cut(self.tick.t, keep_chains=True)
+            self.queue.append((request_id, score))
+        elif mode == "after" and after is not None:
+            self.queue.insert(self._behind(after), (request_id, score))
+        else:
+            self.queue.append((request_id, score))
         self.at_rest = False
+
+    def interrupt(self) -> None:
+        """End everything and go back to rest."""
+        if self.playing is None and not self.queue:
+            if not self.at_rest and not self.resting:
+                self._go_to_rest(self.tick.t)
+            return
+        self._cut(self.tick.t, keep_chains=False)
+        self._go_to_rest(self.tick.t)
 
     @property
     def idle(self) -> bool:
@@ -55,7 +83,9 @@ class RtcModule(Module):
         return self.playing is None and not self.queue and self.at_rest
 
     async def on_tick(self, tick: Tick) -> None:
-        t = tick.t
+        self._play(tick.t)
+
+    def _play(self, t: float) -> None:
         if self.playing is None and self.queue:
             request_id, score = self.queue.popleft()
             self.resting.clear()
@@ -65,6 +95,13 @@ class RtcModule(Module):
             self._after(t)
 
     async def on_message(self, topic: str, message: Any) -> None:
+        if isinstance(message, Play):
+            self._take_play(message)
+            self._play(max(self.tick.t, 0.0))
+            return
+        if isinstance(message, Interrupt):
+            self.interrupt()
+            return
         if not isinstance(message, Event) or message.chain is None or message.index is None:
             return
         if message.kind not in ("reached", "unreachable"):
@@ -74,7 +111,7 @@ class RtcModule(Module):
             self.resting.discard(message.chain)
             if not self.resting and self.playing is None and not self.at_rest:
                 self.at_rest = True
-                self._event("rest", REST_KEY, None, t)
+                self._event("rest", REST_KEY, None, t, rid=0)
             return
         if self.playing is not None and message.request_id == self.playing.request_id:
             done = self.playing.scheduler.target_done(
@@ -86,6 +123,51 @@ class RtcModule(Module):
             self._send(done, t)
             self._after(t)
 
+    def _take_play(self, message: Play) -> None:
+        """A gateway's order; a Score that does not read back is reported, not played."""
+        try:
+            score = score_from_json(json.loads(message.score))
+        except (ScoreJsonError, ValueError) as exc:
+            self._event("error", "", "", self.tick.t, rid=message.request_id, detail=str(exc))
+            return
+        if len(self.queue) >= MAX_QUEUED and message.mode != "now":
+            detail = f"more than {MAX_QUEUED} Scores queued"
+            self._event(
+                "error",
+                score.root,
+                _root_name(score),
+                self.tick.t,
+                message.request_id,
+                detail=detail,
+            )
+            return
+        self.perform(score, message.request_id, message.mode, message.after)
+
+    def _behind(self, after: int) -> int:
+        """Where in the queue a Score that follows request `after` goes."""
+        if self.playing is not None and self.playing.request_id == after:
+            return 0
+        for i, (rid, _) in enumerate(self.queue):
+            if rid == after:
+                return i + 1
+        return len(self.queue)
+
+    def _cut(self, t: float, keep_chains: bool) -> None:
+        """End what plays (chains it held head for rest unless a new Score follows) and
+        drop what is queued."""
+        if self.playing is not None:
+            held = set(self.playing.scheduler.holder)
+            actions = self.playing.scheduler.cut(t)
+            self._send(actions, t, detail="interrupted")
+            self.playing = None
+            if keep_chains:
+                for chain in sorted(held):
+                    track = self.rest[chain]  # type: ignore[index]
+                    self.publish(topics.target(chain), track_message(track, REST_KEY, t))
+        while self.queue:
+            rid, score = self.queue.popleft()
+            self._event("ended", score.root, _root_name(score), t, rid, detail="cancelled")
+
     def _after(self, t: float) -> None:
         """When a Score has ended: the next one, or back to rest."""
         if self.playing is None or not self.playing.scheduler.done:
@@ -93,12 +175,17 @@ class RtcModule(Module):
         self.performed.append(self.playing.request_id)
         self.playing = None
         if self.queue:
+            self._play(t)
             return
+        self._go_to_rest(t)
+
+    def _go_to_rest(self, t: float) -> None:
         self.resting = set(self.rest)
+        self.at_rest = False
         for chain, track in self.rest.items():
             self.publish(topics.target(chain), track_message(track, REST_KEY, t))
 
-    def _send(self, actions: list[Action], t: float) -> None:
+    def _send(self, actions: list[Action], t: float, detail: str = "") -> None:
         assert self.playing is not None
         rid = self.playing.request_id
         for action in actions:
@@ -106,12 +193,18 @@ class RtcModule(Module):
                 track = Track(action.chain, action.targets, action.coarticulated)
                 self.publish(topics.target(action.chain), track_message(track, action.leaf, t, rid))
             elif isinstance(action, PartEvent):
-                self._event(action.kind, action.key, action.name, action.t, action.arm)
+                self._event(action.kind, action.key, action.name, action.t, rid, action.arm, detail)
 
     def _event(
-        self, kind: str, key: str, name: str | None, t: float, arm: str | None = None
+        self,
+        kind: str,
+        key: str,
+        name: str | None,
+        t: float,
+        rid: int,
+        arm: str | None = None,
+        detail: str = "",
     ) -> None:
-        rid = self.playing.request_id if self.playing is not None else 0
         message = Event(
             request_id=rid,
             description_id=name or key,
@@ -119,5 +212,11 @@ class RtcModule(Module):
             t=max(t, 0.0),
             arm=arm,
             key=key,
+            detail=detail[:4000],
         )
         self.publish(topics.EVENT, message)
+
+
+def _root_name(score: Score) -> str:
+    root = score.part(score.root)
+    return root.name or root.key

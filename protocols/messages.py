@@ -224,4 +224,14 @@ class SystemEvent(Message, frozen=True, kw_only=True, tag="system"):
     detail: Text = ""
 
 
-Stream = Event | PoseFrame | Target | TargetTrack | ChainState | SystemEvent
+class Play(Message, frozen=True, kw_only=True, tag="play"):
+    """The gateway's order to the RTC, on the ``command`` topic: play a compiled Score
+    (its JSON form, protocols/score.schema.json) as request ``request_id``."""
+
+    request_id: RequestId
+    mode: Mode = "queue"
+    after: RequestId | None = None
+    score: Annotated[str, msgspec.Meta(max_length=3 << 20)]
+
+
+Stream = Event | PoseFrame | Target | TargetTrack | ChainState | SystemEvent | Play

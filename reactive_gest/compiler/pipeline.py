@@ -6,13 +6,14 @@ as it is); either way the Score is validated before anything plays it.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..avatar import Avatar, Side, load_avatar
 from ..qsl.diagnostics import Diagnostic, error, point_span, render
-from ..qsl.loading import load_files
+from ..qsl.loading import load_files, load_texts
+from ..qsl.sources import SourceText
 from ..score.loading import read_score_file
 from ..score.model import Score
 from ..score.validate import validate_score
@@ -55,9 +56,32 @@ def prepare(
     loaded = load_files(list(files), list(lexicon_dirs))
     geometry, timing = AvatarGeometry(avatar), SmsTiming()
     compiled = compile_loaded(loaded, list(files), play, geometry, timing, dominant)
-    prepared = Prepared(compiled.score, avatar, compiled.diagnostics, dict(loaded.texts))
-    if compiled.score is not None:
-        problems = validate_score(compiled.score)
+    return _checked(Prepared(compiled.score, avatar, compiled.diagnostics, dict(loaded.texts)))
+
+
+def prepare_text(
+    text: str | None,
+    lexicon: Mapping[str, str],
+    avatar: Avatar,
+    play: str | None = None,
+    name: str = "<perform>",
+) -> Prepared:
+    """`prepare` for text received over the wire: ``lexicon`` maps names to loaded texts;
+    ``text`` (called ``name`` in diagnostics) is performed, or the lexicon's ``play``."""
+    sources = [SourceText(n, t) for n, t in lexicon.items()]
+    files = []
+    if text is not None:
+        sources.append(SourceText(name, text))
+        files.append(name)
+    loaded = load_texts(sources)
+    geometry, timing = AvatarGeometry(avatar), SmsTiming()
+    compiled = compile_loaded(loaded, files, play, geometry, timing, avatar.dominant)
+    return _checked(Prepared(compiled.score, avatar, compiled.diagnostics, dict(loaded.texts)))
+
+
+def _checked(prepared: Prepared) -> Prepared:
+    if prepared.score is not None:
+        problems = validate_score(prepared.score)
         prepared.diagnostics += problems
         if any(d.is_error for d in problems):
             prepared.score = None

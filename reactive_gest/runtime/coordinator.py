@@ -100,6 +100,7 @@ class Coordinator:
 
     def _welcome(self, join: ctl.Join) -> bool:
         accepted = join.src in self.members or not self.virtual
+        fresh = join.src not in self.members
         reason = "" if accepted else "not a member of this virtual-clock engine"
         if accepted and join.src not in self.members:
             self.members.add(join.src)
@@ -116,6 +117,8 @@ class Coordinator:
         if accepted:
             self._seen[join.src] = time.monotonic()
             self._left.discard(join.src)
+            if self.started and fresh:
+                self._report("module-joined", join.src, "joined a running engine")
         return accepted
 
     async def _collect(self, index: int) -> None:

@@ -32,6 +32,9 @@ class Module:
             raise ValueError(f"module name {name!r} is reserved for the runtime")
         self.name = name
         self.tick = Tick(-1, 1.0)
+        #: Whether the engine's clock is virtual (set by the runtime when the module joins):
+        #: a module may then publish only from its hooks.
+        self.virtual = True
         self._publish: Publisher | None = None
 
     def topics(self) -> tuple[str, ...]:

@@ -117,6 +117,7 @@ class ModuleRunner:
         if not w.accepted:
             raise JoinFailed(f"module {self.module.name!r} was refused: {w.reason}")
         self._virtual, self._rate, self._stall = w.clock == "virtual", w.rate_hz, w.stall_timeout
+        self.module.virtual = self._virtual
         return w
 
     def request_stop(self) -> None:

@@ -98,6 +98,10 @@ class Scheduler:
             return []
         return self._finish_run(part, t) + self.advance(t)
 
+    def cut(self, t: float) -> list[Action]:
+        """End the performance now: every part still running ends at `t` (an interrupt)."""
+        return self._end(self.parts[self.score.root], t) if not self.done else []
+
     # ---- internals --------------------------------------------------------------------
 
     def _armed(self, key: str) -> bool:

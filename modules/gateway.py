@@ -1,0 +1,189 @@
+"""The command gateway: a ZeroMQ ROUTER where clients send commands and get replies.
+
+A request is one frame, a msgpack command map (protocols/PROTOCOL.md, "Commands"); the
+reply is one frame too and comes at once. A malformed, oversized, unknown-version or
+unknown-type request gets an ``error`` reply with reason ``protocol`` and is counted
+(`status`'s ``dropped``); a request past twice the size limit cuts the client off (libzmq
+refuses it) and is not answered. Orders for the RTC go out on the ``command`` topic;
+under the virtual clock they wait for the next tick (a module publishes only from its
+hooks there), under the real clock they leave at once.
+
+The same object serves the in-process Python API: `submit` takes a command and returns
+the reply; `listeners` get every event and system message as it arrives.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import contextlib
+import time
+from collections.abc import Callable
+from typing import Any
+
+import msgspec
+import zmq
+import zmq.asyncio
+
+from ..avatar import Avatar
+from ..protocols import codec, topics
+from ..protocols.messages import Command, Diagnostic, ErrorReply, Event, Reply, Status, SystemEvent
+from ..runtime.clock import Tick
+from ..runtime.module import Module
+from .commands import Commands, Order
+from .curve import CurveKeys, serve_curve
+
+Listener = Callable[[Event | SystemEvent], None]
+#: Seconds without a word after which a module is no longer listed by `status`.
+ALIVE_FOR = 2.0
+
+
+class GatewayModule(Module):
+    """Commands in (ROUTER at ``bind``, or `submit`), replies back, orders to the RTC."""
+
+    subscriptions = (topics.EVENT, topics.SYSTEM, topics.STATE, topics.POSE)
+
+    def __init__(
+        self,
+        avatar: Avatar,
+        bind: str | None = None,
+        *,
+        curve: CurveKeys | None = None,
+        name: str = "gateway",
+    ) -> None:
+        super().__init__(name)
+        self.commands = Commands(avatar)
+        self.bind, self.curve = bind, curve
+        self.address = ""
+        self.listeners: list[Listener] = []
+        self._outbox: list[Order] = []
+        self._seen: dict[str, float] = {}
+        self._ctx: zmq.asyncio.Context | None = None
+        self._router: zmq.asyncio.Socket | None = None
+        self._task: asyncio.Task[None] | None = None
+        self._auth: Any = None
+
+    @property
+    def now(self) -> float:
+        return max(self.tick.t, 0.0)
+
+    def submit(self, command: Command) -> Reply:
+        """Answer one command; its order for the RTC leaves now or at the next tick."""
+        if isinstance(command, Status):
+            return self.commands.status(command.ref, self.now, self.alive())
+        outcome = self.commands.handle(command, self.now)
+        if outcome.order is not None:
+            self._outbox.append(outcome.order)
+            if not self.virtual:
+                self._flush()
+        return outcome.reply
+
+    def alive(self) -> list[str]:
+        """Modules heard from lately (their state, pose or events), and this one."""
+        limit = time.monotonic() - ALIVE_FOR
+        return sorted({self.name, *(n for n, t in self._seen.items() if t >= limit)})
+
+    def _flush(self) -> None:
+        orders, self._outbox = self._outbox, []
+        for order in orders:
+            self.publish(topics.COMMAND, order)
+
+    async def on_start(self) -> None:
+        if self.bind is None:
+            return
+        self._ctx = zmq.asyncio.Context()
+        router = self._ctx.socket(zmq.ROUTER)
+        router.setsockopt(zmq.LINGER, 0)
+        router.setsockopt(zmq.MAXMSGSIZE, 2 * codec.MAX_MESSAGE_BYTES)
+        router.setsockopt(zmq.SNDHWM, 1000)
+        router.setsockopt(zmq.RCVHWM, 1000)
+        router.setsockopt(zmq.ROUTER_MANDATORY, 0)
+        if self.curve is not None:
+            self._auth = serve_curve(self._ctx, router, self.curve)
+        try:
+            router.bind(self.bind)
+        except zmq.ZMQError as exc:
+            router.close(linger=0)
+            raise OSError(f"the gateway cannot listen on {self.bind}: {exc}") from None
+        self._router = router
+        self.address = router.getsockopt_string(zmq.LAST_ENDPOINT)
+        self._task = asyncio.create_task(self._serve(), name="gateway")
+
+    async def on_tick(self, tick: Tick) -> None:
+        if self._outbox:
+            self._flush()
+
+    async def on_message(self, topic: str, message: Any) -> None:
+        now = time.monotonic()
+        if topic.startswith(topics.STATE + "."):
+            self._seen[topic.partition(".")[2].replace("-wrist", "-arm")] = now
+        elif topic == topics.POSE:
+            self._seen["pose"] = now
+        if isinstance(message, Event):
+            self._seen["rtc" if message.chain is None else message.chain] = now
+            self._track(message)
+        if isinstance(message, Event | SystemEvent):
+            for listener in list(self.listeners):
+                listener(message)
+
+    def _track(self, e: Event) -> None:
+        if e.chain is not None:
+            return
+        if e.kind == "started":
+            self.commands.book.started(e.request_id, e.key, e.t)
+        elif e.kind == "ended":
+            self.commands.book.ended(e.request_id, e.key, e.t)
+
+    async def _serve(self) -> None:
+        assert self._router is not None
+        router = self._router
+        while True:
+            frames = await router.recv_multipart(copy=False)
+            ident, body = frames[0].bytes, [f.buffer for f in frames[1:]]
+            envelope: list[bytes] = [ident]
+            if len(body) > 1 and len(body[0]) == 0:  # a REQ socket's empty delimiter
+                envelope.append(b"")
+                body = body[1:]
+            reply = self._answer(body)
+            with contextlib.suppress(zmq.ZMQError):
+                await router.send_multipart([*envelope, codec.encode(reply)[0]])
+
+    def _answer(self, body: list[memoryview]) -> Reply:
+        if len(body) != 1:
+            return self._bad(f"a command is one frame (a msgpack map), got {len(body)}")
+        try:
+            command = codec.decode(body[0], b"", Command)
+        except codec.ProtocolError as exc:
+            return self._bad(str(exc), _ref_of(body[0]))
+        try:
+            return self.submit(command)
+        except Exception as exc:  # a bug must not stop the service: say it, keep going
+            return self._bad(f"internal error: {type(exc).__name__}: {exc}", command.ref)
+
+    def _bad(self, message: str, ref: str = "") -> ErrorReply:
+        self.commands.dropped += 1
+        return ErrorReply(
+            ref=ref, reason="protocol", diagnostics=[Diagnostic(message=message[:4000])]
+        )
+
+    async def on_stop(self) -> None:
+        if self._task is not None:
+            self._task.cancel()
+            with contextlib.suppress(asyncio.CancelledError):
+                await self._task
+        if self._router is not None:
+            self._router.close(linger=0)
+        if self._auth is not None:
+            self._auth.stop()
+        if self._ctx is not None:
+            self._ctx.term()
+        self._task = self._router = self._ctx = self._auth = None
+
+
+def _ref_of(header: memoryview) -> str:
+    """The ``ref`` of a request that failed to decode, when it can be read at all."""
+    try:
+        raw = msgspec.msgpack.decode(header)
+    except (msgspec.DecodeError, RecursionError, ValueError):
+        return ""
+    ref = raw.get("ref") if isinstance(raw, dict) else None
+    return ref[:128] if isinstance(ref, str) else ""
