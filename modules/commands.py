@@ -21,6 +21,7 @@ from ..protocols.messages import (
     EstimateRequest,
     Interrupt,
     Load,
+    Mode,
     Perform,
     Play,
     Reply,
@@ -145,16 +146,29 @@ class Commands:
         score = self.compile(cmd.qsl, cmd.id, cmd.ref)
         if isinstance(score, ErrorReply):
             return Outcome(score)
+        return self.place(score, cmd.mode, cmd.after, now, cmd.ref)
+
+    def place(
+        self, score: Score, mode: Mode, after: int | None, now: float, ref: str = ""
+    ) -> Outcome:
+        """Book a compiled Score: the reply with its estimates and the RTC's order."""
+        try:
+            self.book.check(mode, after)
+        except BookError as exc:
+            return Outcome(_refused(ref, exc.reason, str(exc)))
         root = score.part(score.root)
-        entry = self.book.place(cmd.mode, cmd.after, root.key, score.duration, now)
+        entry = self.book.place(mode, after, root.key, score.duration, now)
         start = self.book.starts(now)[entry.request_id]
         reply = Accepted(
-            ref=cmd.ref, request_id=entry.request_id, estimates=estimates_of(score, start)
+            ref=ref,
+            request_id=entry.request_id,
+            root=root.key[:256],
+            estimates=estimates_of(score, start),
         )
         order = Play(
             request_id=entry.request_id,
-            mode=cmd.mode,
-            after=cmd.after,
+            mode=mode,
+            after=after,
             score=json.dumps(score_to_json(score), separators=(",", ":")),
         )
         return Outcome(reply, order)

@@ -64,22 +64,47 @@ def load_keys(folder: str | Path, role: str) -> CurveKeys:
     return CurveKeys(public, secret, server_public, root / "authorized")
 
 
-def serve_curve(context: Any, socket: zmq.Socket[Any], keys: CurveKeys) -> ThreadAuthenticator:
-    """Make ``socket`` a CURVE server that lets in only the authorised clients."""
-    auth = ThreadAuthenticator(zmq.Context.shadow(context.underlying))
-    auth.start()
-    auth.configure_curve(domain="*", location=str(keys.authorized))
-    socket.curve_secretkey = keys.secret
-    socket.curve_publickey = keys.public
-    socket.curve_server = True
-    return auth
+class Curve:
+    """CURVE on a socket (`reactive_gest.runtime.security.SocketSecurity`): servers let in
+    only the authorised clients (one authenticator per ZeroMQ context), clients use the
+    folder's client pair."""
 
+    def __init__(self, server: CurveKeys | None, client: CurveKeys | None) -> None:
+        self.server_keys, self.client_keys = server, client
+        self._auths: dict[int, ThreadAuthenticator] = {}
 
-def client_curve(socket: zmq.Socket[Any], keys: CurveKeys) -> None:
-    """Make ``socket`` a CURVE client of the server whose public key ``keys`` hold."""
-    socket.curve_secretkey = keys.secret
-    socket.curve_publickey = keys.public
-    socket.curve_serverkey = keys.server_public
+    @classmethod
+    def from_folder(cls, folder: str | Path, *, serving: bool) -> Curve:
+        """The client keys of ``folder``, and its server keys too when ``serving``."""
+        server = load_keys(folder, "server") if serving else None
+        return cls(server, load_keys(folder, "client"))
+
+    def server(self, socket: zmq.Socket[Any]) -> None:
+        keys = self.server_keys
+        if keys is None:
+            raise CurveError("these CURVE keys cannot serve: the server's secret key is missing")
+        ctx: Any = socket.context
+        if ctx.underlying not in self._auths:
+            auth = ThreadAuthenticator(zmq.Context.shadow(ctx.underlying))
+            auth.start()
+            auth.configure_curve(domain="*", location=str(keys.authorized))
+            self._auths[ctx.underlying] = auth
+        socket.curve_secretkey = keys.secret
+        socket.curve_publickey = keys.public
+        socket.curve_server = True
+
+    def client(self, socket: zmq.Socket[Any]) -> None:
+        keys = self.client_keys
+        if keys is None:
+            raise CurveError("these CURVE keys hold no client pair")
+        socket.curve_secretkey = keys.secret
+        socket.curve_publickey = keys.public
+        socket.curve_serverkey = keys.server_public
+
+    def close(self) -> None:
+        for auth in self._auths.values():
+            auth.stop()
+        self._auths.clear()
 
 
 def is_loopback(address: str) -> bool:

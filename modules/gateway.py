@@ -26,11 +26,21 @@ import zmq.asyncio
 
 from ..avatar import Avatar
 from ..protocols import codec, topics
-from ..protocols.messages import Command, Diagnostic, ErrorReply, Event, Reply, Status, SystemEvent
+from ..protocols.messages import (
+    Command,
+    Diagnostic,
+    ErrorReply,
+    Event,
+    Mode,
+    Reply,
+    Status,
+    SystemEvent,
+)
 from ..runtime.clock import Tick
 from ..runtime.module import Module
-from .commands import Commands, Order
-from .curve import CurveKeys, serve_curve
+from ..score.model import Score
+from .commands import Commands, Order, Outcome
+from .curve import Curve
 
 Listener = Callable[[Event | SystemEvent], None]
 #: Seconds without a word after which a module is no longer listed by `status`.
@@ -47,7 +57,7 @@ class GatewayModule(Module):
         avatar: Avatar,
         bind: str | None = None,
         *,
-        curve: CurveKeys | None = None,
+        curve: Curve | None = None,
         name: str = "gateway",
     ) -> None:
         super().__init__(name)
@@ -60,7 +70,6 @@ class GatewayModule(Module):
         self._ctx: zmq.asyncio.Context | None = None
         self._router: zmq.asyncio.Socket | None = None
         self._task: asyncio.Task[None] | None = None
-        self._auth: Any = None
 
     @property
     def now(self) -> float:
@@ -70,12 +79,18 @@ class GatewayModule(Module):
         """Answer one command; its order for the RTC leaves now or at the next tick."""
         if isinstance(command, Status):
             return self.commands.status(command.ref, self.now, self.alive())
-        outcome = self.commands.handle(command, self.now)
+        return self._order(self.commands.handle(command, self.now))
+
+    def _order(self, outcome: Outcome) -> Reply:
         if outcome.order is not None:
             self._outbox.append(outcome.order)
             if not self.virtual:
                 self._flush()
         return outcome.reply
+
+    def play(self, score: Score, mode: Mode = "queue", after: int | None = None) -> Reply:
+        """Book an already compiled Score (what `play` does with files)."""
+        return self._order(self.commands.place(score, mode, after, self.now))
 
     def alive(self) -> list[str]:
         """Modules heard from lately (their state, pose or events), and this one."""
@@ -98,7 +113,7 @@ class GatewayModule(Module):
         router.setsockopt(zmq.RCVHWM, 1000)
         router.setsockopt(zmq.ROUTER_MANDATORY, 0)
         if self.curve is not None:
-            self._auth = serve_curve(self._ctx, router, self.curve)
+            self.curve.server(router)
         try:
             router.bind(self.bind)
         except zmq.ZMQError as exc:
@@ -115,11 +130,12 @@ class GatewayModule(Module):
     async def on_message(self, topic: str, message: Any) -> None:
         now = time.monotonic()
         if topic.startswith(topics.STATE + "."):
-            self._seen[topic.partition(".")[2].replace("-wrist", "-arm")] = now
+            self._seen[topic.partition(".")[2]] = now
         elif topic == topics.POSE:
             self._seen["pose"] = now
         if isinstance(message, Event):
-            self._seen["rtc" if message.chain is None else message.chain] = now
+            chain = message.chain
+            self._seen["rtc" if chain is None else chain.replace("-wrist", "-arm")] = now
             self._track(message)
         if isinstance(message, Event | SystemEvent):
             for listener in list(self.listeners):
@@ -172,11 +188,11 @@ class GatewayModule(Module):
                 await self._task
         if self._router is not None:
             self._router.close(linger=0)
-        if self._auth is not None:
-            self._auth.stop()
+        if self.curve is not None:
+            self.curve.close()
         if self._ctx is not None:
             self._ctx.term()
-        self._task = self._router = self._ctx = self._auth = None
+        self._task = self._router = self._ctx = None
 
 
 def _ref_of(header: memoryview) -> str:

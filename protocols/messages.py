@@ -116,6 +116,8 @@ class Accepted(Message, frozen=True, kw_only=True, tag="accepted"):
 
     ref: Ref = ""
     request_id: RequestId
+    #: The key of the performance's root part: its `ended` event ends the request.
+    root: Name = ""
     estimates: list[Estimate] = msgspec.field(default_factory=list)
     loaded: list[Name] = msgspec.field(default_factory=list)
 

@@ -15,6 +15,7 @@ import uuid
 import zmq
 
 from .address import BrokerAddress
+from .security import SocketSecurity
 
 DEFAULT_HWM = 10_000
 
@@ -29,6 +30,7 @@ class Broker:
         *,
         hwm: int = DEFAULT_HWM,
         max_message_bytes: int = 4 * 1024 * 1024,
+        security: SocketSecurity | None = None,
     ) -> None:
         self._ctx = context
         self._xsub = context.socket(zmq.XSUB)
@@ -41,6 +43,9 @@ class Broker:
         self._xsub.setsockopt(zmq.RCVHWM, hwm)
         self._xsub.setsockopt(zmq.MAXMSGSIZE, max_message_bytes)
         self._xpub.setsockopt(zmq.SNDHWM, hwm)
+        if security is not None:
+            security.server(self._xsub)
+            security.server(self._xpub)
         try:
             self._xsub.bind(address.publish)
             self._xpub.bind(address.subscribe)

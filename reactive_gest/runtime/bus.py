@@ -23,6 +23,7 @@ from reactive_gest.protocols.topics import check_topic
 
 from .address import BrokerAddress
 from .broker import DEFAULT_HWM
+from .security import SocketSecurity
 
 MAX_DRAIN = 256
 _STAMP_ENC = msgspec.msgpack.Encoder()
@@ -50,6 +51,7 @@ class Endpoint:
         name: str,
         *,
         hwm: int = DEFAULT_HWM,
+        security: SocketSecurity | None = None,
     ) -> None:
         self.name = check_topic(name)
         self._pub = context.socket(zmq.PUB)
@@ -58,6 +60,9 @@ class Endpoint:
             s.setsockopt(zmq.LINGER, 0)
             s.setsockopt(opt, hwm)
         self._sub.setsockopt(zmq.MAXMSGSIZE, codec.MAX_MESSAGE_BYTES)
+        if security is not None:
+            security.client(self._pub)
+            security.client(self._sub)
         self._pub_sync: zmq.Socket[bytes] = zmq.Socket.shadow(self._pub.underlying)
         self._sub_sync: zmq.Socket[bytes] = zmq.Socket.shadow(self._sub.underlying)
         self._pub.connect(address.publish)

@@ -25,6 +25,7 @@ from .coordinator import ENGINE, Coordinator
 from .errors import ModuleFailed, RuntimeFailure
 from .module import Module
 from .runner import ModuleRunner
+from .security import SocketSecurity
 
 
 class Engine:
@@ -40,6 +41,7 @@ class Engine:
         stall_timeout: float = 10.0,
         join_timeout: float = 10.0,
         hwm: int = DEFAULT_HWM,
+        security: SocketSecurity | None = None,
     ) -> None:
         names = [m.name for m in modules] + list(remote)
         duplicates = sorted({n for n in names if names.count(n) > 1})
@@ -49,6 +51,7 @@ class Engine:
         self._base = broker or f"inproc://bus-{uuid.uuid4().hex}"
         self._members = set(names)
         self._stall, self._join, self._hwm = stall_timeout, join_timeout, hwm
+        self._security = security
         self._ctx: zmq.asyncio.Context | None = None
         self._broker: Broker | None = None
         self._endpoints: list[Endpoint] = []
@@ -78,7 +81,9 @@ class Engine:
         self._ctx = zmq.asyncio.Context()
         try:
             sync_ctx: zmq.Context[zmq.Socket[bytes]] = zmq.Context.shadow(self._ctx.underlying)
-            self._broker = Broker(sync_ctx, BrokerAddress.parse(self._base), hwm=self._hwm)
+            self._broker = Broker(
+                sync_ctx, BrokerAddress.parse(self._base), hwm=self._hwm, security=self._security
+            )
             where = str(self._broker.address)
             self._coordinator = Coordinator(
                 self._endpoint(ENGINE),
@@ -144,7 +149,7 @@ class Engine:
 
     def _endpoint(self, name: str) -> Endpoint:
         assert self._ctx is not None and self._broker is not None
-        ep = Endpoint(self._ctx, self._broker.address, name, hwm=self._hwm)
+        ep = Endpoint(self._ctx, self._broker.address, name, hwm=self._hwm, security=self._security)
         self._endpoints.append(ep)
         return ep
 
@@ -155,6 +160,8 @@ class Engine:
         if self._broker is not None:
             self._broker.stop()
             self._broker = None
+        if self._security is not None:
+            self._security.close()
         if self._ctx is not None:
             self._ctx.term()
             self._ctx = None

@@ -22,6 +22,7 @@ from .bus import Endpoint
 from .errors import RuntimeFailure
 from .module import Module
 from .runner import ModuleRunner
+from .security import SocketSecurity
 
 
 def run_module_process(
@@ -30,6 +31,7 @@ def run_module_process(
     *,
     join_timeout: float = 10.0,
     idle_timeout: float | None = None,
+    security: SocketSecurity | None = None,
 ) -> int:
     """Run one module until it is stopped; the process exit code."""
     try:
@@ -39,17 +41,21 @@ def run_module_process(
         print(f"error: {exc}", file=sys.stderr)
         return 2
     try:
-        return asyncio.run(_serve(module, address, join_timeout, idle_timeout))
+        return asyncio.run(_serve(module, address, join_timeout, idle_timeout, security))
     except RuntimeFailure as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 1
 
 
 async def _serve(
-    module: Module, address: BrokerAddress, join_timeout: float, idle_timeout: float | None
+    module: Module,
+    address: BrokerAddress,
+    join_timeout: float,
+    idle_timeout: float | None,
+    security: SocketSecurity | None = None,
 ) -> int:
     ctx = zmq.asyncio.Context()
-    endpoint = Endpoint(ctx, address, module.name)
+    endpoint = Endpoint(ctx, address, module.name, security=security)
     runner = ModuleRunner(
         module, endpoint, where=str(address), join_timeout=join_timeout, idle_timeout=idle_timeout
     )
