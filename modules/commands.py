@@ -106,8 +106,9 @@ class Commands:
         assert isinstance(command, Status)
         return Outcome(self.status(command.ref, now, []))
 
-    def status(self, ref: str, now: float, modules: list[str]) -> StatusReply:
+    def status(self, ref: str, now: float, modules: list[str], streams: str = "") -> StatusReply:
         return StatusReply(
+            streams=streams,
             ref=ref,
             t=max(now, 0.0),
             playing=self.book.playing(),

@@ -64,6 +64,8 @@ class GatewayModule(Module):
         self.commands = Commands(avatar)
         self.bind, self.curve = bind, curve
         self.address = ""
+        #: The stream address `status` gives clients (set by whoever runs the broker).
+        self.streams = ""
         self.listeners: list[Listener] = []
         self._outbox: list[Order] = []
         self._seen: dict[str, float] = {}
@@ -78,7 +80,7 @@ class GatewayModule(Module):
     def submit(self, command: Command) -> Reply:
         """Answer one command; its order for the RTC leaves now or at the next tick."""
         if isinstance(command, Status):
-            return self.commands.status(command.ref, self.now, self.alive())
+            return self.commands.status(command.ref, self.now, self.alive(), self.streams)
         return self._order(self.commands.handle(command, self.now))
 
     def _order(self, outcome: Outcome) -> Reply:

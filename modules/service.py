@@ -107,6 +107,7 @@ class Service:
         await self.engine.__aenter__()
         bus = self.engine.address
         self.addresses = Addresses(self.gateway.address, bus.subscribe, str(bus))
+        self.gateway.streams = bus.subscribe
         return self
 
     async def serve(self, stop: asyncio.Event) -> None:

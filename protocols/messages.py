@@ -139,6 +139,8 @@ class StatusReply(Message, frozen=True, kw_only=True, tag="status-reply"):
     queued: list[RequestId] = msgspec.field(default_factory=list)
     dropped: int = 0
     modules: list[Name] = msgspec.field(default_factory=list)
+    #: Where to subscribe to the event, pose and system streams (the broker's XPUB).
+    streams: Name = ""
 
 
 Reply = Accepted | ErrorReply | StatusReply

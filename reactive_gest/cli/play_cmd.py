@@ -1,0 +1,95 @@
+"""``reactive-gest play FILE...``: serve, perform the files, show them when a viewer exists."""
+
+from __future__ import annotations
+
+import argparse
+import asyncio
+import importlib.util
+import os
+import subprocess
+import sys
+from typing import Any
+
+from ..modules.service import Service
+from ..protocols.messages import Accepted, Event, SystemEvent
+from ..runtime.errors import RuntimeFailure
+from .live_args import add_bind, add_rate, show_event, show_reply, stop_on_signals
+from .performing import add_performance_args, prepare_from
+from .serve_cmd import build, print_addresses
+
+#: The viewer's module; `play` starts it when it is installed and a display exists.
+VIEWER = "reactive_gest.visualizer.viewer"
+
+
+def register(sub: Any) -> None:
+    parser = sub.add_parser(
+        "play",
+        help="serve, perform files and show them",
+        description="Start the live engine, perform what FILE performs, print the events and "
+        "stop once the avatar is back at rest (or on Ctrl-C). Starts the viewer when "
+        "there is one and a display.",
+    )
+    add_performance_args(parser)
+    add_bind(parser, default="tcp://127.0.0.1:0")
+    add_rate(parser)
+    parser.add_argument("--no-view", action="store_true", help="do not start the viewer")
+    parser.set_defaults(run=run)
+
+
+def viewer(args: argparse.Namespace, streams: str) -> subprocess.Popen[bytes] | None:
+    """The viewer process, or None (saying why)."""
+    if args.no_view:
+        return None
+    if importlib.util.find_spec(VIEWER) is None:
+        print("no viewer in this installation: playing without one", flush=True)
+        return None
+    if not os.environ.get("DISPLAY") and not os.environ.get("WAYLAND_DISPLAY"):
+        print("no display: playing without the viewer", flush=True)
+        return None
+    return subprocess.Popen([sys.executable, "-m", "reactive_gest", "view", "--connect", streams])
+
+
+async def _play(service: Service, args: argparse.Namespace, score: Any) -> int:
+    stop = asyncio.Event()
+    undo = stop_on_signals(stop)
+    done = asyncio.Event()
+    view: subprocess.Popen[bytes] | None = None
+    try:
+        async with service:
+            print_addresses(service)
+            view = viewer(args, service.addresses.streams)
+            reply = service.gateway.play(score)
+            print(show_reply(reply), flush=True)
+            assert isinstance(reply, Accepted)
+
+            def hear(msg: Event | SystemEvent) -> None:
+                print(show_event(msg), flush=True)
+                if isinstance(msg, Event) and msg.kind == "rest":
+                    done.set()
+
+            service.gateway.listeners.append(hear)
+            runner = asyncio.create_task(service.serve(stop))
+            waiter = asyncio.create_task(done.wait())
+            await asyncio.wait({runner, waiter}, return_when="FIRST_COMPLETED")
+            stop.set()
+            waiter.cancel()
+            await runner
+    except (RuntimeFailure, OSError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 1
+    finally:
+        undo()
+        if view is not None:
+            view.terminate()
+            view.wait(timeout=5)
+    return 0
+
+
+def run(args: argparse.Namespace) -> int:
+    prepared = prepare_from(args)
+    if prepared is None or prepared.score is None:
+        return 1
+    service = build(args)
+    if service is None:
+        return 2
+    return asyncio.run(_play(service, args, prepared.score))
