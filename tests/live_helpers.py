@@ -1,0 +1,94 @@
+"""Running the real `reactive-gest` commands as processes for the live tests."""
+
+from __future__ import annotations
+
+import os
+import select
+import signal
+import subprocess
+import sys
+import time
+from collections.abc import Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+THANKS = ROOT / "examples" / "thanks.qsl"
+
+
+def command(*args: str) -> list[str]:
+    return [sys.executable, "-m", "reactive_gest", *args]
+
+
+@dataclass
+class Process:
+    """A running command; `lines` is what it printed so far."""
+
+    proc: subprocess.Popen[str]
+    lines: list[str] = field(default_factory=list)
+
+    def expect(self, prefix: str, timeout: float = 20.0) -> str:
+        """The first printed line starting with ``prefix`` (reading on as needed)."""
+        deadline = time.monotonic() + timeout
+        for line in self.lines:
+            if line.startswith(prefix):
+                return line
+        assert self.proc.stdout is not None
+        while time.monotonic() < deadline:
+            ready, _, _ = select.select([self.proc.stdout], [], [], 0.1)
+            if not ready:
+                if self.proc.poll() is not None:
+                    break
+                continue
+            line = self.proc.stdout.readline()
+            if not line:
+                break
+            self.lines.append(line.rstrip("\n"))
+            if line.startswith(prefix):
+                return line.rstrip("\n")
+        raise AssertionError(f"no line starting {prefix!r}; printed: {self.lines}")
+
+    def address(self, label: str) -> str:
+        return self.expect(label).split()[1]
+
+    def stop(self, sig: int = signal.SIGTERM, timeout: float = 10.0) -> int:
+        if self.proc.poll() is None:
+            self.proc.send_signal(sig)
+        try:
+            return self.proc.wait(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            self.proc.kill()
+            self.proc.wait()
+            raise
+
+
+@contextmanager
+def running(*args: str, cwd: Path) -> Iterator[Process]:
+    """Start ``reactive-gest ARGS`` (from ``cwd``, so the source tree shadows nothing)."""
+    env = {**os.environ, "PYTHONUNBUFFERED": "1"}
+    proc = subprocess.Popen(
+        command(*args), cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env
+    )
+    p = Process(proc)
+    try:
+        yield p
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+        for stream in (proc.stdout, proc.stderr):
+            if stream is not None:
+                stream.close()
+
+
+@contextmanager
+def served(cwd: Path, *extra: str) -> Iterator[tuple[Process, str, str]]:
+    """`serve` on free loopback ports with the paper's signs loaded: (process, commands,
+    streams)."""
+    with running(
+        "serve", "--bind", "tcp://127.0.0.1:0", "--lexicon", str(THANKS), *extra, cwd=cwd
+    ) as p:
+        commands, streams = p.address("commands"), p.address("streams")
+        p.expect("serving")
+        yield p, commands, streams
