@@ -78,7 +78,10 @@ def security_for(bind: str, curve_keys: str | Path | None) -> Curve | None:
 
 
 class Service:
-    """``async with Service(avatar) as s: await s.serve(stop_event)``."""
+    """``async with Service(avatar) as s: await s.serve(stop_event)``.
+
+    ``bus`` overrides the broker's address (an ``inproc://`` bus when nothing outside the
+    process needs it)."""
 
     def __init__(
         self,
@@ -88,9 +91,11 @@ class Service:
         clock: Clock | None = None,
         curve_keys: str | Path | None = None,
         extra: Sequence[Module] = (),
+        bus: str | None = None,
     ) -> None:
         where = bind or "tcp://127.0.0.1:0"
         gateway_bind, broker = plan(where)
+        broker = bus or broker
         self.security = security_for(where, curve_keys)
         gateway_security = security_for(where, curve_keys)
         self.gateway = GatewayModule(avatar, gateway_bind if bind else None, curve=gateway_security)

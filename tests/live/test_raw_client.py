@@ -6,7 +6,6 @@ from __future__ import annotations
 import signal
 import time
 from collections.abc import Iterator
-from pathlib import Path
 from typing import Any
 
 import msgspec.msgpack as msgpack  # untyped: plain msgpack, not the project's codec
