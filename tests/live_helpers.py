@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 import os
-import select
+import queue
 import signal
 import subprocess
 import sys
+import threading
 import time
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -23,10 +24,20 @@ def command(*args: str) -> list[str]:
 
 @dataclass
 class Process:
-    """A running command; `lines` is what it printed so far."""
+    """A running command; `lines` is what it printed so far (read by a thread)."""
 
     proc: subprocess.Popen[str]
     lines: list[str] = field(default_factory=list)
+    _queue: queue.Queue[str | None] = field(default_factory=queue.Queue)
+
+    def __post_init__(self) -> None:
+        threading.Thread(target=self._read, daemon=True).start()
+
+    def _read(self) -> None:
+        assert self.proc.stdout is not None
+        for line in self.proc.stdout:
+            self._queue.put(line.rstrip("\n"))
+        self._queue.put(None)
 
     def expect(self, prefix: str, timeout: float = 20.0) -> str:
         """The first printed line starting with ``prefix`` (reading on as needed)."""
@@ -34,19 +45,16 @@ class Process:
         for line in self.lines:
             if line.startswith(prefix):
                 return line
-        assert self.proc.stdout is not None
         while time.monotonic() < deadline:
-            ready, _, _ = select.select([self.proc.stdout], [], [], 0.1)
-            if not ready:
-                if self.proc.poll() is not None:
-                    break
+            try:
+                got = self._queue.get(timeout=0.1)
+            except queue.Empty:
                 continue
-            line = self.proc.stdout.readline()
-            if not line:
+            if got is None:
                 break
-            self.lines.append(line.rstrip("\n"))
-            if line.startswith(prefix):
-                return line.rstrip("\n")
+            self.lines.append(got)
+            if got.startswith(prefix):
+                return got
         raise AssertionError(f"no line starting {prefix!r}; printed: {self.lines}")
 
     def address(self, label: str) -> str:
@@ -68,7 +76,12 @@ def running(*args: str, cwd: Path) -> Iterator[Process]:
     """Start ``reactive-gest ARGS`` (from ``cwd``, so the source tree shadows nothing)."""
     env = {**os.environ, "PYTHONUNBUFFERED": "1"}
     proc = subprocess.Popen(
-        command(*args), cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env
+        command(*args),
+        cwd=cwd,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+        env=env,
     )
     p = Process(proc)
     try:
