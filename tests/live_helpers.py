@@ -57,6 +57,12 @@ class Process:
                 return got
         raise AssertionError(f"no line starting {prefix!r}; printed: {self.lines}")
 
+    def drain(self, timeout: float = 5.0) -> list[str]:
+        """Every line, once the process has ended."""
+        while (got := self._queue.get(timeout=timeout)) is not None:
+            self.lines.append(got)
+        return self.lines
+
     def address(self, label: str) -> str:
         return self.expect(label).split()[1]
 
@@ -72,9 +78,9 @@ class Process:
 
 
 @contextmanager
-def running(*args: str, cwd: Path) -> Iterator[Process]:
+def running(*args: str, cwd: Path, env: dict[str, str] | None = None) -> Iterator[Process]:
     """Start ``reactive-gest ARGS`` (from ``cwd``, so the source tree shadows nothing)."""
-    env = {**os.environ, "PYTHONUNBUFFERED": "1"}
+    env = {**os.environ, "PYTHONUNBUFFERED": "1", **(env or {})}
     proc = subprocess.Popen(
         command(*args),
         cwd=cwd,

@@ -13,7 +13,6 @@ from contextlib import ExitStack
 from pathlib import Path
 
 import numpy as np
-import pytest
 import zmq
 from live_helpers import Process, running
 from reactive_gest.modules.assembly import simulate
@@ -21,8 +20,8 @@ from reactive_gest.modules.recorder import RecorderModule
 from reactive_gest.protocols import codec, topics
 from reactive_gest.protocols.messages import Play, PoseFrame, SystemEvent
 
-from reactive_gest.compiler.pipeline import prepare_text
 from reactive_gest.avatar import load_avatar
+from reactive_gest.compiler.pipeline import prepare_text
 from reactive_gest.runtime import Engine, VirtualClock
 from reactive_gest.score.json_form import score_to_json
 
