@@ -6,11 +6,10 @@ import signal
 import subprocess
 from pathlib import Path
 
+import msgspec.msgpack as msgpack
 import pytest
 import zmq
 from live_helpers import THANKS, command, running, served
-
-import msgspec.msgpack as msgpack
 
 
 def send(cwd: Path, *args: str, timeout: float = 60) -> subprocess.CompletedProcess[str]:
