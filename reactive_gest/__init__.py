@@ -1,7 +1,22 @@
-"""reactive-gest: QSL gesture specification and an event-driven engine that animates it."""
+"""reactive-gest: QSL gesture specifications animated on a reactive signer.
 
-from pathlib import Path as _Path
+`Engine` (from `reactive_gest.agent`) is the live engine for an agent in the same
+process; it is imported on first use, so the language tools start without ZeroMQ.
+"""
 
-from . import _source_layout
+from __future__ import annotations
 
-_source_layout.install(__name__, _Path(__file__).resolve().parent)
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from .agent import CommandError, Engine, Handle
+
+__all__ = ["CommandError", "Engine", "Handle"]
+
+
+def __getattr__(name: str) -> Any:
+    if name in __all__:
+        from . import agent
+
+        return getattr(agent, name)
+    raise AttributeError(f"module 'reactive_gest' has no attribute {name!r}")

@@ -25,7 +25,7 @@ from .coordinator import ENGINE, Coordinator
 from .errors import ModuleFailed, RuntimeFailure
 from .module import Module
 from .runner import ModuleRunner
-from .tap import Tap
+from .security import SocketSecurity
 
 
 class Engine:
@@ -40,8 +40,8 @@ class Engine:
         remote: Sequence[str] = (),
         stall_timeout: float = 10.0,
         join_timeout: float = 10.0,
-        liveness: float = 2.0,
         hwm: int = DEFAULT_HWM,
+        security: SocketSecurity | None = None,
     ) -> None:
         names = [m.name for m in modules] + list(remote)
         duplicates = sorted({n for n in names if names.count(n) > 1})
@@ -51,14 +51,13 @@ class Engine:
         self._base = broker or f"inproc://bus-{uuid.uuid4().hex}"
         self._members = set(names)
         self._stall, self._join, self._hwm = stall_timeout, join_timeout, hwm
-        self._liveness = liveness
+        self._security = security
         self._ctx: zmq.asyncio.Context | None = None
         self._broker: Broker | None = None
         self._endpoints: list[Endpoint] = []
         self._tg: asyncio.TaskGroup | None = None
         self._coordinator: Coordinator | None = None
         self.runners: list[ModuleRunner] = []
-        self._taps = 0
 
     @property
     def address(self) -> BrokerAddress:
@@ -82,7 +81,9 @@ class Engine:
         self._ctx = zmq.asyncio.Context()
         try:
             sync_ctx: zmq.Context[zmq.Socket[bytes]] = zmq.Context.shadow(self._ctx.underlying)
-            self._broker = Broker(sync_ctx, BrokerAddress.parse(self._base), hwm=self._hwm)
+            self._broker = Broker(
+                sync_ctx, BrokerAddress.parse(self._base), hwm=self._hwm, security=self._security
+            )
             where = str(self._broker.address)
             self._coordinator = Coordinator(
                 self._endpoint(ENGINE),
@@ -117,19 +118,9 @@ class Engine:
             raise ValueError(f"cannot run {ticks} ticks")
         await self.coordinator.run(ticks)
 
-    def stop_soon(self) -> None:
-        """Make `run` return after the tick under way, and every later `run` at once
-        (from a signal handler, say); leaving the ``async with`` then stops the modules."""
-        self.coordinator.stop_requested = True
-
     async def run_for(self, seconds: float) -> None:
         """Run for ``seconds`` of engine time (rounded to whole ticks)."""
         await self.run(round(seconds * self.clock.rate_hz))
-
-    def tap(self, *subscriptions: str) -> Tap:
-        """Watch ``subscriptions`` from the embedding program: ``async with engine.tap(...)``."""
-        self._taps += 1
-        return Tap(self._endpoint(f"tap-{self._taps}"), subscriptions, str(self.address))
 
     def publish(self, topic: str, message: Any) -> bool:
         """Publish from the engine itself (e.g. a command from the embedding program)."""
@@ -158,7 +149,7 @@ class Engine:
 
     def _endpoint(self, name: str) -> Endpoint:
         assert self._ctx is not None and self._broker is not None
-        ep = Endpoint(self._ctx, self._broker.address, name, hwm=self._hwm)
+        ep = Endpoint(self._ctx, self._broker.address, name, hwm=self._hwm, security=self._security)
         self._endpoints.append(ep)
         return ep
 
@@ -169,6 +160,8 @@ class Engine:
         if self._broker is not None:
             self._broker.stop()
             self._broker = None
+        if self._security is not None:
+            self._security.close()
         if self._ctx is not None:
             self._ctx.term()
             self._ctx = None
