@@ -6,15 +6,13 @@ that one run reports as much as it can.
 
 from __future__ import annotations
 
-import math
 from typing import Any, cast
 
 from lark import Token, Transformer, v_args
 from lark.tree import Meta
 
-from . import ast
-from .diagnostics import Diagnostic, error, warning
-from .vocabulary import DIRECTION_AXES
+from . import ast, local_checks
+from .diagnostics import Diagnostic
 
 _Header = tuple[str, ast.Span]
 _RULE_TYPES = (ast.Synchro1, ast.Synchro2, ast.SynchroAbs, ast.Repeat)
@@ -57,19 +55,10 @@ class ToAst(Transformer[Token, list[ast.Description]]):
         )
 
     def _number(self, tok: Token) -> float:
-        value = float(tok)
-        if not math.isfinite(value):
-            self.diagnostics.append(error(f"number '{tok}' is too large", self._tok_span(tok)))
-            return 0.0
-        return value
+        return local_checks.number(str(tok), self._tok_span(tok), self.diagnostics)
 
     def _whole(self, tok: Token, what: str) -> int:
-        value = self._number(tok)
-        if value != int(value):
-            self.diagnostics.append(
-                error(f"{what} must be a whole number, not {tok}", self._tok_span(tok))
-            )
-        return int(value)
+        return local_checks.whole(str(tok), self._tok_span(tok), what, self.diagnostics)
 
     # ---- words --------------------------------------------------------------------
 
@@ -77,43 +66,14 @@ class ToAst(Transformer[Token, list[ast.Description]]):
         toks = [c for c in children if isinstance(c, Token)]
         span = ast.Span(self.source, self._tok_span(toks[0]).start, self._tok_span(toks[-1]).end)
         if toks[0].type == "QUOTED":
-            value = toks[0][1:-1].strip()
-            if not value:
-                self.diagnostics.append(error("an id cannot be empty", span))
-            return value, span
+            return local_checks.quoted_id(str(toks[0]), span, self.diagnostics), span
         return " ".join(str(t) for t in toks), span
 
     def _rule_id(self, tok: Token) -> str:
         return str(tok)[1:-1].strip() if tok.type == "QUOTED" else str(tok)
 
     def direction(self, tok: Token) -> ast.Direction:
-        """Check a direction's words (one per axis at most) and normalise their order."""
-        span = self._tok_span(tok)
-        words = str(tok).split("-")
-        found: list[str | None] = [None, None, None]
-        for word in words:
-            axis = next(i for i, ax in enumerate(DIRECTION_AXES) if word in ax)
-            if found[axis] is not None:
-                self.diagnostics.append(
-                    error(
-                        f"direction '{tok}' names {found[axis]!r} and {word!r}: "
-                        "a direction takes at most one of left/right, forward/backward, up/down",
-                        span,
-                    )
-                )
-                continue
-            found[axis] = word
-        lateral, sagittal, vertical = found
-        result = ast.Direction(lateral, sagittal, vertical, span)  # type: ignore[arg-type]
-        if len(words) == len(result.words) and result.name != str(tok):
-            self.diagnostics.append(
-                warning(
-                    f"direction '{tok}' is written out of order",
-                    span,
-                    hint=f"write '{result.name}' (lateral-sagittal-vertical)",
-                )
-            )
-        return result
+        return local_checks.direction(str(tok), self._tok_span(tok), self.diagnostics)
 
     # ---- locations ----------------------------------------------------------------
 
@@ -164,15 +124,10 @@ class ToAst(Transformer[Token, list[ast.Description]]):
     # ---- hand ---------------------------------------------------------------------
 
     def modifier(self, meta: Meta, children: list[Token]) -> ast.Modifier:
-        kind = str(children[0])
-        kind = kind if kind.startswith("f-") else "f-" + kind
-        fingers = tuple(str(t) for t in children[1:])
-        for i, tok in enumerate(children[1:]):
-            if str(tok) in fingers[:i]:
-                self.diagnostics.append(
-                    warning(f"finger '{tok}' is listed twice in {kind}", self._tok_span(tok))
-                )
-        return ast.Modifier(kind, fingers, self._meta_span(meta))
+        kind = local_checks.modifier_kind(str(children[0]))
+        fingers = [(str(t), self._tok_span(t)) for t in children[1:]]
+        names = local_checks.fingers_twice(kind, fingers, self.diagnostics)
+        return ast.Modifier(kind, names, self._meta_span(meta))
 
     def configuration(self, meta: Meta, children: list[Any]) -> ast.Configuration:
         return ast.Configuration(str(children[0]), tuple(children[1:]), self._meta_span(meta))
@@ -217,11 +172,7 @@ class ToAst(Transformer[Token, list[ast.Description]]):
         return ast.Reference(name, arm.arm if arm else None, self._meta_span(meta))
 
     def parent_typo(self, meta: Meta, children: list[Any]) -> Diagnostic:
-        diag = error(
-            "'parent elementary-gesture' does not close an elementary gesture",
-            self._meta_span(meta),
-            hint="did you mean 'parend'? (the printed paper reads 'parent' for 'parend')",
-        )
+        diag = local_checks.parent_typo(self._meta_span(meta))
         self.diagnostics.append(diag)
         return diag
 
@@ -232,12 +183,7 @@ class ToAst(Transformer[Token, list[ast.Description]]):
         body = tuple(
             c for c in children if not isinstance(c, (tuple, _Directive, Diagnostic, *_RULE_TYPES))
         )
-        for extra in ids[1:]:
-            self.diagnostics.append(
-                error(f"a {level} has one id; '{extra[0]}' is a second", extra[1])
-            )
-        for extra_arm in arms[1:]:
-            self.diagnostics.append(error(f"a {level} names its arm once", extra_arm.span))
+        local_checks.extra_parts(level, ids, [a.span for a in arms], self.diagnostics)
         return {
             "id": ids[0][0] if ids else None,
             "arm": arms[0].arm if arms else None,
