@@ -1,7 +1,10 @@
-"""QSL text to AST: the LALR parser, built once, with positioned errors.
+"""QSL text to AST: a fast reader first, the LALR parser (built once) as the reference.
 
 :func:`parse_source` never raises on user input: it returns the tree it could build and
 every diagnostic. :func:`parse` is the strict form that raises :class:`QslError`.
+A text the fast reader reads without an error is not given to lark (the two give the
+same result there, which the tests check); anything else is read by lark, so that every
+error is reported with lark's recovery and suggestions.
 """
 
 from __future__ import annotations
@@ -13,7 +16,7 @@ from lark import Lark
 from lark.exceptions import UnexpectedInput
 from lark.lexer import PatternStr
 
-from . import ast
+from . import ast, fast_reader
 from .diagnostics import Diagnostic, QslError
 from .syntax_errors import Expectation, explain
 from .transformer import ToAst
@@ -56,6 +59,24 @@ class ParseResult:
 
 def parse_source(text: str, source: str = "<string>") -> ParseResult:
     """Parse ``text``; ``source`` names it in diagnostics (a path, usually)."""
+    fast = parse_source_fast(text, source)
+    if fast is not None and not any(d.is_error for d in fast.diagnostics):
+        return fast
+    return parse_source_lark(text, source)
+
+
+def parse_source_fast(text: str, source: str = "<string>") -> ParseResult | None:
+    """The fast reader alone: None when it leaves the text to lark."""
+    read = fast_reader.read(text, source)
+    if read is None:
+        return None
+    descriptions, diagnostics = read
+    document = ast.Document(tuple(descriptions), source, tuple(_comments(text)))
+    return ParseResult(document, tuple(_dedupe(diagnostics)))
+
+
+def parse_source_lark(text: str, source: str = "<string>") -> ParseResult:
+    """The reference route: lark's LALR parser, error recovery and the transformer."""
     diagnostics: list[Diagnostic] = []
 
     def on_error(exc: UnexpectedInput) -> bool:
