@@ -98,3 +98,34 @@ documents = st.builds(
     ast.Document,
     st.lists(st.one_of(phrases, gestures, elementary_gestures, seq_gestems), max_size=3).map(tuple),
 )
+
+
+def same_reading(fast: object, lark: object) -> bool:
+    """Two parse results hold the same tree, spans, comments and diagnostics."""
+    from reactive_gest.qsl.ast_json import to_json
+
+    def key(r: object) -> object:
+        doc = r.document  # type: ignore[attr-defined]
+        tree = None if doc is None else (to_json(doc), doc.comments, doc.source)
+        return tree, r.diagnostics  # type: ignore[attr-defined]
+
+    return key(fast) == key(lark)
+
+
+#: What may stand between two tokens without changing a text's meaning, for lark: blanks
+#: anywhere; line ends and comments where the grammar takes them as blank space.
+SEPARATORS = [" ", "  ", "\t", "\n", "\n\n", "  # note\n", "\n  # note\n  ", " #\n"]
+
+
+@st.composite
+def relaid(draw: st.DrawFn, text: str) -> str:
+    """``text`` with some of the blanks between its tokens replaced by other blank text."""
+    import re
+
+    gaps = [m.span() for m in re.finditer(r"[ \t]+|(?<=[(,])|(?=[),])", text)]
+    if not gaps:
+        return text
+    chosen = sorted(set(draw(st.lists(st.sampled_from(gaps), max_size=6))), reverse=True)
+    for start, end in chosen:
+        text = text[:start] + draw(st.sampled_from(SEPARATORS)) + text[end:]
+    return text
