@@ -6,7 +6,12 @@ process; it is imported on first use, so the language tools start without ZeroMQ
 
 from __future__ import annotations
 
+from pathlib import Path as _Path
 from typing import TYPE_CHECKING, Any
+
+from . import _source_layout
+
+_source_layout.install(__name__, _Path(__file__).resolve().parent)
 
 if TYPE_CHECKING:
     from .agent import CommandError, Engine, Handle

@@ -26,6 +26,7 @@ from .errors import ModuleFailed, RuntimeFailure
 from .module import Module
 from .runner import ModuleRunner
 from .security import SocketSecurity
+from .tap import Tap
 
 
 class Engine:
@@ -40,6 +41,7 @@ class Engine:
         remote: Sequence[str] = (),
         stall_timeout: float = 10.0,
         join_timeout: float = 10.0,
+        liveness: float = 2.0,
         hwm: int = DEFAULT_HWM,
         security: SocketSecurity | None = None,
     ) -> None:
@@ -51,6 +53,7 @@ class Engine:
         self._base = broker or f"inproc://bus-{uuid.uuid4().hex}"
         self._members = set(names)
         self._stall, self._join, self._hwm = stall_timeout, join_timeout, hwm
+        self._liveness = liveness
         self._security = security
         self._ctx: zmq.asyncio.Context | None = None
         self._broker: Broker | None = None
@@ -58,6 +61,7 @@ class Engine:
         self._tg: asyncio.TaskGroup | None = None
         self._coordinator: Coordinator | None = None
         self.runners: list[ModuleRunner] = []
+        self._taps = 0
 
     @property
     def address(self) -> BrokerAddress:
@@ -118,9 +122,19 @@ class Engine:
             raise ValueError(f"cannot run {ticks} ticks")
         await self.coordinator.run(ticks)
 
+    def stop_soon(self) -> None:
+        """Make `run` return after the tick under way, and every later `run` at once
+        (from a signal handler, say); leaving the ``async with`` then stops the modules."""
+        self.coordinator.stop_requested = True
+
     async def run_for(self, seconds: float) -> None:
         """Run for ``seconds`` of engine time (rounded to whole ticks)."""
         await self.run(round(seconds * self.clock.rate_hz))
+
+    def tap(self, *subscriptions: str) -> Tap:
+        """Watch ``subscriptions`` from the embedding program: ``async with engine.tap(...)``."""
+        self._taps += 1
+        return Tap(self._endpoint(f"tap-{self._taps}"), subscriptions, str(self.address))
 
     def publish(self, topic: str, message: Any) -> bool:
         """Publish from the engine itself (e.g. a command from the embedding program)."""
