@@ -118,12 +118,10 @@ class Coordinator:
         )
         self.ep.publish(topics.control(join.src), welcome, count=False)
         if accepted:
-            if self.started and join.src not in self._seen:
+            if self.started and (fresh or join.src not in self._seen):
                 self._report("module-joined", join.src, "joined a running engine")
             self._seen[join.src] = time.monotonic()
             self._left.discard(join.src)
-            if self.started and fresh:
-                self._report("module-joined", join.src, "joined a running engine")
         return accepted
 
     async def _collect(self, index: int) -> None:
