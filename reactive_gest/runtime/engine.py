@@ -23,6 +23,7 @@ from .bus import Endpoint
 from .clock import Clock
 from .coordinator import ENGINE, Coordinator
 from .errors import ModuleFailed, RuntimeFailure
+from .loop_broker import LoopBroker
 from .module import Module
 from .runner import ModuleRunner
 from .security import SocketSecurity
@@ -44,19 +45,21 @@ class Engine:
         liveness: float = 2.0,
         hwm: int = DEFAULT_HWM,
         security: SocketSecurity | None = None,
+        broker_on_loop: bool | None = None,
     ) -> None:
         names = [m.name for m in modules] + list(remote)
         duplicates = sorted({n for n in names if names.count(n) > 1})
         if duplicates:
             raise ValueError(f"module names must be unique: {', '.join(duplicates)}")
         self.modules, self.clock = list(modules), clock
+        self._on_loop = broker is None if broker_on_loop is None else broker_on_loop
         self._base = broker or f"inproc://bus-{uuid.uuid4().hex}"
         self._members = set(names)
         self._stall, self._join, self._hwm = stall_timeout, join_timeout, hwm
         self._liveness = liveness
         self._security = security
         self._ctx: zmq.asyncio.Context | None = None
-        self._broker: Broker | None = None
+        self._broker: Broker | LoopBroker | None = None
         self._endpoints: list[Endpoint] = []
         self._tg: asyncio.TaskGroup | None = None
         self._coordinator: Coordinator | None = None
@@ -84,10 +87,7 @@ class Engine:
     async def __aenter__(self) -> Engine:
         self._ctx = zmq.asyncio.Context()
         try:
-            sync_ctx: zmq.Context[zmq.Socket[bytes]] = zmq.Context.shadow(self._ctx.underlying)
-            self._broker = Broker(
-                sync_ctx, BrokerAddress.parse(self._base), hwm=self._hwm, security=self._security
-            )
+            self._broker = self._make_broker(self._ctx)
             where = str(self._broker.address)
             self._coordinator = Coordinator(
                 self._endpoint(ENGINE),
@@ -160,6 +160,15 @@ class Engine:
         except RuntimeFailure:
             if graceful:
                 raise
+
+    def _make_broker(self, ctx: zmq.asyncio.Context) -> Broker | LoopBroker:
+        """On the loop for the private inproc bus, a thread for an ipc/tcp address (unless
+        ``broker_on_loop`` says otherwise)."""
+        address = BrokerAddress.parse(self._base)
+        if self._on_loop and self._security is None:
+            return LoopBroker(ctx, address, hwm=self._hwm)
+        sync_ctx: zmq.Context[zmq.Socket[bytes]] = zmq.Context.shadow(ctx.underlying)
+        return Broker(sync_ctx, address, hwm=self._hwm, security=self._security)
 
     def _endpoint(self, name: str) -> Endpoint:
         assert self._ctx is not None and self._broker is not None
