@@ -109,6 +109,11 @@ class Engine:
         return self._service.addresses
 
     @property
+    def ids(self) -> list[str]:
+        """The ids of the loaded lexicon's descriptions."""
+        return sorted(self._service.gateway.commands.ids)
+
+    @property
     def t(self) -> float:
         """The engine's clock (seconds since it started)."""
         return self._service.gateway.now

@@ -1,0 +1,110 @@
+"""The Python API (`from reactive_gest import Engine`) inside the caller's asyncio loop:
+handles with estimates and start / end awaitables, the event iterator, refusals with
+QSL positions, interrupt; and the example agent as a user runs it."""
+
+from __future__ import annotations
+
+import asyncio
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from live_helpers import ROOT, THANKS
+from reactive_gest.protocols.messages import Event
+
+from reactive_gest import CommandError, Engine
+from reactive_gest.runtime.clock import VirtualClock
+
+BAD = """begin gesture Bad
+  parbegin elementary-gesture
+    begin seq-gestem
+      pointing(point(forward, medail))
+    end seq-gestem
+  parend elementary-gesture
+end gesture
+"""
+
+
+def engine() -> Engine:
+    return Engine([THANKS], clock=VirtualClock(100.0))
+
+
+def test_a_handle_resolves_its_start_and_end_as_the_events_say() -> None:
+    async def go() -> None:
+        async with engine() as e:
+            seen: list[Event] = []
+
+            async def read() -> None:
+                async for m in e.events():
+                    if isinstance(m, Event):
+                        seen.append(m)
+
+            reader = asyncio.create_task(read())
+            await asyncio.sleep(0)
+            h = await e.perform("You")
+            assert h.estimates[0].description_id == "You"
+            start, end = await h.started, await h.ended
+            assert start == pytest.approx(h.estimates[0].start, abs=0.02)
+            assert end - start == pytest.approx(h.estimates[0].duration, rel=0.5)
+            assert not h.cancelled
+            ours = [m for m in seen if m.request_id == h.request_id]
+            assert (ours[0].kind, ours[0].key) == ("started", h.root)
+            assert any(m.kind == "ended" and m.key == h.root for m in ours)
+            reader.cancel()
+
+    asyncio.run(go())
+
+
+def test_refusals_raise_command_error_with_the_qsl_position() -> None:
+    async def go() -> None:
+        async with engine() as e:
+            with pytest.raises(CommandError) as caught:
+                await e.perform(BAD)
+            (d,) = caught.value.diagnostics
+            assert (d.line, d.column) == (4, 31) and "medial" in d.text
+            with pytest.raises(CommandError, match="Nobody"):
+                await e.perform("Nobody")
+
+    asyncio.run(go())
+
+
+def test_interrupt_and_now_resolve_the_handles_they_cut_short() -> None:
+    async def go() -> None:
+        async with engine() as e:
+            a = await e.perform("Thank you")
+            b = await e.perform("Me")
+            await a.started
+            c = await e.perform("You", mode="now")
+            await a.ended
+            await b.ended
+            assert a.cancelled and b.cancelled
+            await c.started
+            e.interrupt()
+            await c.ended
+            assert c.cancelled
+            assert (await e.status()).playing == []
+
+    asyncio.run(go())
+
+
+def test_estimate_and_load_through_the_api() -> None:
+    async def go() -> None:
+        async with engine() as e:
+            assert "Thank you" in e.ids
+            added = await e.load(BAD.replace("medail", "medial").replace("Bad", "Good"), "good.qsl")
+            assert added == ["Good"]
+            est, *_ = await e.estimate("Good")
+            assert est.start == 0.0 and est.duration > 0.2
+
+    asyncio.run(go())
+
+
+def test_the_example_agent_signs_the_words_it_knows(tmp_path: Path) -> None:
+    done = subprocess.run(
+        [sys.executable, str(ROOT / "examples" / "agent.py")], input="well, thank you\n",
+        cwd=tmp_path, capture_output=True, text=True, timeout=60,
+    )  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    assert "Thank you: request 1" in done.stdout
+    assert "#1 ended Thank you" in done.stdout
