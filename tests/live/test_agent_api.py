@@ -39,6 +39,8 @@ def test_a_handle_resolves_its_start_and_end_as_the_events_say() -> None:
                 async for m in e.events():
                     if isinstance(m, Event):
                         seen.append(m)
+                        if m.kind == "ended" and m.key == "You":
+                            return
 
             reader = asyncio.create_task(read())
             await asyncio.sleep(0)
@@ -48,12 +50,10 @@ def test_a_handle_resolves_its_start_and_end_as_the_events_say() -> None:
             assert start == pytest.approx(h.estimates[0].start, abs=0.02)
             assert end - start == pytest.approx(h.estimates[0].duration, rel=0.5)
             assert not h.cancelled
-            for _ in range(5):  # let the reader take what is queued for it
-                await asyncio.sleep(0)
+            await asyncio.wait_for(reader, 10)
             ours = [m for m in seen if m.request_id == h.request_id]
             assert (ours[0].kind, ours[0].key) == ("started", h.root)
-            assert any(m.kind == "ended" and m.key == h.root for m in ours)
-            reader.cancel()
+            assert (ours[-1].kind, ours[-1].key) == ("ended", h.root)
 
     asyncio.run(go())
 
