@@ -1,8 +1,10 @@
 """How fast ``check`` reads QSL: lines per second on a generated 10,000-line lexicon.
 
 Prints the figures and writes them as JSON (``--out``, default
-benchmarks/results/parse.json). Parsing alone, checking alone and the whole ``check``
-pipeline are timed in one run, so their ratios can be compared across machines.
+benchmarks/results/parse.json). The whole ``check`` pipeline (fast reader, lark only
+where it declines, semantic checks) and the same pipeline with lark alone are timed in
+one run, interleaved, so their ratio holds on a busy machine; wall-clock and CPU times
+are both given (the CPU time of this process is steadier when other processes run).
 """
 
 from __future__ import annotations
@@ -12,12 +14,13 @@ import json
 import platform
 import statistics
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 from reactive_gest.qsl.checks import check_lexicon
 from reactive_gest.qsl.lexicon import Lexicon
 from reactive_gest.qsl.loading import load_texts
-from reactive_gest.qsl.parser import _lark, parse
+from reactive_gest.qsl.parser import _lark, parse, parse_source_fast, parse_source_lark
 from reactive_gest.qsl.sources import SourceText
 
 SIGN = """\
@@ -58,13 +61,29 @@ def lexicon_text(lines: int) -> str:
     return "".join(chunks)
 
 
-def best_of(repeats: int, fn) -> float:  # type: ignore[no-untyped-def]
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return min(times), statistics.median(times)
+class Timer:
+    """Wall and CPU times of repeated runs of several functions, interleaved."""
+
+    def __init__(self, fns: dict[str, Callable[[], object]]) -> None:
+        self.fns = fns
+        self.wall: dict[str, list[float]] = {k: [] for k in fns}
+        self.cpu: dict[str, list[float]] = {k: [] for k in fns}
+
+    def run(self, repeats: int) -> None:
+        for _ in range(repeats):
+            for name, fn in self.fns.items():
+                wall, cpu = time.perf_counter(), time.process_time()
+                fn()
+                self.cpu[name].append(time.process_time() - cpu)
+                self.wall[name].append(time.perf_counter() - wall)
+
+    def figures(self, name: str) -> dict[str, float]:
+        wall, cpu = self.wall[name], self.cpu[name]
+        return {
+            "min_s": round(min(wall), 4),
+            "median_s": round(statistics.median(wall), 4),
+            "cpu_min_s": round(min(cpu), 4),
+        }
 
 
 def main() -> None:
@@ -81,34 +100,49 @@ def main() -> None:
     build = time.perf_counter() - start
 
     doc = parse(text, "bench.qsl")
+    assert parse_source_fast(text, "bench.qsl") is not None, "the fast reader declined"
     lexicon, _ = Lexicon.build([doc])
-    parse_min, parse_med = best_of(args.repeats, lambda: parse(text, "bench.qsl"))
-    checks_min, checks_med = best_of(args.repeats, lambda: check_lexicon(lexicon))
-    check_min, check_med = best_of(
-        args.repeats, lambda: load_texts([SourceText("bench.qsl", text)])
+    sources = [SourceText("bench.qsl", text)]
+    timer = Timer(
+        {
+            "check": lambda: load_texts(sources),
+            "check_lark": lambda: load_texts(sources, parse=parse_source_lark),
+            "parse_fast": lambda: parse_source_fast(text, "bench.qsl"),
+            "parse_lark": lambda: parse_source_lark(text, "bench.qsl"),
+            "checks": lambda: check_lexicon(lexicon),
+        }
     )
-    loaded = load_texts([SourceText("bench.qsl", text)])
+    timer.run(args.repeats)
+    loaded = load_texts(sources)
     assert loaded.ok, loaded.render(loaded.errors[0])
+    figures = {name: timer.figures(name) for name in timer.fns}
+    check, lark = figures["check"], figures["check_lark"]
     result = {
         "lines": lines,
         "descriptions": len(doc.descriptions),
         "grammar_build_s": round(build, 4),
-        "parse_s": {"min": round(parse_min, 4), "median": round(parse_med, 4)},
-        "checks_s": {"min": round(checks_min, 4), "median": round(checks_med, 4)},
-        "check_s": {"min": round(check_min, 4), "median": round(check_med, 4)},
-        "check_lines_per_s": round(lines / check_min),
-        "check_lines_per_s_median": round(lines / check_med),
-        "parse_share_of_check": round(parse_min / check_min, 3),
+        **figures,
+        "check_lines_per_s": round(lines / check["min_s"]),
+        "check_lines_per_s_median": round(lines / check["median_s"]),
+        "check_lines_per_cpu_s": round(lines / check["cpu_min_s"]),
+        "check_lark_lines_per_s": round(lines / lark["min_s"]),
+        "speedup_over_lark": round(lark["min_s"] / check["min_s"], 2),
+        "speedup_over_lark_cpu": round(lark["cpu_min_s"] / check["cpu_min_s"], 2),
         "python": platform.python_version(),
         "machine": platform.machine(),
     }
     print(f"lexicon: {lines} lines, {len(doc.descriptions)} descriptions")
-    print(f"grammar build (once per process): {build * 1e3:.1f} ms")
-    print(f"parse:  {parse_min * 1e3:8.1f} ms  ({lines / parse_min:,.0f} lines/s)")
-    print(f"checks: {checks_min * 1e3:8.1f} ms")
+    print(f"grammar build (once per process, only when lark is needed): {build * 1e3:.1f} ms")
+    for name, fig in figures.items():
+        print(
+            f"{name:11} {fig['min_s'] * 1e3:8.1f} ms best, {fig['median_s'] * 1e3:8.1f} ms "
+            f"median, {fig['cpu_min_s'] * 1e3:8.1f} ms CPU  ({lines / fig['min_s']:,.0f} lines/s)"
+        )
     print(
-        f"check:  {check_min * 1e3:8.1f} ms  ({lines / check_min:,.0f} lines/s, best of "
-        f"{args.repeats}; median {lines / check_med:,.0f})"
+        f"check: {result['check_lines_per_s']:,} lines/s (best of {args.repeats}; median "
+        f"{result['check_lines_per_s_median']:,}; CPU {result['check_lines_per_cpu_s']:,}); "
+        f"{result['speedup_over_lark']}x the lark-only check "
+        f"({result['speedup_over_lark_cpu']}x in CPU time)"
     )
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(json.dumps(result, indent=2) + "\n")

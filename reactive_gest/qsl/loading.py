@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -10,7 +10,7 @@ from . import ast
 from .checks import check_lexicon
 from .diagnostics import Diagnostic, error, point_span, render
 from .lexicon import Lexicon
-from .parser import parse_source
+from .parser import ParseResult, parse_source
 from .sources import SourceText, read_source
 
 QSL_SUFFIX = ".qsl"
@@ -42,8 +42,11 @@ def lexicon_files(folder: str | Path) -> list[Path]:
     return sorted(p for p in Path(folder).rglob(f"*{QSL_SUFFIX}") if p.is_file())
 
 
-def load_texts(sources: Iterable[SourceText]) -> Loaded:
-    """Parse and check sources that are already in memory."""
+def load_texts(
+    sources: Iterable[SourceText], parse: Callable[[str, str], ParseResult] = parse_source
+) -> Loaded:
+    """Parse and check sources that are already in memory (``parse`` picks the reader:
+    the benchmark passes the lark route alone to compare)."""
     loaded = Loaded(Lexicon())
     documents = []
     for src in sources:
@@ -51,7 +54,7 @@ def load_texts(sources: Iterable[SourceText]) -> Loaded:
         if src.text is None:
             continue
         loaded.texts[src.name] = src.text
-        result = parse_source(src.text, src.name)
+        result = parse(src.text, src.name)
         loaded.diagnostics += result.diagnostics
         if result.document is not None:
             documents.append(result.document)
