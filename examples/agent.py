@@ -13,9 +13,8 @@ import asyncio
 import sys
 from pathlib import Path
 
-from reactive_gest.protocols.messages import Event
-
 from reactive_gest import CommandError, Engine
+from reactive_gest.protocols.messages import Event
 
 HERE = Path(__file__).parent
 LONGEST = 4

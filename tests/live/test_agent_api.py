@@ -11,9 +11,9 @@ from pathlib import Path
 
 import pytest
 from live_helpers import ROOT, THANKS
-from reactive_gest.protocols.messages import Event
 
 from reactive_gest import CommandError, Engine
+from reactive_gest.protocols.messages import Event
 from reactive_gest.runtime.clock import VirtualClock
 
 BAD = """begin gesture Bad
