@@ -116,6 +116,8 @@ class Accepted(Message, frozen=True, kw_only=True, tag="accepted"):
 
     ref: Ref = ""
     request_id: RequestId
+    #: The key of the performance's root part: its `ended` event ends the request.
+    root: Name = ""
     estimates: list[Estimate] = msgspec.field(default_factory=list)
     loaded: list[Name] = msgspec.field(default_factory=list)
 
@@ -137,6 +139,8 @@ class StatusReply(Message, frozen=True, kw_only=True, tag="status-reply"):
     queued: list[RequestId] = msgspec.field(default_factory=list)
     dropped: int = 0
     modules: list[Name] = msgspec.field(default_factory=list)
+    #: Where to subscribe to the event, pose and system streams (the broker's XPUB).
+    streams: Name = ""
 
 
 Reply = Accepted | ErrorReply | StatusReply
@@ -224,4 +228,14 @@ class SystemEvent(Message, frozen=True, kw_only=True, tag="system"):
     detail: Text = ""
 
 
-Stream = Event | PoseFrame | Target | TargetTrack | ChainState | SystemEvent
+class Play(Message, frozen=True, kw_only=True, tag="play"):
+    """The gateway's order to the RTC, on the ``command`` topic: play a compiled Score
+    (its JSON form, protocols/score.schema.json) as request ``request_id``."""
+
+    request_id: RequestId
+    mode: Mode = "queue"
+    after: RequestId | None = None
+    score: Annotated[str, msgspec.Meta(max_length=3 << 20)]
+
+
+Stream = Event | PoseFrame | Target | TargetTrack | ChainState | SystemEvent | Play

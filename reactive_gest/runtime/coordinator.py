@@ -103,6 +103,7 @@ class Coordinator:
 
     def _welcome(self, join: ctl.Join) -> bool:
         accepted = join.src in self.members or not self.virtual
+        fresh = join.src not in self.members
         reason = "" if accepted else "not a member of this virtual-clock engine"
         if accepted and join.src not in self.members:
             self.members.add(join.src)
@@ -117,7 +118,7 @@ class Coordinator:
         )
         self.ep.publish(topics.control(join.src), welcome, count=False)
         if accepted:
-            if self.started and join.src not in self._seen:
+            if self.started and (fresh or join.src not in self._seen):
                 self._report("module-joined", join.src, "joined a running engine")
             self._seen[join.src] = time.monotonic()
             self._left.discard(join.src)

@@ -26,6 +26,7 @@ from .errors import ModuleFailed, RuntimeFailure
 from .loop_broker import LoopBroker
 from .module import Module
 from .runner import ModuleRunner
+from .security import SocketSecurity
 from .tap import Tap
 
 
@@ -43,6 +44,7 @@ class Engine:
         join_timeout: float = 10.0,
         liveness: float = 2.0,
         hwm: int = DEFAULT_HWM,
+        security: SocketSecurity | None = None,
         broker_on_loop: bool | None = None,
     ) -> None:
         names = [m.name for m in modules] + list(remote)
@@ -55,6 +57,7 @@ class Engine:
         self._members = set(names)
         self._stall, self._join, self._hwm = stall_timeout, join_timeout, hwm
         self._liveness = liveness
+        self._security = security
         self._ctx: zmq.asyncio.Context | None = None
         self._broker: Broker | LoopBroker | None = None
         self._endpoints: list[Endpoint] = []
@@ -162,14 +165,14 @@ class Engine:
         """On the loop for the private inproc bus, a thread for an ipc/tcp address (unless
         ``broker_on_loop`` says otherwise)."""
         address = BrokerAddress.parse(self._base)
-        if self._on_loop:
+        if self._on_loop and self._security is None:
             return LoopBroker(ctx, address, hwm=self._hwm)
         sync_ctx: zmq.Context[zmq.Socket[bytes]] = zmq.Context.shadow(ctx.underlying)
-        return Broker(sync_ctx, address, hwm=self._hwm)
+        return Broker(sync_ctx, address, hwm=self._hwm, security=self._security)
 
     def _endpoint(self, name: str) -> Endpoint:
         assert self._ctx is not None and self._broker is not None
-        ep = Endpoint(self._ctx, self._broker.address, name, hwm=self._hwm)
+        ep = Endpoint(self._ctx, self._broker.address, name, hwm=self._hwm, security=self._security)
         self._endpoints.append(ep)
         return ep
 
@@ -180,6 +183,8 @@ class Engine:
         if self._broker is not None:
             self._broker.stop()
             self._broker = None
+        if self._security is not None:
+            self._security.close()
         if self._ctx is not None:
             self._ctx.term()
             self._ctx = None
