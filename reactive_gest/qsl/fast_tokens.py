@@ -56,7 +56,8 @@ def tokenize(text: str) -> Tokens | None:
     a line and a column only the offsets that a span needs."""
     if _ODD_SPACE.search(text):
         return None
-    raw = _TOKEN.findall(text)
+    # Blanks that end the text would be rescanned from each of their positions: cut them.
+    raw = _TOKEN.findall(text, 0, len(text.rstrip(" \t")))
     ends = list(accumulate(map(len, raw)))
     texts = [NL if x[-1] == "\n" else x.lstrip(" \t") for x in raw]
     if texts and texts[-1][0] == "#":

@@ -91,3 +91,10 @@ def test_warnings_alone_keep_the_fast_path_and_errors_go_to_lark() -> None:
 )
 def test_local_errors_and_warnings_are_lark_s(text: str) -> None:
     assert agree_or_decline(text)
+
+
+def test_blanks_and_comments_at_the_end_of_a_text_are_read_in_one_pass() -> None:
+    text = "begin gesture G\nend gesture" + " \t" * 200_000
+    assert agree_or_decline(text)
+    assert agree_or_decline(text + "# the end")
+    assert agree_or_decline(text + "\n" + " " * 100_000 + "\n")
