@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 from hypothesis import strategies as st
 
 from reactive_gest.qsl import ast
@@ -128,4 +130,43 @@ def relaid(draw: st.DrawFn, text: str) -> str:
     chosen = sorted(set(draw(st.lists(st.sampled_from(gaps), max_size=6))), reverse=True)
     for start, end in chosen:
         text = text[:start] + draw(st.sampled_from(SEPARATORS)) + text[end:]
+    return text
+
+
+_EXAMPLES = [
+    p.read_text() for p in sorted((Path(__file__).parent.parent / "examples").glob("*.qsl"))
+]
+_TOKENS = [
+    "(",
+    ")",
+    ",",
+    "%",
+    '"',
+    "#",
+    "\n",
+    " ",
+    "begin",
+    "end",
+    "parend",
+    "point",
+    "up",
+    "\x00",
+    "é",
+    "-",
+    "1e999",
+    "99999999999999999999",
+    "seq-gestem",
+    "repeat(0)",
+]
+
+
+@st.composite
+def mutated(draw: st.DrawFn) -> str:
+    """An example with a few random edits: mostly broken, sometimes still valid."""
+    text = draw(st.sampled_from(_EXAMPLES))
+    for _ in range(draw(st.integers(1, 6))):
+        i = draw(st.integers(0, len(text)))
+        j = min(len(text), i + draw(st.integers(0, 30)))
+        insert = draw(st.sampled_from(_TOKENS) | st.text(max_size=5))
+        text = text[:i] + insert + text[j:]
     return text

@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from qsl_strategies import SEPARATORS, documents, relaid, same_reading
+from qsl_strategies import documents, mutated, relaid, same_reading
 
 from reactive_gest.qsl import ast
 from reactive_gest.qsl.formatter import format_document
@@ -59,7 +59,7 @@ def test_relaid_random_trees_read_the_same_or_are_declined(
 
 
 @pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.name)
-@pytest.mark.parametrize("separator", SEPARATORS[3:], ids=repr)
+@pytest.mark.parametrize("separator", ["\n", "  # note\n", " #\n"], ids=repr)
 def test_a_line_end_in_any_gap_of_an_example_is_read_as_lark_reads_it(
     path: Path, separator: str
 ) -> None:
@@ -67,6 +67,12 @@ def test_a_line_end_in_any_gap_of_an_example_is_read_as_lark_reads_it(
     gaps = [m.span() for m in re.finditer(r"[ \t]+|(?<=[(,])|(?=[),])", text)]
     for start, end in gaps[::3] if len(gaps) > 300 else gaps:
         agree_or_decline(text[:start] + separator + text[end:])
+
+
+@given(mutated())
+@_SETTINGS
+def test_randomly_edited_examples_read_the_same_or_are_declined(text: str) -> None:
+    agree_or_decline(text)
 
 
 def test_warnings_alone_keep_the_fast_path_and_errors_go_to_lark() -> None:

@@ -7,45 +7,13 @@ from pathlib import Path
 
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from qsl_strategies import mutated
 
 from reactive_gest.qsl import QslError, parse
 from reactive_gest.qsl.loading import load_texts
 from reactive_gest.qsl.sources import SourceText, decode
 
 EXAMPLES = [p.read_text() for p in sorted((Path(__file__).parents[2] / "examples").glob("*.qsl"))]
-_TOKENS = [
-    "(",
-    ")",
-    ",",
-    "%",
-    '"',
-    "#",
-    "\n",
-    " ",
-    "begin",
-    "end",
-    "parend",
-    "point",
-    "up",
-    "\x00",
-    "é",
-    "-",
-    "1e999",
-    "99999999999999999999",
-    "seq-gestem",
-    "repeat(0)",
-]
-
-
-@st.composite
-def mutated(draw: st.DrawFn) -> str:
-    text = draw(st.sampled_from(EXAMPLES))
-    for _ in range(draw(st.integers(1, 6))):
-        i = draw(st.integers(0, len(text)))
-        j = min(len(text), i + draw(st.integers(0, 30)))
-        insert = draw(st.sampled_from(_TOKENS) | st.text(max_size=5))
-        text = text[:i] + insert + text[j:]
-    return text
 
 
 @given(mutated())
