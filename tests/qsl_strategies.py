@@ -116,7 +116,18 @@ def same_reading(fast: object, lark: object) -> bool:
 
 #: What may stand between two tokens without changing a text's meaning, for lark: blanks
 #: anywhere; line ends and comments where the grammar takes them as blank space.
-SEPARATORS = [" ", "  ", "\t", "\n", "\n\n", "  # note\n", "\n  # note\n  ", " #\n"]
+SEPARATORS = [
+    " ",
+    "  ",
+    "\t",
+    "\n",
+    "\n\n",
+    "  # note\n",
+    "\n  # note\n  ",
+    " #\n",
+    "\r\n",
+    " #\r\n",
+]
 
 
 @st.composite

@@ -24,7 +24,7 @@ EOF = ""
 
 _TOKEN = re.compile(
     r"[ \t]*"  # blanks, kept with the token that follows them
-    r"(?:(?:#[^\n]*)?\n(?:[ \t]*(?:#[^\n]*)?\n)*"  # line ends, comments, blank lines
+    r"(?:(?:#[^\n]*)?\r?\n(?:[ \t]*(?:#[^\n]*)?\r?\n)*"  # line ends, comments, blank lines
     r"|#[^\n]*"  # a last comment, with no line end after it
     r'|"[^"\n]*"'
     r"|[(),%]"
@@ -34,9 +34,9 @@ _TOKEN = re.compile(
 _LINE_START = re.compile(r"^", re.MULTILINE)
 _NOT_WORD = frozenset('(),%"' + NL)
 _NUMBER = re.compile(r"[+-]?(\d+(\.\d*)?|\.\d+)([eE][+-]?\d+)?")
-#: White space lark reads in its own ways (form feed, carriage return, Unicode spaces):
-#: a text holding any is left to lark.
-_ODD_SPACE = re.compile(r"[^\S \t\n]")
+#: White space lark reads in its own ways (form feed, a carriage return that does not
+#: end a line, Unicode spaces): a text holding any is left to lark.
+_ODD_SPACE = re.compile(r"[^\S \t\n\r]|\r(?!\n)")
 
 
 @dataclass(frozen=True)

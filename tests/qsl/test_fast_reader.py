@@ -35,6 +35,15 @@ def test_every_example_is_read_by_the_fast_reader_as_lark_reads_it(path: Path) -
     assert agree_or_decline(path.read_text())
 
 
+@pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.name)
+def test_windows_line_ends_take_the_fast_path_too(path: Path) -> None:
+    assert agree_or_decline(path.read_text().replace("\n", "\r\n"))
+
+
+def test_a_carriage_return_that_ends_no_line_is_left_to_lark() -> None:
+    assert not agree_or_decline("begin gesture G\r end gesture\n")
+
+
 def test_the_benchmark_lexicon_takes_the_fast_path() -> None:
     sys.path.insert(0, str(ROOT / "benchmarks"))
     try:
