@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from qsl_strategies import SEPARATORS, documents, relaid, same_reading
+from qsl_strategies import documents, mutated, relaid, same_reading
 
 from reactive_gest.qsl import ast
 from reactive_gest.qsl.formatter import format_document
@@ -33,6 +33,15 @@ def agree_or_decline(text: str) -> bool:
 @pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.name)
 def test_every_example_is_read_by_the_fast_reader_as_lark_reads_it(path: Path) -> None:
     assert agree_or_decline(path.read_text())
+
+
+@pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.name)
+def test_windows_line_ends_take_the_fast_path_too(path: Path) -> None:
+    assert agree_or_decline(path.read_text().replace("\n", "\r\n"))
+
+
+def test_a_carriage_return_that_ends_no_line_is_left_to_lark() -> None:
+    assert not agree_or_decline("begin gesture G\r end gesture\n")
 
 
 def test_the_benchmark_lexicon_takes_the_fast_path() -> None:
@@ -59,7 +68,7 @@ def test_relaid_random_trees_read_the_same_or_are_declined(
 
 
 @pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.name)
-@pytest.mark.parametrize("separator", SEPARATORS[3:], ids=repr)
+@pytest.mark.parametrize("separator", ["\n", "  # note\n", " #\n"], ids=repr)
 def test_a_line_end_in_any_gap_of_an_example_is_read_as_lark_reads_it(
     path: Path, separator: str
 ) -> None:
@@ -67,6 +76,12 @@ def test_a_line_end_in_any_gap_of_an_example_is_read_as_lark_reads_it(
     gaps = [m.span() for m in re.finditer(r"[ \t]+|(?<=[(,])|(?=[),])", text)]
     for start, end in gaps[::3] if len(gaps) > 300 else gaps:
         agree_or_decline(text[:start] + separator + text[end:])
+
+
+@given(mutated())
+@_SETTINGS
+def test_randomly_edited_examples_read_the_same_or_are_declined(text: str) -> None:
+    agree_or_decline(text)
 
 
 def test_warnings_alone_keep_the_fast_path_and_errors_go_to_lark() -> None:
@@ -91,3 +106,10 @@ def test_warnings_alone_keep_the_fast_path_and_errors_go_to_lark() -> None:
 )
 def test_local_errors_and_warnings_are_lark_s(text: str) -> None:
     assert agree_or_decline(text)
+
+
+def test_blanks_and_comments_at_the_end_of_a_text_are_read_in_one_pass() -> None:
+    text = "begin gesture G\nend gesture" + " \t" * 200_000
+    assert agree_or_decline(text)
+    assert agree_or_decline(text + "# the end")
+    assert agree_or_decline(text + "\n" + " " * 100_000 + "\n")
