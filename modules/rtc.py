@@ -106,7 +106,10 @@ class RtcModule(Module):
             return
         if message.kind not in ("reached", "unreachable"):
             return
-        t = self.tick.t
+        # the chain reached it during its step, by the end of it: never earlier than now,
+        # so what ends with the target never precedes it (under the real clock the report
+        # can arrive within the tick it was stamped for)
+        t = max(self.tick.t, message.t)
         if message.key == REST_KEY:
             self.resting.discard(message.chain)
             if not self.resting and self.playing is None and not self.at_rest:
