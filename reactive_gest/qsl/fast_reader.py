@@ -34,7 +34,7 @@ RULE_NEXT = _DIRECTIVES | _ITEMS
 RULE_FIRST: frozenset[str] = frozenset()
 _UNITS = frozenset(TIME_UNITS)
 _LEVELS = frozenset(("phrase", "gesture", "seq-gestem"))
-_BLOCKS: dict[str, tuple[type, str, str | None, str, tuple[str, ...]]] = {
+_BLOCKS: dict[str, tuple[type, str, str, str, tuple[str, ...]]] = {
     # level word: class, level in messages, opener of a child, child's level word, closers
     "phrase": (ast.Phrase, "phrase", "begin", "gesture", ("end",)),
     "gesture": (ast.Gesture, "gesture", "parbegin", "elementary-gesture", ("end",)),
