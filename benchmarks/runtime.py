@@ -91,6 +91,7 @@ def main() -> None:
         "cpu_s": cpu,
         "real_time_factor": performed / wall,
         "per_tick_us": wall / ticks * 1e6,
+        "cpu_per_tick_us": cpu / ticks * 1e6,
         "loops_alone_per_tick_us": alone / ticks * 1e6,
         "runtime_over_loops": wall / alone,
         "targets_reached": sum(e.kind == "reached" for e in motion.events),
@@ -99,7 +100,8 @@ def main() -> None:
     }
     print(
         f"{performed:.1f} s performed in {wall:.2f} s wall ({cpu:.2f} s CPU): "
-        f"{figures['real_time_factor']:.1f}x real time, {figures['per_tick_us']:.0f} us/tick"
+        f"{figures['real_time_factor']:.1f}x real time, {figures['per_tick_us']:.0f} us/tick wall, "
+        f"{figures['cpu_per_tick_us']:.0f} us/tick CPU"
     )
     print(
         f"control loops alone: {figures['loops_alone_per_tick_us']:.0f} us/tick; "

@@ -122,21 +122,33 @@ class Endpoint:
         """Wait for at least one valid message (or ``timeout`` s), then take what is queued.
 
         An empty list means the time ran out; rejected messages are only counted."""
+        out = self.take_queued()  # a queued message never costs a loop iteration
+        if out:
+            return out
         deadline = None if timeout is None else time.monotonic() + timeout
-        out: list[Incoming] = []
         while not out:
             if deadline is not None:
                 left = max(deadline - time.monotonic(), 0.0)
                 if not await self._sub.poll(int(left * 1000)):
                     return out
             self._accept(await self._sub.recv_multipart(), out)
-            for _ in range(MAX_DRAIN):
-                try:
-                    frames = self._sub_sync.recv_multipart(flags=_LAST)
-                except zmq.Again:
-                    break
-                self._accept(frames, out)
+            self._drain(out)
         return out
+
+    def take_queued(self) -> list[Incoming]:
+        """What has already arrived (at most a batch), without waiting."""
+        out: list[Incoming] = []
+        self._drain(out)
+        return out
+
+    def _drain(self, out: list[Incoming]) -> None:
+        recv = self._sub_sync.recv_multipart
+        for _ in range(MAX_DRAIN):
+            try:
+                frames = recv(_LAST)
+            except zmq.Again:
+                return
+            self._accept(frames, out)
 
     def _accept(self, frames: list[bytes], out: list[Incoming]) -> None:
         """Decode one message; a bad one is counted and remembered, never raised."""
