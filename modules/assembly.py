@@ -72,14 +72,18 @@ def embedded_modules(avatar: Avatar) -> EmbeddedModules:
     return EmbeddedModules(rtc, recorder, [rtc, *sms, PoseModule(avatar), recorder])
 
 
-async def simulate(score: Score, avatar: Avatar, rate: float = 100.0) -> Motion:
-    """Perform `score` through the full runtime under the virtual clock; the motion."""
+async def simulate(
+    score: Score, avatar: Avatar, rate: float = 100.0, *, fast_path: bool = True
+) -> Motion:
+    """Perform `score` through the full runtime under the virtual clock; the motion.
+
+    ``fast_path=False`` runs the general barrier protocol (same motion, slower)."""
     mods = embedded_modules(avatar)
     mods.rtc.perform(score)
     limit = round((score.duration * 4 + 10.0) * rate)
     limit = min(limit, round(MAX_SECONDS * rate))
     hold = round(HOLD_AFTER_REST * rate)
-    async with Engine(mods.all, VirtualClock(rate)) as engine:
+    async with Engine(mods.all, VirtualClock(rate), fast_path=fast_path) as engine:
         ticks = 0
         while ticks < limit and not mods.rtc.idle:
             await engine.run(1)

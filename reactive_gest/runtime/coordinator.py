@@ -8,6 +8,7 @@ ticks go out on time and the ends of ticks only serve as signs of life.
 
 from __future__ import annotations
 
+import asyncio
 import time
 from collections import Counter
 
@@ -17,6 +18,7 @@ from reactive_gest.protocols.messages import SystemEvent, SystemKind
 
 from .bus import Endpoint, Incoming
 from .clock import Clock
+from .driver import LocalDriver
 from .errors import JoinFailed, ModuleFailed, Stalled
 from .wiring import wire
 
@@ -49,6 +51,8 @@ class Coordinator:
         self._seen: dict[str, float] = {}
         self._left: set[str] = set()
         self.events: list[SystemEvent] = []
+        #: Set by the engine when every member is local (the virtual clock's fast path).
+        self.driver: LocalDriver | None = None
 
     async def wire(self, timeout: float) -> None:
         await wire(self.ep, (topics.JOIN, topics.TICK_END, topics.SYSTEM), timeout, self.where)
@@ -87,6 +91,9 @@ class Coordinator:
             self.ep.tick = index
             self.next_index = index + 1
             if self.virtual:
+                if self.driver is not None and self.driver.active:
+                    await asyncio.sleep(0)  # the loop stays responsive (taps, signals)
+                    await self.driver.tick(index)
                 await self._collect(index)
             else:
                 await self._drain()
@@ -95,6 +102,8 @@ class Coordinator:
         """Ask every member to stop and wait until they have left (or ``timeout`` s)."""
         self.ep.publish(topics.CLOCK, ctl.Stop(), count=False)
         self.stopping = True
+        if self.driver is not None:
+            self.driver.hand_back()
         waiting = set(self.members)
         deadline = time.monotonic() + timeout
         while not waiting <= self._left and time.monotonic() < deadline:

@@ -22,6 +22,7 @@ from .broker import DEFAULT_HWM, Broker
 from .bus import Endpoint
 from .clock import Clock
 from .coordinator import ENGINE, Coordinator
+from .driver import LocalDriver
 from .errors import ModuleFailed, RuntimeFailure
 from .loop_broker import LoopBroker
 from .module import Module
@@ -46,6 +47,7 @@ class Engine:
         hwm: int = DEFAULT_HWM,
         security: SocketSecurity | None = None,
         broker_on_loop: bool | None = None,
+        fast_path: bool = True,
     ) -> None:
         names = [m.name for m in modules] + list(remote)
         duplicates = sorted({n for n in names if names.count(n) > 1})
@@ -55,6 +57,7 @@ class Engine:
         self._on_loop = broker is None if broker_on_loop is None else broker_on_loop
         self._base = broker or f"inproc://bus-{uuid.uuid4().hex}"
         self._members = set(names)
+        self._fast = fast_path and not remote and clock.kind == "virtual"
         self._stall, self._join, self._hwm = stall_timeout, join_timeout, hwm
         self._liveness = liveness
         self._security = security
@@ -109,6 +112,8 @@ class Engine:
                 )
                 self.runners.append(runner)
                 self._tg.create_task(runner.run(), name=f"module {module.name}")
+            if self._fast and isinstance(self._broker, LoopBroker):
+                self._coordinator.driver = LocalDriver(self.runners, self._broker)
             await self._coordinator.gather(self._join)
             await self._coordinator.start()
         except BaseException as exc:

@@ -63,6 +63,12 @@ class LoopBroker:
             _forward(self._in, self._out)  # messages
             _forward(self._out, self._in)  # subscriptions, upstream
 
+    def pump(self) -> None:
+        """Forward what is queued now, from the calling task (the virtual clock's fast
+        path): on one thread, inproc delivery is then complete when this returns."""
+        while _forward(self._in, self._out) + _forward(self._out, self._in) >= MAX_BATCH:
+            pass
+
     def stop(self) -> None:
         """Cancel the forwarding task and close the sockets (linger 0)."""
         self._task.cancel()
@@ -73,12 +79,13 @@ class LoopBroker:
         self._xpub.close(linger=0)
 
 
-def _forward(src: zmq.Socket[bytes], dst: zmq.Socket[bytes]) -> None:
-    """Move what is queued (at most a batch, so that the loop stays responsive)."""
-    for _ in range(MAX_BATCH):
+def _forward(src: zmq.Socket[bytes], dst: zmq.Socket[bytes]) -> int:
+    """Move what is queued (at most a batch, so that the loop stays responsive); how many."""
+    for n in range(MAX_BATCH):
         try:
             frames = src.recv_multipart(_NOBLOCK, copy=False)
         except zmq.Again:
-            return
+            return n
         with contextlib.suppress(zmq.Again):
             dst.send_multipart(frames, _NOBLOCK, copy=False)
+    return MAX_BATCH

@@ -8,6 +8,7 @@ message says how many per topic), then hands them over sorted by (publisher, seq
 
 from __future__ import annotations
 
+import asyncio
 import time
 from collections.abc import Awaitable
 from typing import Any
@@ -53,6 +54,9 @@ class ModuleRunner:
         self._control = topics.control(module.name)
         self._wanted_cache: dict[str, bool] = {}
         self.skipped = 0
+        self._release: asyncio.Event | None = None
+        self._failed = False
+        self._done = -1
 
     async def run(self) -> None:
         """The whole life; raises `ModuleFailed`, `JoinFailed` or `Stalled`."""
@@ -71,6 +75,10 @@ class ModuleRunner:
             self.module.tick = Tick(-1, self._rate)
             await self._call("on_start", self.module.on_start())
             self._end_tick(-1)
+            if self._release is not None:
+                await self._release.wait()
+                if self._failed:
+                    return
             await self._loop()
             await self._call("on_stop", self.module.on_stop())
             self.ep.publish(topics.JOIN, ctl.Left(src=self.module.name), count=False)
@@ -171,6 +179,30 @@ class ModuleRunner:
                 await self._run_tick(self._pending[-1].index)
                 self._pending.clear()
 
+    def park(self, release: asyncio.Event) -> None:
+        """After its start, wait for ``release`` instead of looping: a driver steps it."""
+        self._release = release
+
+    async def drive(self, index: int) -> bool:
+        """Take what has arrived, awaiting what is missing, until tick ``index`` has run;
+        False if the module was asked to stop (it then needs its own loop)."""
+        try:
+            while True:
+                batch, self._backlog = self._backlog, []
+                batch += self.ep.take_queued()
+                for inc in batch:
+                    await self._take(inc)
+                if self._stopping:
+                    return False
+                while self._pending and self._ready(self._pending[0]):
+                    await self._virtual_tick(self._pending.pop(0))
+                if self._done >= index:
+                    return True
+                self._backlog = await self._receive(self._stall)
+        except BaseException:
+            self._failed = True
+            raise
+
     def _is_control(self, topic: str) -> bool:
         return topic == topics.CLOCK or topic == self._control
 
@@ -226,6 +258,7 @@ class ModuleRunner:
         self.module.tick = Tick(index, self._rate)
         if self.module.receives_ticks:
             await self._call("on_tick", self.module.on_tick(self.module.tick))
+        self._done = index
         self._end_tick(index)
 
     def _end_tick(self, index: int) -> None:

@@ -3,12 +3,14 @@ QSL under the virtual clock: timing through events, every target reached, determ
 
 from __future__ import annotations
 
+import asyncio
 from pathlib import Path
 
 import numpy as np
 import pytest
-from perform_helpers import performed
+from perform_helpers import performed, prepared
 
+from reactive_gest.modules.assembly import simulate
 from reactive_gest.visualizer.motion_file import Motion
 
 ROOT = Path(__file__).parents[2]
@@ -120,6 +122,15 @@ def test_two_runs_of_the_same_input_give_identical_arrays() -> None:
     b = performed(text)
     assert np.array_equal(a.t, b.t) and np.array_equal(a.q, b.q)
     assert a.events == b.events
+
+
+def test_the_fast_path_performs_exactly_what_the_general_barrier_performs() -> None:
+    p = prepared(TWO_ARMS)
+    assert p.score is not None
+    fast = asyncio.run(simulate(p.score, p.avatar, 100.0))
+    general = asyncio.run(simulate(p.score, p.avatar, 100.0, fast_path=False))
+    assert np.array_equal(fast.t, general.t) and np.array_equal(fast.q, general.q)
+    assert fast.events == general.events
 
 
 def test_the_motion_files_points_are_reproduced_from_q_by_an_independent_urdf_reader(

@@ -19,7 +19,7 @@ from reactive_gest.runtime import (
 )
 
 
-def scenario(ticks: int = 30, jitter: float = 0.0) -> list[LogEntry]:
+def scenario(ticks: int = 30, jitter: float = 0.0, fast_path: bool = True) -> list[LogEntry]:
     """Three counters, a doubler answering one of them, and a log of everything."""
     log = Log()
     modules: list[Module] = [
@@ -31,7 +31,8 @@ def scenario(ticks: int = 30, jitter: float = 0.0) -> list[LogEntry]:
     ]
 
     async def main() -> None:
-        async with Engine(modules, VirtualClock(100.0)) as engine:
+        async with Engine(modules, VirtualClock(100.0), fast_path=fast_path) as engine:
+            assert (engine.coordinator.driver is not None) == fast_path
             await engine.run(ticks)
 
     asyncio.run(main())
@@ -43,6 +44,10 @@ def test_virtual_runs_of_the_same_modules_give_identical_message_logs() -> None:
     first = scenario(jitter=0.002)
     for _ in range(2):
         assert scenario(jitter=0.002) == first
+
+
+def test_the_fast_path_and_the_general_barrier_give_the_same_message_log() -> None:
+    assert scenario(jitter=0.002) == scenario(jitter=0.002, fast_path=False)
 
 
 def test_messages_of_a_tick_arrive_sorted_by_publisher_before_the_next_tick() -> None:
@@ -194,3 +199,22 @@ def test_stop_soon_ends_a_long_real_time_run_cleanly() -> None:
 
     ticks = asyncio.run(main())
     assert 5 <= ticks < 10**9 and log.stopped
+
+
+@pytest.mark.parametrize("fast_path", [True, False])
+def test_a_module_that_stops_mid_run_leaves_and_the_others_go_on(fast_path: bool) -> None:
+    log = Log()
+    modules: list[Module] = [Counter("a"), Counter("b"), log]
+
+    async def main() -> list[str]:
+        async with Engine(modules, VirtualClock(100.0), fast_path=fast_path) as engine:
+            await engine.run(3)
+            engine.runners[1].request_stop()  # "b"
+            await engine.run(3)
+            return [e.kind + " " + e.module for e in engine.coordinator.events]
+
+    assert asyncio.run(main()) == ["module-stopped b"]
+    ticks = sorted({(e[0], e[2]) for e in log.entries})
+    # b's messages of the first ticks arrive; a's arrive throughout
+    assert [t for t, src in ticks if src == "a"] == [0, 1, 2, 3, 4, 5]
+    assert max(t for t, src in ticks if src == "b") <= 4
