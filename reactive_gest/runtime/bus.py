@@ -12,7 +12,7 @@ from __future__ import annotations
 import time
 from collections import Counter
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, cast
 
 import msgspec
 import zmq
@@ -32,6 +32,7 @@ ZERO_COPY_BYTES = 64 * 1024
 MAX_CACHED_TOPICS = 1024
 _MORE = int(zmq.NOBLOCK | zmq.SNDMORE)
 _LAST = int(zmq.NOBLOCK)
+_EVENTS, _POLLIN, _RCVMORE = int(zmq.EVENTS), int(zmq.POLLIN), int(zmq.RCVMORE)
 _STAMP_ENC = msgspec.msgpack.Encoder()
 _STAMP_DEC = msgspec.msgpack.Decoder(tuple[str, int, int])
 
@@ -142,12 +143,15 @@ class Endpoint:
         return out
 
     def _drain(self, out: list[Incoming]) -> None:
-        recv = self._sub_sync.recv_multipart
+        """Frame by frame with int options: no raised `zmq.Again` at the end, no enums
+        (together a third of the cost of ``recv_multipart(NOBLOCK)`` in a loop)."""
+        get, recv = self._sub_sync.get, self._sub_sync.recv
         for _ in range(MAX_DRAIN):
-            try:
-                frames = recv(_LAST)
-            except zmq.Again:
+            if not cast(int, get(_EVENTS)) & _POLLIN:
                 return
+            frames = [recv(_LAST)]
+            while get(_RCVMORE):
+                frames.append(recv(_LAST))
             self._accept(frames, out)
 
     def _accept(self, frames: list[bytes], out: list[Incoming]) -> None:

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
+from typing import cast
 
 import zmq
 import zmq.asyncio
@@ -19,6 +20,8 @@ from .broker import DEFAULT_HWM
 
 MAX_BATCH = 512
 _NOBLOCK = int(zmq.NOBLOCK)
+_MORE = int(zmq.NOBLOCK | zmq.SNDMORE)
+_EVENTS, _POLLIN = int(zmq.EVENTS), int(zmq.POLLIN)
 
 
 class LoopBroker:
@@ -80,12 +83,17 @@ class LoopBroker:
 
 
 def _forward(src: zmq.Socket[bytes], dst: zmq.Socket[bytes]) -> int:
-    """Move what is queued (at most a batch, so that the loop stays responsive); how many."""
+    """Move what is queued (at most a batch, so that the loop stays responsive); how many.
+
+    Frame by frame with int flags and options, and no raised `zmq.Again` at the end."""
+    get, recv, send = src.get, src.recv, dst.send
     for n in range(MAX_BATCH):
-        try:
-            frames = src.recv_multipart(_NOBLOCK, copy=False)
-        except zmq.Again:
+        if not cast(int, get(_EVENTS)) & _POLLIN:
             return n
-        with contextlib.suppress(zmq.Again):
-            dst.send_multipart(frames, _NOBLOCK, copy=False)
+        more = True
+        while more:
+            frame = recv(_NOBLOCK, copy=False)
+            more = frame.more
+            with contextlib.suppress(zmq.Again):
+                send(frame, _MORE if more else _NOBLOCK, copy=False)
     return MAX_BATCH
