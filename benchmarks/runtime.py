@@ -66,6 +66,9 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--seconds", type=float, default=60.0)
     parser.add_argument("--rate", type=float, default=100.0)
+    parser.add_argument(
+        "--general", action="store_true", help="the general barrier protocol, no fast path"
+    )
     parser.add_argument("--out", type=Path, default=ROOT / "benchmarks/results/runtime.json")
     args = parser.parse_args()
 
@@ -75,7 +78,8 @@ def main() -> None:
     assert prepared.score is not None
     start = time.perf_counter()
     cpu = time.process_time()
-    motion = asyncio.run(simulate(prepared.score, prepared.avatar, args.rate))
+    fast = not args.general
+    motion = asyncio.run(simulate(prepared.score, prepared.avatar, args.rate, fast_path=fast))
     wall = time.perf_counter() - start
     cpu = time.process_time() - cpu
     performed = float(motion.t[-1])
@@ -85,6 +89,7 @@ def main() -> None:
         "machine": platform.platform(),
         "python": platform.python_version(),
         "rate_hz": args.rate,
+        "fast_path": fast,
         "performed_s": performed,
         "ticks": ticks,
         "wall_s": wall,
@@ -107,7 +112,7 @@ def main() -> None:
         f"control loops alone: {figures['loops_alone_per_tick_us']:.0f} us/tick; "
         f"the runtime costs {figures['runtime_over_loops']:.1f}x that"
     )
-    again = asyncio.run(simulate(prepared.score, prepared.avatar, args.rate))
+    again = asyncio.run(simulate(prepared.score, prepared.avatar, args.rate, fast_path=fast))
     figures["identical_rerun"] = bool(np.array_equal(again.q, motion.q))
     print(f"a second run gives identical joint angles: {figures['identical_rerun']}")
     args.out.write_text(json.dumps(figures, indent=2) + "\n")
