@@ -160,7 +160,11 @@ class Coordinator:
 
     def _watch(self, inc: Incoming, index: int | None = None) -> None:
         msg = inc.message
-        if isinstance(msg, ctl.TickEnd) and msg.src in self.members:
+        if isinstance(msg, ctl.TickEnd) and msg.src == ENGINE and self.driver is not None:
+            if index is not None and msg.index == index:  # the driver's, for those it stepped
+                self._ended.update(self.driver.stepped & self.members)
+                self._counts.update(msg.counts)
+        elif isinstance(msg, ctl.TickEnd) and msg.src in self.members:
             self._seen[msg.src] = time.monotonic()
             if index is not None and msg.index == index:
                 self._ended.add(msg.src)

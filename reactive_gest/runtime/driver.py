@@ -14,8 +14,13 @@ asked to stop hands every runner back to its own task (the general protocol).
 from __future__ import annotations
 
 import asyncio
+from collections import Counter
 from collections.abc import Sequence
 
+from reactive_gest.protocols import control as ctl
+from reactive_gest.protocols import topics
+
+from .bus import Endpoint
 from .loop_broker import LoopBroker
 from .runner import ModuleRunner
 
@@ -23,26 +28,41 @@ from .runner import ModuleRunner
 class LocalDriver:
     """Steps ``runners`` (parked after their start) from the coordinator's task."""
 
-    def __init__(self, runners: Sequence[ModuleRunner], broker: LoopBroker) -> None:
+    def __init__(
+        self, runners: Sequence[ModuleRunner], broker: LoopBroker, endpoint: Endpoint
+    ) -> None:
         self.runners = list(runners)
-        self.broker = broker
+        self.broker, self.ep = broker, endpoint
         self.release = asyncio.Event()
+        self.counts: Counter[str] = Counter()
+        #: The members whose end of the tick under way the driver's `TickEnd` stands for.
+        self.stepped: set[str] = set()
         for runner in self.runners:
-            runner.park(self.release)
+            runner.park(self.release, self.counts)
 
     @property
     def active(self) -> bool:
         return not self.release.is_set()
 
     async def tick(self, index: int) -> bool:
-        """Run tick ``index`` on every runner; False if it handed them back instead."""
+        """Run tick ``index`` on every runner; False if it handed them back instead.
+
+        The runners' ends of tick are folded into one `TickEnd` (from the engine's own
+        endpoint, with the counts added up): one message on the bus instead of one each."""
         self.broker.pump()
+        self.stepped.clear()
+        done = True
         for runner in self.runners:
             if not await runner.drive(index):
                 self.hand_back()
-                return False
+                done = False
+                break
+            self.stepped.add(runner.module.name)
+        end = ctl.TickEnd(src=self.ep.name, index=index, counts=dict(self.counts))
+        self.counts.clear()
+        self.ep.publish(topics.TICK_END, end, count=False)
         self.broker.pump()
-        return True
+        return done
 
     def hand_back(self) -> None:
         """Let every runner run its own loop again (for stopping, or a stopping module)."""

@@ -113,7 +113,9 @@ class Engine:
                 self.runners.append(runner)
                 self._tg.create_task(runner.run(), name=f"module {module.name}")
             if self._fast and isinstance(self._broker, LoopBroker):
-                self._coordinator.driver = LocalDriver(self.runners, self._broker)
+                self._coordinator.driver = LocalDriver(
+                    self.runners, self._broker, self._coordinator.ep
+                )
             await self._coordinator.gather(self._join)
             await self._coordinator.start()
         except BaseException as exc:

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import asyncio
 import time
+from collections import Counter
 from collections.abc import Awaitable
 from typing import Any
 
@@ -55,6 +56,7 @@ class ModuleRunner:
         self._wanted_cache: dict[str, bool] = {}
         self.skipped = 0
         self._release: asyncio.Event | None = None
+        self._folded: Counter[str] | None = None
         self._failed = False
         self._done = -1
 
@@ -179,9 +181,10 @@ class ModuleRunner:
                 await self._run_tick(self._pending[-1].index)
                 self._pending.clear()
 
-    def park(self, release: asyncio.Event) -> None:
-        """After its start, wait for ``release`` instead of looping: a driver steps it."""
-        self._release = release
+    def park(self, release: asyncio.Event, folded: Counter[str]) -> None:
+        """After its start, wait for ``release`` instead of looping: a driver steps it and
+        publishes one end of tick for all it steps, with their counts added in ``folded``."""
+        self._release, self._folded = release, folded
 
     async def drive(self, index: int) -> bool:
         """Take what has arrived, awaiting what is missing, until tick ``index`` has run;
@@ -262,5 +265,9 @@ class ModuleRunner:
         self._end_tick(index)
 
     def _end_tick(self, index: int) -> None:
+        release, folded = self._release, self._folded
+        if index >= 0 and release is not None and folded is not None and not release.is_set():
+            folded.update(self.ep.take_counts())
+            return
         end = ctl.TickEnd(src=self.module.name, index=index, counts=self.ep.take_counts())
         self.ep.publish(topics.TICK_END, end, count=False)
