@@ -4,9 +4,10 @@ With every member in the engine's process and the broker on the loop, the barrie
 ping-pong through separate tasks costs several event-loop iterations per module and
 tick, far more than the work. Then the coordinator announces tick k as usual, pumps the
 broker synchronously, and steps each runner in a fixed order: the runner takes what its
-socket holds without waiting and runs tick k once the barrier's counts are met. Every
-message still goes through the real sockets and the broker, framed and stamped as on the
-slow path, and the barrier's rules are unchanged, so the results are bit-for-bit the same.
+socket holds without waiting and runs tick k once the barrier's counts are met; their
+ends of tick are folded into one. Every message still goes through the real sockets and
+the broker, framed and stamped as on the general path, and the barrier's rules are
+unchanged, so the results are bit-for-bit the same.
 A message that has not arrived yet is awaited on the runner's socket; a runner that is
 asked to stop hands every runner back to its own task (the general protocol).
 """
