@@ -166,3 +166,30 @@ def test_synchro1_starts_when_its_reference_is_so_far_through_its_estimate() -> 
     (b,) = [p for p in score.parts if p.name == "B"]
     due = first(m, "started", "B") + 0.5 * b.estimate.duration
     assert first(m, "started", "shape") == pytest.approx(due, abs=0.011)
+
+
+RATE = """
+begin seq-gestem
+  pointing(point(right-forward-up, distal))
+  pointing(point(right, proximal))
+end seq-gestem
+"""
+
+
+def test_the_rate_changes_the_sampling_not_the_motion() -> None:
+    slow, fast = performed(RATE, 100.0), performed(RATE, 400.0)
+    palm = list(slow.point_names).index("right_palm")
+    reached = [
+        [
+            e.t
+            for e in m.events
+            if e.kind == "reached" and e.chain == "right-arm" and e.key != "rest"
+        ]
+        for m in (slow, fast)
+    ]
+    assert len(reached[0]) == len(reached[1]) == 2
+    for a, b in zip(*reached, strict=True):
+        assert abs(a - b) <= 0.05 * a + 0.02  # 5%, and two ticks of hand-over at 100 Hz
+    for t in reached[0]:
+        i, j = round(t * 100.0), round(t * 400.0)
+        assert np.linalg.norm(slow.points[i, palm] - fast.points[j, palm]) < 0.005
