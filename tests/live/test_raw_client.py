@@ -174,3 +174,20 @@ def test_load_then_perform_by_id_and_estimate_without_motion(service: Any) -> No
     assert est["request_id"] == 0 and est["estimates"][0]["start"] == 0.0
     status = raw.ask(type="status")
     assert status["playing"] == [] and status["queued"] == []
+
+
+def test_a_subscriber_that_never_reads_does_not_stall_the_engine(service: Any) -> None:
+    proc, raw = service
+    stuck = raw.ctx.socket(zmq.SUB)
+    stuck.linger = 0
+    stuck.rcvhwm = 1
+    stuck.subscribe(b"")
+    stuck.connect(proc.address("streams"))
+    try:
+        time.sleep(0.3)
+        reply = raw.ask(type="perform", id="Me")
+        events = events_until_ended(raw, reply, 15.0)
+        assert events[-1]["kind"] == "ended"
+        assert sum(t == "pose" for t, _, _ in raw.stream(0.3)) >= 5
+    finally:
+        stuck.close()
