@@ -139,9 +139,22 @@ class GatewayModule(Module):
             chain = message.chain
             self._seen["rtc" if chain is None else chain.replace("-wrist", "-arm")] = now
             self._track(message)
+        if isinstance(message, SystemEvent) and message.kind in ("module-died", "module-failed"):
+            self._report_loss(message)
         if isinstance(message, Event | SystemEvent):
             for listener in list(self.listeners):
                 listener(message)
+
+    def _report_loss(self, s: SystemEvent) -> None:
+        """A lost module is news for the agents on the event stream too."""
+        event = Event(
+            request_id=0,
+            description_id=s.module,
+            kind="module-died",
+            t=max(s.t, 0.0),
+            detail=f"{s.kind}: {s.detail}"[:4000],
+        )
+        self.publish(topics.EVENT, event)
 
     def _track(self, e: Event) -> None:
         if e.chain is not None:

@@ -138,3 +138,41 @@ def test_a_killed_module_is_reported_the_rest_go_on_and_a_restart_rejoins(tmp_pa
         assert broker.stop(signal.SIGTERM) == 0
         assert mods["pose"].proc.wait(timeout=15) == 0
         assert again.proc.wait(timeout=15) == 0
+
+
+def test_under_the_real_clock_modules_as_processes_reach_the_same_targets(tmp_path: Path) -> None:
+    from reactive_gest.modules.client import Client
+    from reactive_gest.protocols.messages import Accepted, Event, Perform
+
+    avatar = load_avatar()
+    score = prepare_text(SIGN, {}, avatar).score
+    assert score is not None
+    embedded = asyncio.run(simulate(score, avatar))
+    targets = sorted(
+        (e.kind, e.chain, e.index, e.key) for e in embedded.events if e.chain and e.key != "rest"
+    )
+    assert ("reached", "right-arm", 0, "Reach/1/1") in targets
+    bus = f"ipc://{tmp_path}/b"
+    with ExitStack() as stack:
+        broker = stack.enter_context(running("broker", "--bind", bus, cwd=tmp_path))
+        streams = broker.address("streams")
+        for m in REMOTE:
+            stack.enter_context(running("run", m, "--broker", bus, cwd=tmp_path))
+        gate = f"ipc://{tmp_path}/g.cmd"
+        stack.enter_context(
+            running("run", "gateway", "--broker", bus, "--bind", gate, cwd=tmp_path)
+        )
+        client = stack.enter_context(Client(gate, timeout=30))
+        client.subscribe(streams)
+        client.wait_connected()
+        reply = client.request(Perform(qsl=SIGN))
+        assert isinstance(reply, Accepted)
+        seen = []
+        for e in client.events(20):
+            if isinstance(e, Event) and e.request_id == reply.request_id:
+                if e.chain is not None:
+                    seen.append((e.kind, e.chain, e.index, e.key))
+                if e.kind == "ended" and e.key == reply.root:
+                    break
+        assert broker.stop(signal.SIGTERM) == 0
+    assert sorted(seen) == targets
