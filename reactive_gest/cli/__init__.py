@@ -26,6 +26,7 @@ from . import (
     serve_cmd,
     simulate_cmd,
     space_cmd,
+    view_cmd,
 )
 
 #: In the order `--help` lists them: the language, performing, looking, the model.
@@ -43,6 +44,7 @@ _COMMANDS = (
     serve_cmd,
     send_cmd,
     play_cmd,
+    view_cmd,
     broker_cmd,
     run_cmd,
     keys_cmd,

@@ -46,7 +46,7 @@ def viewer(args: argparse.Namespace, streams: str) -> subprocess.Popen[bytes] | 
     if not os.environ.get("DISPLAY") and not os.environ.get("WAYLAND_DISPLAY"):
         print("no display: playing without the viewer", flush=True)
         return None
-    return subprocess.Popen([sys.executable, "-m", "reactive_gest", "view", "--connect", streams])
+    return subprocess.Popen([sys.executable, "-m", "reactive_gest", "view", "--broker", streams])
 
 
 async def _play(service: Service, args: argparse.Namespace, score: Any) -> int:

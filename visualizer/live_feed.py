@@ -1,0 +1,130 @@
+"""The pose stream of a running engine, read on a thread of its own into a `LatestPose`.
+
+Two SUB sockets: one for `pose` with a tiny receive queue (a pose that cannot be drawn in
+time is worth nothing: the newest replaces it) and one for `event` with a deep one (a
+`started` event must not be lost, it sets the caption). The thread only decodes and
+offers, so it keeps up with a 100 Hz stream however slowly the window draws, and a
+viewer that stops reading costs the engine nothing: ZeroMQ's publisher drops for a full
+subscriber, it never waits for one. ZeroMQ reconnects by itself when the engine comes
+back at the same address; a pose whose time goes back marks the engine's restart.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from typing import Any
+
+import numpy as np
+import zmq
+
+from reactive_gest.modules.curve import Curve
+from reactive_gest.protocols import codec, topics
+from reactive_gest.protocols.messages import Event, PoseFrame
+
+from .live_caption import LiveCaption
+from .viewer import LatestPose, ViewPose
+
+POSE_HWM = 4
+EVENT_HWM = 10_000
+POLL_MS = 50
+
+
+class FeedError(ValueError):
+    """An address the viewer cannot connect to."""
+
+
+class PoseFeed:
+    """Subscribes at ``address`` (the streams address `serve` prints); ``start``, ``close``."""
+
+    def __init__(self, address: str, joints: int, *, curve: Curve | None = None) -> None:
+        self.address, self.joints = address, joints
+        self.slot = LatestPose()
+        self.caption = LiveCaption()
+        self.received = self.refused = self.restarts = 0
+        self.last_heard: float | None = None  # time.monotonic() of the last pose
+        self._lock = threading.Lock()
+        self._stop = threading.Event()
+        self._last_seq: int | None = None
+        self._ctx: zmq.Context[zmq.Socket[bytes]] = zmq.Context()
+        try:
+            self._poses = self._socket(topics.POSE, POSE_HWM, curve)
+            self._events = self._socket(topics.EVENT, EVENT_HWM, curve)
+        except zmq.ZMQError as exc:
+            self._ctx.destroy(linger=0)
+            raise FeedError(f"cannot subscribe at {address!r}: {exc}") from None
+        self._thread = threading.Thread(target=self._run, name="pose-feed", daemon=True)
+
+    def _socket(self, topic: str, hwm: int, curve: Curve | None) -> zmq.Socket[bytes]:
+        sock = self._ctx.socket(zmq.SUB)
+        sock.setsockopt(zmq.LINGER, 0)
+        sock.setsockopt(zmq.RCVHWM, hwm)
+        sock.setsockopt(zmq.MAXMSGSIZE, codec.MAX_MESSAGE_BYTES)
+        sock.setsockopt(zmq.RECONNECT_IVL, 100)
+        sock.setsockopt(zmq.RECONNECT_IVL_MAX, 1000)
+        if curve is not None:
+            curve.client(sock)
+        sock.setsockopt(zmq.SUBSCRIBE, topic.encode())
+        sock.connect(self.address)
+        return sock
+
+    def start(self) -> PoseFeed:
+        self._thread.start()
+        return self
+
+    def silent_for(self) -> float:
+        """Seconds since the last pose (infinite before the first)."""
+        with self._lock:
+            heard = self.last_heard
+        return float("inf") if heard is None else time.monotonic() - heard
+
+    def caption_text(self) -> str:
+        with self._lock:
+            return self.caption.text
+
+    def _run(self) -> None:
+        poller = zmq.Poller()
+        poller.register(self._poses, zmq.POLLIN)
+        poller.register(self._events, zmq.POLLIN)
+        while not self._stop.is_set():
+            for sock, _ in poller.poll(POLL_MS):
+                while not self._stop.is_set():  # drain: only the newest pose matters
+                    try:
+                        frames = sock.recv_multipart(zmq.NOBLOCK, copy=True)
+                    except zmq.Again:
+                        break
+                    self._hear(frames)
+        self._poses.close(linger=0)
+        self._events.close(linger=0)
+
+    def _hear(self, frames: list[Any]) -> None:
+        try:
+            topic, msg = codec.decode_frames(frames[:3], PoseFrame | Event)
+        except codec.ProtocolError:
+            self.refused += 1
+            return
+        if isinstance(msg, Event) and topics.matches(topics.EVENT, topic):
+            with self._lock:
+                self.caption.hear(msg)
+        elif isinstance(msg, PoseFrame) and topic == topics.POSE:
+            q = np.asarray(msg.q, dtype=np.float64)
+            if q.shape != (self.joints,) or not np.all(np.isfinite(q)):
+                self.refused += 1
+                return
+            with self._lock:
+                if self._last_seq is not None and msg.seq < self._last_seq:
+                    self.restarts += 1  # the engine's clock began again
+                    self.caption.reset()
+                self._last_seq = msg.seq
+                self.last_heard = time.monotonic()
+                self.received += 1
+            self.slot.offer(ViewPose(t=msg.t, seq=msg.seq, q=q))
+
+    def close(self) -> None:
+        self._stop.set()
+        if self._thread.is_alive():
+            self._thread.join(timeout=2)
+        else:
+            self._poses.close(linger=0)
+            self._events.close(linger=0)
+        self._ctx.term()
