@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 import asyncio
 import importlib.util
-import os
 import subprocess
 import sys
 from typing import Any
@@ -13,6 +12,7 @@ from typing import Any
 from ..modules.service import Service
 from ..protocols.messages import Accepted, Event, SystemEvent
 from ..runtime.errors import RuntimeFailure
+from .common import has_display
 from .live_args import add_bind, add_rate, show_event, show_reply, stop_on_signals
 from .performing import add_performance_args, prepare_from
 from .serve_cmd import build, print_addresses
@@ -43,10 +43,14 @@ def viewer(args: argparse.Namespace, streams: str) -> subprocess.Popen[bytes] | 
     if importlib.util.find_spec(VIEWER) is None:
         print("no viewer in this installation: playing without one", flush=True)
         return None
-    if not os.environ.get("DISPLAY") and not os.environ.get("WAYLAND_DISPLAY"):
+    if not has_display():
         print("no display: playing without the viewer", flush=True)
         return None
-    return subprocess.Popen([sys.executable, "-m", "reactive_gest", "view", "--broker", streams])
+    command = ["view", "--broker", streams, "--height", str(args.height)]
+    command += ["--dominant", args.dominant]
+    if args.curve_keys:
+        command += ["--curve-keys", args.curve_keys]
+    return subprocess.Popen([sys.executable, "-m", "reactive_gest", *command])
 
 
 async def _play(service: Service, args: argparse.Namespace, score: Any) -> int:

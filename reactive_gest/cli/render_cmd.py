@@ -9,10 +9,12 @@ import re
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from .common import has_display
 from .motion_args import fail, load_motion
 from .performing import add_performance_args, prepare_from
 
 if TYPE_CHECKING:
+    from ..visualizer.frames import FrameOptions
     from ..visualizer.motion_file import Motion
 
 
@@ -50,6 +52,10 @@ def register(sub: Any) -> None:
     parser.add_argument(
         "--targets", action="store_true", help="draw the current target as a sphere of its accuracy"
     )
+    parser.add_argument(
+        "--show", action="store_true",
+        help="then replay the motion in a window (skipped, saying so, without a display)",
+    )  # fmt: skip
     parser.set_defaults(run=run)
 
 
@@ -80,7 +86,31 @@ def run(args: argparse.Namespace) -> int:
             return fail(str(exc))
         what = "stills" if result.kind == "sheet" else "frames"
         print(f"wrote {result.path} ({result.frames} {what})")
+    if args.show:
+        show(motion, options)
     return 0
+
+
+def show(motion: Motion, options: FrameOptions) -> None:
+    """Replay ``motion`` in a window where a display exists; else say it was skipped."""
+    if not has_display():
+        print("no display: skipped showing the motion in a window")
+        return
+    from ..visualizer.frames import avatar_for
+    from ..visualizer.replay import replay
+    from ..visualizer.viewer import PoseViewer
+
+    try:
+        viewer = PoseViewer(avatar_for(motion), options, visible=True, title="reactive-gest")
+    except (RuntimeError, ValueError) as exc:
+        print(f"could not open a window ({exc}): skipped showing the motion")
+        return
+    try:
+        replay(motion, viewer)
+    except KeyboardInterrupt:
+        pass
+    finally:
+        viewer.close()
 
 
 def _motion(args: argparse.Namespace) -> Motion | None:

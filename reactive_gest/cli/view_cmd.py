@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import os
 import signal
 import sys
 from pathlib import Path
@@ -11,6 +10,7 @@ from typing import Any
 
 from ..modules.service import DEFAULT_BIND, plan
 from ..runtime.address import AddressError, BrokerAddress
+from .common import has_display
 from .live_args import add_curve
 from .render_cmd import CAMERAS, _size
 
@@ -18,10 +18,6 @@ from .render_cmd import CAMERAS, _size
 def default_streams() -> str:
     """The streams address of a `serve` started with its default ``--bind``."""
     return BrokerAddress.parse(plan(DEFAULT_BIND)[1]).subscribe
-
-
-def has_display() -> bool:
-    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
 
 
 def register(sub: Any) -> None:
