@@ -17,6 +17,7 @@ from typing import Any
 
 import numpy as np
 import zmq
+from zmq.utils.monitor import recv_monitor_message
 
 from reactive_gest.modules.curve import Curve
 from reactive_gest.protocols import codec, topics
@@ -46,6 +47,7 @@ class PoseFeed:
         self._lock = threading.Lock()
         self._stop = threading.Event()
         self._last_seq: int | None = None
+        self._broken = False  # the pose connection broke since the last pose
         self._ctx: zmq.Context[zmq.Socket[bytes]] = zmq.Context()
         try:
             self._poses = self._socket(topics.POSE, POSE_HWM, curve)
@@ -53,6 +55,7 @@ class PoseFeed:
         except zmq.ZMQError as exc:
             self._ctx.destroy(linger=0)
             raise FeedError(f"cannot subscribe at {address!r}: {exc}") from None
+        self._monitor = self._poses.get_monitor_socket(zmq.EVENT_DISCONNECTED)
         self._thread = threading.Thread(target=self._run, name="pose-feed", daemon=True)
 
     def _socket(self, topic: str, hwm: int, curve: Curve | None) -> zmq.Socket[bytes]:
@@ -62,6 +65,8 @@ class PoseFeed:
         sock.setsockopt(zmq.MAXMSGSIZE, codec.MAX_MESSAGE_BYTES)
         sock.setsockopt(zmq.RECONNECT_IVL, 100)
         sock.setsockopt(zmq.RECONNECT_IVL_MAX, 1000)
+        sock.setsockopt(zmq.HEARTBEAT_IVL, 1000)  # a remote engine that vanishes is noticed
+        sock.setsockopt(zmq.HEARTBEAT_TIMEOUT, 3000)
         if curve is not None:
             curve.client(sock)
         sock.setsockopt(zmq.SUBSCRIBE, topic.encode())
@@ -86,14 +91,32 @@ class PoseFeed:
         poller = zmq.Poller()
         poller.register(self._poses, zmq.POLLIN)
         poller.register(self._events, zmq.POLLIN)
+        poller.register(self._monitor, zmq.POLLIN)
         while not self._stop.is_set():
             for sock, _ in poller.poll(POLL_MS):
+                if sock is self._monitor:
+                    self._disconnected()
+                    continue
                 while not self._stop.is_set():  # drain: only the newest pose matters
                     try:
                         frames = sock.recv_multipart(zmq.NOBLOCK, copy=True)
                     except zmq.Again:
                         break
                     self._hear(frames)
+        self._close_sockets()
+
+    def _disconnected(self) -> None:
+        while True:
+            try:
+                recv_monitor_message(self._monitor, zmq.NOBLOCK)
+            except zmq.Again:
+                return
+            with self._lock:
+                self._broken = True
+
+    def _close_sockets(self) -> None:
+        self._poses.disable_monitor()
+        self._monitor.close(linger=0)
         self._poses.close(linger=0)
         self._events.close(linger=0)
 
@@ -111,20 +134,29 @@ class PoseFeed:
             if q.shape != (self.joints,) or not np.all(np.isfinite(q)):
                 self.refused += 1
                 return
+            now = time.monotonic()
             with self._lock:
-                if self._last_seq is not None and msg.seq < self._last_seq:
-                    self.restarts += 1  # the engine's clock began again
+                if self._restarted(msg):
+                    self.restarts += 1
                     self.caption.reset()
+                self._broken = False
                 self._last_seq = msg.seq
-                self.last_heard = time.monotonic()
+                self.last_heard = now
                 self.received += 1
             self.slot.offer(ViewPose(t=msg.t, seq=msg.seq, q=q))
+
+    def _restarted(self, msg: PoseFrame) -> bool:
+        """Whether ``msg`` comes from a new run of the engine: the connection broke since
+        the last pose (the engine went away; a paused one keeps it), or the sequence went
+        back (a new run that came back before the break was noticed)."""
+        if self._last_seq is None:
+            return False
+        return self._broken or msg.seq < self._last_seq
 
     def close(self) -> None:
         self._stop.set()
         if self._thread.is_alive():
             self._thread.join(timeout=2)
         else:
-            self._poses.close(linger=0)
-            self._events.close(linger=0)
+            self._close_sockets()
         self._ctx.term()

@@ -73,6 +73,7 @@ class LiveView:
         self._waiting: bool | None = None
         self._caption: str | None = None
         self._rest = ViewPose(t=0.0, seq=-1, q=viewer.avatar.rest_q)
+        self._restarts = 0
 
     def step(self) -> tuple[bool, bool]:
         """One turn: (the window is still open, a frame was drawn)."""
@@ -82,6 +83,9 @@ class LiveView:
         if pose is None and waiting == self._waiting:
             return alive, False
         self._waiting = waiting
+        if pose is not None and self.feed.restarts != self._restarts:
+            self._restarts = self.feed.restarts
+            self.viewer.restart()
         caption = WAITING if waiting else self.feed.caption_text()
         if caption != self._caption:
             self._caption = caption

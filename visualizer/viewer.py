@@ -95,6 +95,11 @@ class PoseViewer:
         self.drawn += 1
         return self.scene.draw(positions, trail, self.targets, self.caption)
 
+    def restart(self) -> None:
+        """Forget the trail and the last pose: the next pose is from a new run of the engine."""
+        self._trail.clear()
+        self.last = None
+
     def step(self, source: LatestPose) -> tuple[bool, bool]:
         """Handle window events and draw the newest pose if there is one.
 
