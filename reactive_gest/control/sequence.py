@@ -60,14 +60,18 @@ class SequenceParams:
                 raise ControlError(f"sequence parameter {name} must be finite and > 0, got {value}")
 
 
-@dataclass(frozen=True)
 class Leg:
-    """What the loop pulls to now: a goal vector and how (a bell movement or tracking)."""
+    """What the loop pulls to now: a goal vector and how (a bell movement or tracking).
 
-    goal: Array
-    index: int
-    movement: Movement | None  # None: track the coarticulated blend
-    serial: int
+    A plain slotted class: one is made per step and chain, a frozen dataclass costs more."""
+
+    __slots__ = ("goal", "index", "movement", "serial")
+
+    def __init__(self, goal: Array, index: int, movement: Movement | None, serial: int) -> None:
+        self.goal = goal
+        self.index = index
+        self.movement = movement  # None: track the coarticulated blend
+        self.serial = serial
 
 
 class Sequencer:
@@ -100,8 +104,6 @@ class Sequencer:
         self._pwin: Array = np.ones(1)
         self._ptimes_list: list[float] = []
         self._pwin_list: list[float] = []
-        self._points_list: list[list[float]] = []
-        self._small = True
 
     @property
     def index(self) -> int:
@@ -140,8 +142,6 @@ class Sequencer:
         self._pwin = np.array([self._windows[0] if self._windows else 1.0, *self._windows])
         self._ptimes_list = self._ptimes.tolist()
         self._pwin_list = self._pwin.tolist()
-        self._points_list = self._points.tolist()
-        self._small = self._points.shape[1] <= 10
         self._offset = self._blend(0.0, 0) - self._start if self._co else self._start * 0.0
         self._begin(distance, t)
 
@@ -193,33 +193,37 @@ class Sequencer:
         if not self._co:
             return Leg(self._goals[i], i, self._movement, self._serial)
         s = t - self._t0
-        goal = self._blend(s, i)
         # the pull starts where the chain is: the blend's offset at s = 0 fades out with
         # the start point's own weight, so the target of the loop does not jump
         fade = math.exp(-((s / self._windows[0]) ** 2))
-        if fade > 1e-9:
-            goal = goal - self._offset * fade
-        return Leg(goal, i, None, self._serial)
+        return Leg(self._blend(s, i, fade if fade > 1e-9 else 0.0), i, None, self._serial)
 
-    def _blend(self, s: float, i: int) -> Array:
-        """Eq. (2)'s weighted sum over the targets whose times are near s.
+    def _blend(self, s: float, i: int, fade: float = 0.0) -> Array:
+        """Eq. (2)'s weighted sum over the targets whose times are near s, less `fade`
+        times the start offset.
 
         The paper sums over the previous, current and next targets, assuming they are far
         apart; here every target within `_REACH` of s (in its own windows) is summed, which
         is the same for distant targets and keeps the pull continuous when windows
         overlap (a sum over three indices would jump when the current index moves on).
+        The weights in plain floats, the sum as one product (numpy's per-call cost rules).
         """
         k = bisect.bisect_left(self._times, s) + 1  # rows of the tables: start first
-        lo, hi = max(k - _REACH, 0), min(k + _REACH, len(self._ptimes))
-        if self._small:  # a few short rows: plain floats beat numpy's per-call cost
-            return self._blend_floats(s, lo, hi, i)
-        lam = np.exp(-(((s - self._ptimes[lo:hi]) / self._pwin[lo:hi]) ** 2))
-        total = float(lam.sum())
+        lo, hi = max(k - _REACH, 0), min(k + _REACH, len(self._ptimes_list))
+        times, wins, exp = self._ptimes_list, self._pwin_list, math.exp
+        lam = []
+        for r in range(lo, hi):
+            z = (s - times[r]) / wins[r]
+            lam.append(exp(-z * z))
+        total = sum(lam)
         if total < 1e-12:  # far past the last time: the last target alone
             last: Array = self._goals[min(i, len(self._acc) - 1)]
-            return last
-        blended: Array = (lam @ self._points[lo:hi]) / total
-        return blended
+            return last if fade == 0.0 else last - self._offset * fade
+        out: Array = np.dot(lam, self._points[lo:hi])
+        out *= 1.0 / total
+        if fade != 0.0:
+            out -= self._offset * fade
+        return out
 
     def stretch(self, distance: float) -> None:
         """The chain has been carried further than the movement's start distance (momentum
@@ -227,24 +231,6 @@ class Sequencer:
         m = self._movement
         if m is not None and distance > m.distance and not self.done:
             self._movement = dataclasses.replace(m, distance=distance)
-
-    def _blend_floats(self, s: float, lo: int, hi: int, i: int) -> Array:
-        times, wins, rows = self._ptimes_list, self._pwin_list, self._points_list
-        total = 0.0
-        acc = [0.0] * len(rows[0])
-        for r in range(lo, hi):
-            z = (s - times[r]) / wins[r]
-            lam = math.exp(-z * z)
-            if lam < 1e-300:
-                continue
-            total += lam
-            row = rows[r]
-            for c in range(len(acc)):
-                acc[c] += lam * row[c]
-        if total < 1e-12:
-            last: Array = self._goals[min(i, len(self._acc) - 1)]
-            return last
-        return np.array([a / total for a in acc])
 
     def update(self, t: float, distance: Distance, here: Array | None = None) -> list[SmsEvent]:
         """Check the state at time t against the current target; advance and report.

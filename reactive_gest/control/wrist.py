@@ -77,6 +77,7 @@ class WristSms:
         self._arm_seen = False
         self._t = 0.0
         self._rot = np.asarray(chain.fk(self._full).rotation, dtype=np.float64)
+        self._rot_list: list[list[float]] | None = None  # _rot as floats, once a step has it
         self._seq.load(np.zeros((0, 10)), [], [], False, self._goal_now(), self._dist, 0.0)
 
     @property
@@ -110,6 +111,7 @@ class WristSms:
             self._full[POSITION_JOINTS] = np.asarray(arm_q, dtype=np.float64)[POSITION_JOINTS]
         self._full[ORIENTATION_JOINTS] = self._filter.q
         self._rot = np.asarray(self._chain.fk(self._full).rotation, dtype=np.float64)
+        self._rot_list = None
         goals = [self._goal_of(t) for t in targets]
         self._frames = [t.frame == "absolute" for t in targets]
         self._seq.load(
@@ -137,6 +139,8 @@ class WristSms:
     def step_with(self, dt: float, rotation: Array, jw: Array) -> list[SmsEvent]:
         """`step` with the hand rotation and angular Jacobian (3, 7) of the current arm."""
         self._rot = rotation
+        current: list[list[float]] = rotation.tolist()
+        self._rot_list = current
         events = self._seq.update(self._t, self._dist)
         leg = self._seq.leg(self._t)
         loop = self._p.loop
@@ -153,7 +157,6 @@ class WristSms:
         if goal[9] > 0.5:
             # feedback on the hand frame's error, plus feedforward cancelling the turn the
             # arm gives the hand (the arm's rate estimated from its last two postures)
-            current = rotation.tolist()
             aim = target_frame(goal, self._axes_list)
             e = rotation_vector(current, aim)
             if e is None:  # half a turn: the array form finds the axis
@@ -164,9 +167,8 @@ class WristSms:
             )  # fmt: skip
         else:
             cmd = relative_command(goal, q, v, leg.movement, self._bell, self._p)
-        qd = np.array(cmd)
-        np.clip(qd, -loop.max_speed, loop.max_speed, out=qd)
-        f.step(qd, dt)
+        top = loop.max_speed
+        f.step(np.array([min(max(c, -top), top) for c in cmd]), dt)
         f.clamp(self._lo, self._hi)
         self._t += dt
         return events
@@ -182,15 +184,22 @@ class WristSms:
         return target_rotation(palm, meta, self._axes)
 
     def _dist(self, goal: Array) -> float:
-        if not self._absolute(goal):
-            return float(np.max(np.abs(goal[6:9] - self._filter.q)))
-        r = self._rot @ self._axes
-        g = goal.tolist()
+        g: list[float] = goal.tolist()
+        if not g[9] > 0.5:
+            q = self._filter.q.tolist()
+            far: float = max(abs(g[6] - q[0]), abs(g[7] - q[1]), abs(g[8] - q[2]))
+            return far
+        rot = self._rot_list if self._rot_list is not None else self._rot.tolist()
+        (a00, a01), (a10, a11), (a20, a21) = (row[:2] for row in self._axes_list)
         n1 = math.sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]) or 1.0
         n2 = math.sqrt(g[3] * g[3] + g[4] * g[4] + g[5] * g[5]) or 1.0
-        c1 = float(r[:, 0] @ goal[0:3]) / n1
-        c2 = float(r[:, 1] @ goal[3:6]) / n2
-        return math.acos(max(-1.0, min(1.0, min(c1, c2))))
+        c1 = c2 = 0.0
+        for k in range(3):  # (rot @ axes)[:, 0] . palm, [:, 1] . metacarpus
+            r0, r1, r2 = rot[k]
+            c1 += (r0 * a00 + r1 * a10 + r2 * a20) * g[k]
+            c2 += (r0 * a01 + r1 * a11 + r2 * a21) * g[3 + k]
+        cos: float = max(-1.0, min(1.0, min(c1 / n1, c2 / n2)))
+        return math.acos(cos)
 
     def _goal_now(self) -> Array:
         r = self._rot @ self._axes

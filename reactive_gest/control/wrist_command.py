@@ -28,13 +28,23 @@ def target_frame(goal: Vec, axes: Mat) -> Mat:
     d = goal[3] * p[0] + goal[4] * p[1] + goal[5] * p[2]
     m = _unit(goal[3] - d * p[0], goal[4] - d * p[1], goal[5] - d * p[2])
     c = [p[1] * m[2] - p[2] * m[1], p[2] * m[0] - p[0] * m[2], p[0] * m[1] - p[1] * m[0]]
-    world = [[p[i], m[i], c[i]] for i in range(3)]
-    return [[sum(world[i][k] * axes[j][k] for k in range(3)) for j in range(3)] for i in range(3)]
+    (a00, a01, a02), (a10, a11, a12), (a20, a21, a22) = axes
+    # world @ axes.T, world's columns being p, m, c
+    return [
+        [p[i] * a00 + m[i] * a01 + c[i] * a02, p[i] * a10 + m[i] * a11 + c[i] * a12,
+         p[i] * a20 + m[i] * a21 + c[i] * a22]
+        for i in range(3)
+    ]  # fmt: skip
 
 
 def rotation_vector(current: Mat, target: Mat) -> Vec | None:
     """Axis * angle taking `current` to `target`; None near half a turn (use the array form)."""
-    r = [[sum(target[i][k] * current[j][k] for k in range(3)) for j in range(3)] for i in range(3)]
+    (c00, c01, c02), (c10, c11, c12), (c20, c21, c22) = current
+    r = [
+        [t0 * c00 + t1 * c01 + t2 * c02, t0 * c10 + t1 * c11 + t2 * c12,
+         t0 * c20 + t1 * c21 + t2 * c22]
+        for t0, t1, t2 in target
+    ]  # fmt: skip
     cos = max(-1.0, min(1.0, 0.5 * (r[0][0] + r[1][1] + r[2][2] - 1.0)))
     angle = math.acos(cos)
     axis = [r[2][1] - r[1][2], r[0][2] - r[2][0], r[1][0] - r[0][1]]
@@ -61,7 +71,8 @@ def absolute_command(
 ) -> Vec:
     """Joint velocities (3) for the rotation error e (world rotation vector)."""
     lead = p.loop.lead
-    turn = [sum(jw[i][k] * arm_rate[k] for k in range(4)) for i in range(3)]
+    r0, r1, r2, r3 = arm_rate
+    turn = [row[0] * r0 + row[1] * r1 + row[2] * r2 + row[3] * r3 for row in jw]
     j = [row[4:7] for row in jw]
     ep = [
         e[i] - lead * (j[i][0] * v[0] + j[i][1] * v[1] + j[i][2] * v[2] + turn[i]) for i in range(3)
