@@ -51,6 +51,7 @@ class HandSms:
         self._src = np.array([m.source for m in chain.mimic], dtype=np.intp)
         self._mult = np.array([m.multiplier for m in chain.mimic], dtype=np.float64)
         self._off = np.array([m.offset for m in chain.mimic], dtype=np.float64)
+        self._has_off = bool(np.any(self._off != 0.0))
         self._bell = Bell(self._p.loop.bell)
         self._seq = Sequencer(self._bell, self._p.loop.sequence)
         self._serial = -1
@@ -105,8 +106,10 @@ class HandSms:
             if leg.serial != self._serial:
                 self._plan(leg.goal, leg.movement.accuracy, leg.serial)
             qd = self._bell_command(ep)
-        qd[self._dst] = 0.0
-        np.clip(qd, -loop.max_speed, loop.max_speed, out=qd)
+        # the mimic joints' commands do not matter: each joint's filter is its own, and
+        # `_couple` overwrites the mimic joints' whole state after the step
+        np.maximum(qd, -loop.max_speed, out=qd)
+        np.minimum(qd, loop.max_speed, out=qd)
         f.step(qd, dt)
         f.clamp(self._chain.lower, self._chain.upper)
         self._couple()
@@ -121,17 +124,19 @@ class HandSms:
 
     def _bell_command(self, ep: Array) -> Array:
         per = ep.reshape(FINGERS, 4)
-        d = np.abs(per).max(axis=1)
-        scale = np.zeros(FINGERS)
-        for k in range(FINGERS):
-            if d[k] > 1e-12:
-                scale[k] = self._bell.speed(self._fingers[k], float(d[k])) / d[k]
-        return (per * scale[:, None]).reshape(20)
+        speed = self._bell.speed
+        scale = [
+            speed(m, d) / d if d > 1e-12 else 0.0
+            for m, d in zip(self._fingers, np.abs(per).max(axis=1).tolist(), strict=True)
+        ]
+        out: Array = (per * np.array(scale)[:, None]).reshape(20)
+        return out
 
     def _couple(self) -> None:
         x = self._filter.x
         x[:, self._dst] = x[:, self._src] * self._mult
-        x[0, self._dst] += self._off
+        if self._has_off:
+            x[0, self._dst] += self._off
 
     def _dist(self, goal: Array) -> float:
-        return float(np.max(np.abs(goal - self._filter.q)))
+        return float(np.abs(goal - self._filter.q).max())
