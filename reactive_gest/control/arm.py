@@ -162,9 +162,7 @@ class ArmSms:
         cmd, dp = arm_command(inputs, leg.movement, self._bell, p, self._lo4_list, self._hi4_list)
         if leg.movement is not None and dp > leg.movement.distance:
             self._seq.stretch(dp)
-        qd = np.array(cmd)
-        f.step(qd, dt)
-        f.clamp(self._lo4, self._hi4)
+        f.step_clamped(cmd, dt, self._lo4_list, self._hi4_list)
         self._t += dt
         return events
 

@@ -61,7 +61,7 @@ class JointFilter:
     update is linear in (q, v, a) and the held command u.
     """
 
-    __slots__ = ("_b", "_dt", "_m", "_omega", "x")
+    __slots__ = ("_b", "_c", "_dt", "_m", "_omega", "x")
 
     def __init__(self, q: Array, omega: float) -> None:
         if not (math.isfinite(omega) and omega > 0.0):
@@ -73,6 +73,7 @@ class JointFilter:
         self._dt = -1.0
         self._m: Array = np.eye(3)
         self._b: Array = np.zeros((3, 1))
+        self._c = coefficients(omega, 0.01)
 
     @property
     def omega(self) -> float:
@@ -98,6 +99,7 @@ class JointFilter:
         c = coefficients(self._omega, dt)
         self._m = np.array(((1.0, c.q_w, c.q_a), (0.0, c.w_w, c.w_a), (0.0, c.a_w, c.a_a)))
         self._b = np.array(((dt - c.q_w,), (1.0 - c.w_w,), (-c.a_w,)))
+        self._c = c
         self._dt = dt
 
     def step(self, command: Array, dt: float) -> None:
@@ -105,6 +107,36 @@ class JointFilter:
         if dt != self._dt:
             self._for(dt)
         self.x = self._m @ self.x + self._b * command
+
+    def step_clamped(
+        self, command: list[float], dt: float, lower: list[float], upper: list[float]
+    ) -> None:
+        """`step` then `clamp`, in plain floats: for a chain of a few joints (the arm's 4,
+        the wrist's 3) numpy's per-call cost is most of the time of the two."""
+        if dt != self._dt:
+            self._for(dt)
+        c = self._c
+        qw, qa, ww, wa, aw, aa = c.q_w, c.q_a, c.w_w, c.w_a, c.a_w, c.a_a
+        bq, bw, ba = dt - qw, 1.0 - ww, -aw
+        q0, v0, a0 = self.x.tolist()
+        q, v, a = [], [], []
+        for k, u in enumerate(command):
+            qk, vk, ak = q0[k], v0[k], a0[k]
+            qn = qk + qw * vk + qa * ak + bq * u
+            vn = ww * vk + wa * ak + bw * u
+            an = aw * vk + aa * ak + ba * u
+            if qn < lower[k]:
+                qn = lower[k]
+                if vn < 0.0:
+                    vn = an = 0.0
+            elif qn > upper[k]:
+                qn = upper[k]
+                if vn > 0.0:
+                    vn = an = 0.0
+            q.append(qn)
+            v.append(vn)
+            a.append(an)
+        self.x = np.array((q, v, a))
 
     def clamp(self, lower: Array, upper: Array) -> None:
         """Hold the joint limits: a joint on a limit keeps no velocity into it."""

@@ -168,8 +168,7 @@ class WristSms:
         else:
             cmd = relative_command(goal, q, v, leg.movement, self._bell, self._p)
         top = loop.max_speed
-        f.step(np.array([min(max(c, -top), top) for c in cmd]), dt)
-        f.clamp(self._lo, self._hi)
+        f.step_clamped([min(max(c, -top), top) for c in cmd], dt, self._lo_list, self._hi_list)
         self._t += dt
         return events
 
