@@ -100,6 +100,11 @@ class ArmSms:
         return self._q().copy()
 
     @property
+    def q_view(self) -> Array:
+        """`q` without the copy (valid until the next step or `set_wrist`)."""
+        return self._q()
+
+    @property
     def idle(self) -> bool:
         """True once every target of the sequence is reached or reported out of reach."""
         return self._seq.done

@@ -110,6 +110,7 @@ class AvatarSms:
         self.hands = {
             s: HandSms(hand_chain(avatar, s), p.hand, q[self._hand_idx[s]]) for s in SIDES
         }
+        self._names = {s: (f"{s}-arm", f"{s}-wrist", f"{s}-hand") for s in SIDES}
         self._t = 0.0
 
     @property
@@ -151,17 +152,23 @@ class AvatarSms:
         """Advance every loop by dt; the events of this step, tagged with their chain."""
         out: list[tuple[str, SmsEvent]] = []
         for s in SIDES:
-            arm, wrist = self.arms[s], self.wrists[s]
-            arm.set_wrist(wrist.q)
-            q = arm.q
-            chain = self._chains[s]
-            pose, jp, jw = arm_kinematics(chain, q)
+            arm, wrist, hand = self.arms[s], self.wrists[s], self.hands[s]
+            arm.set_wrist(wrist.q_view)
+            q = arm.q_view  # read at once: the kinematics and the wrist copy what they need
+            pose, jp, jw = arm_kinematics(self._chains[s], q)
             wrist.set_arm(q)
-            out.extend((f"{s}-arm", e) for e in arm.step_with(dt, pose.position, jp))
-            out.extend((f"{s}-wrist", e) for e in wrist.step_with(dt, pose.rotation, jw))
-            out.extend((f"{s}-hand", e) for e in self.hands[s].step(dt))
+            names = self._names[s]
+            events = arm.step_with(dt, pose.position, jp)
+            if events:
+                out.extend((names[0], e) for e in events)
+            events = wrist.step_with(dt, pose.rotation, jw)
+            if events:
+                out.extend((names[1], e) for e in events)
+            events = hand.step(dt)
+            if events:
+                out.extend((names[2], e) for e in events)
         for s in SIDES:
-            self.arms[s].set_wrist(self.wrists[s].q)
+            self.arms[s].set_wrist(self.wrists[s].q_view)
         self._t += dt
         return out
 

@@ -239,10 +239,15 @@ class Sequencer:
         of reach, the chain holds where it got to instead of straining towards it.
         """
         events: list[SmsEvent] = []
-        while not self.done:
+        while self._index < len(self._acc):  # not done
             i = self._index
             d = distance(self._goals[i])
-            passed = self._co and i + 1 < len(self._acc) and self._passed(t, i)
+            # a coarticulated via point is behind once the next target outweighs it
+            passed = (
+                self._co
+                and i + 1 < len(self._acc)
+                and t - self._t0 > 0.5 * (self._times[i] + self._times[i + 1])
+            )
             if d <= self._acc[i] or passed:
                 events.append(SmsEvent("reached", i, t, d))
             elif self._stalled(t, d, i):
@@ -255,10 +260,6 @@ class Sequencer:
             self._index += 1
             self._begin(distance, t)
         return events
-
-    def _passed(self, t: float, i: int) -> bool:
-        """A coarticulated via point is behind once the next target outweighs it."""
-        return t - self._t0 > 0.5 * (self._times[i] + self._times[i + 1])
 
     def _stalled(self, t: float, d: float, i: int) -> bool:
         if d < self._best - self._p.stall_fraction * self._acc[i]:

@@ -86,6 +86,11 @@ class WristSms:
         return self._filter.q.copy()
 
     @property
+    def q_view(self) -> Array:
+        """`q` without the copy (valid until the next step)."""
+        return self._filter.q
+
+    @property
     def idle(self) -> bool:
         return self._seq.done
 
