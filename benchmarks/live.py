@@ -24,11 +24,11 @@ from typing import Any
 
 import numpy as np
 import zmq
+
+from reactive_gest.avatar import load_avatar
 from reactive_gest.modules.service import Service
 from reactive_gest.protocols import codec
 from reactive_gest.protocols.messages import Interrupt, Load, Perform, PoseFrame
-
-from reactive_gest.avatar import load_avatar
 from reactive_gest.runtime.clock import RealTimeClock
 
 ROOT = Path(__file__).resolve().parent.parent

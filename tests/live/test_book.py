@@ -5,6 +5,7 @@ from __future__ import annotations
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
+
 from reactive_gest.modules.book import Book, BookError
 
 ops = st.lists(
