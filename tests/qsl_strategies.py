@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 from hypothesis import strategies as st
 
 from reactive_gest.qsl import ast
@@ -98,3 +100,84 @@ documents = st.builds(
     ast.Document,
     st.lists(st.one_of(phrases, gestures, elementary_gestures, seq_gestems), max_size=3).map(tuple),
 )
+
+
+def same_reading(fast: object, lark: object) -> bool:
+    """Two parse results hold the same tree, spans, comments and diagnostics."""
+    from reactive_gest.qsl.ast_json import to_json
+
+    def key(r: object) -> object:
+        doc = r.document  # type: ignore[attr-defined]
+        tree = None if doc is None else (to_json(doc), doc.comments, doc.source)
+        return tree, r.diagnostics  # type: ignore[attr-defined]
+
+    return key(fast) == key(lark)
+
+
+#: What may stand between two tokens without changing a text's meaning, for lark: blanks
+#: anywhere; line ends and comments where the grammar takes them as blank space.
+SEPARATORS = [
+    " ",
+    "  ",
+    "\t",
+    "\n",
+    "\n\n",
+    "  # note\n",
+    "\n  # note\n  ",
+    " #\n",
+    "\r\n",
+    " #\r\n",
+]
+
+
+@st.composite
+def relaid(draw: st.DrawFn, text: str) -> str:
+    """``text`` with some of the blanks between its tokens replaced by other blank text."""
+    import re
+
+    gaps = [m.span() for m in re.finditer(r"[ \t]+|(?<=[(,])|(?=[),])", text)]
+    if not gaps:
+        return text
+    chosen = sorted(set(draw(st.lists(st.sampled_from(gaps), max_size=6))), reverse=True)
+    for start, end in chosen:
+        text = text[:start] + draw(st.sampled_from(SEPARATORS)) + text[end:]
+    return text
+
+
+_EXAMPLES = [
+    p.read_text() for p in sorted((Path(__file__).parent.parent / "examples").glob("*.qsl"))
+]
+_TOKENS = [
+    "(",
+    ")",
+    ",",
+    "%",
+    '"',
+    "#",
+    "\n",
+    " ",
+    "begin",
+    "end",
+    "parend",
+    "point",
+    "up",
+    "\x00",
+    "é",
+    "-",
+    "1e999",
+    "99999999999999999999",
+    "seq-gestem",
+    "repeat(0)",
+]
+
+
+@st.composite
+def mutated(draw: st.DrawFn) -> str:
+    """An example with a few random edits: mostly broken, sometimes still valid."""
+    text = draw(st.sampled_from(_EXAMPLES))
+    for _ in range(draw(st.integers(1, 6))):
+        i = draw(st.integers(0, len(text)))
+        j = min(len(text), i + draw(st.integers(0, 30)))
+        insert = draw(st.sampled_from(_TOKENS) | st.text(max_size=5))
+        text = text[:i] + insert + text[j:]
+    return text

@@ -43,6 +43,7 @@ class Coordinator:
         self.next_index = 0
         self.started = False
         self.stopping = False
+        self.stop_requested = False
         self._counts: Counter[str] = Counter()
         self._ended: set[str] = set()
         self._seen: dict[str, float] = {}
@@ -76,6 +77,8 @@ class Coordinator:
     async def run(self, ticks: int) -> None:
         """Advance ``ticks`` ticks (as fast as allowed, or on time under the real clock)."""
         for _ in range(ticks):
+            if self.stop_requested:
+                return
             index = await self.clock.wait(self.next_index)
             self._counts.update(self.ep.take_counts())
             tick = ctl.Tick(index=index, t=index / self.clock.rate_hz, counts=dict(self._counts))
@@ -115,10 +118,10 @@ class Coordinator:
         )
         self.ep.publish(topics.control(join.src), welcome, count=False)
         if accepted:
+            if self.started and (fresh or join.src not in self._seen):
+                self._report("module-joined", join.src, "joined a running engine")
             self._seen[join.src] = time.monotonic()
             self._left.discard(join.src)
-            if self.started and fresh:
-                self._report("module-joined", join.src, "joined a running engine")
         return accepted
 
     async def _collect(self, index: int) -> None:
@@ -143,6 +146,7 @@ class Coordinator:
         for name in sorted(self.members):
             if now - self._seen.get(name, now) > self.liveness:
                 self.members.discard(name)
+                self._seen.pop(name, None)
                 self._report("module-died", name, f"silent for more than {self.liveness:g} s")
 
     def _watch(self, inc: Incoming, index: int | None = None) -> None:
@@ -158,11 +162,13 @@ class Coordinator:
             self._left.add(msg.src)
             if not self.stopping and msg.src in self.members:
                 self.members.discard(msg.src)
+                self._seen.pop(msg.src, None)
                 self._report("module-stopped", msg.src, msg.error)
         elif isinstance(msg, SystemEvent) and msg.kind == "module-failed":
             if msg.module in self.members and self.virtual:
                 raise ModuleFailed(msg.module, msg.detail)
             self.members.discard(msg.module)
+            self._seen.pop(msg.module, None)
             self.events.append(msg)
 
     def _report(self, kind: SystemKind, module: str, detail: str) -> None:

@@ -23,9 +23,11 @@ from .bus import Endpoint
 from .clock import Clock
 from .coordinator import ENGINE, Coordinator
 from .errors import ModuleFailed, RuntimeFailure
+from .loop_broker import LoopBroker
 from .module import Module
 from .runner import ModuleRunner
 from .security import SocketSecurity
+from .tap import Tap
 
 
 class Engine:
@@ -40,24 +42,29 @@ class Engine:
         remote: Sequence[str] = (),
         stall_timeout: float = 10.0,
         join_timeout: float = 10.0,
+        liveness: float = 2.0,
         hwm: int = DEFAULT_HWM,
         security: SocketSecurity | None = None,
+        broker_on_loop: bool | None = None,
     ) -> None:
         names = [m.name for m in modules] + list(remote)
         duplicates = sorted({n for n in names if names.count(n) > 1})
         if duplicates:
             raise ValueError(f"module names must be unique: {', '.join(duplicates)}")
         self.modules, self.clock = list(modules), clock
+        self._on_loop = broker is None if broker_on_loop is None else broker_on_loop
         self._base = broker or f"inproc://bus-{uuid.uuid4().hex}"
         self._members = set(names)
         self._stall, self._join, self._hwm = stall_timeout, join_timeout, hwm
+        self._liveness = liveness
         self._security = security
         self._ctx: zmq.asyncio.Context | None = None
-        self._broker: Broker | None = None
+        self._broker: Broker | LoopBroker | None = None
         self._endpoints: list[Endpoint] = []
         self._tg: asyncio.TaskGroup | None = None
         self._coordinator: Coordinator | None = None
         self.runners: list[ModuleRunner] = []
+        self._taps = 0
 
     @property
     def address(self) -> BrokerAddress:
@@ -80,10 +87,7 @@ class Engine:
     async def __aenter__(self) -> Engine:
         self._ctx = zmq.asyncio.Context()
         try:
-            sync_ctx: zmq.Context[zmq.Socket[bytes]] = zmq.Context.shadow(self._ctx.underlying)
-            self._broker = Broker(
-                sync_ctx, BrokerAddress.parse(self._base), hwm=self._hwm, security=self._security
-            )
+            self._broker = self._make_broker(self._ctx)
             where = str(self._broker.address)
             self._coordinator = Coordinator(
                 self._endpoint(ENGINE),
@@ -118,9 +122,19 @@ class Engine:
             raise ValueError(f"cannot run {ticks} ticks")
         await self.coordinator.run(ticks)
 
+    def stop_soon(self) -> None:
+        """Make `run` return after the tick under way, and every later `run` at once
+        (from a signal handler, say); leaving the ``async with`` then stops the modules."""
+        self.coordinator.stop_requested = True
+
     async def run_for(self, seconds: float) -> None:
         """Run for ``seconds`` of engine time (rounded to whole ticks)."""
         await self.run(round(seconds * self.clock.rate_hz))
+
+    def tap(self, *subscriptions: str) -> Tap:
+        """Watch ``subscriptions`` from the embedding program: ``async with engine.tap(...)``."""
+        self._taps += 1
+        return Tap(self._endpoint(f"tap-{self._taps}"), subscriptions, str(self.address))
 
     def publish(self, topic: str, message: Any) -> bool:
         """Publish from the engine itself (e.g. a command from the embedding program)."""
@@ -146,6 +160,15 @@ class Engine:
         except RuntimeFailure:
             if graceful:
                 raise
+
+    def _make_broker(self, ctx: zmq.asyncio.Context) -> Broker | LoopBroker:
+        """On the loop for the private inproc bus, a thread for an ipc/tcp address (unless
+        ``broker_on_loop`` says otherwise)."""
+        address = BrokerAddress.parse(self._base)
+        if self._on_loop and self._security is None:
+            return LoopBroker(ctx, address, hwm=self._hwm)
+        sync_ctx: zmq.Context[zmq.Socket[bytes]] = zmq.Context.shadow(ctx.underlying)
+        return Broker(sync_ctx, address, hwm=self._hwm, security=self._security)
 
     def _endpoint(self, name: str) -> Endpoint:
         assert self._ctx is not None and self._broker is not None

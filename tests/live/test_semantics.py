@@ -11,6 +11,8 @@ from typing import Any
 import numpy as np
 import pytest
 from live_helpers import THANKS
+
+from reactive_gest.avatar import load_avatar
 from reactive_gest.modules.recorder import RecorderModule
 from reactive_gest.modules.service import Service
 from reactive_gest.protocols.messages import (
@@ -21,8 +23,6 @@ from reactive_gest.protocols.messages import (
     Load,
     Perform,
 )
-
-from reactive_gest.avatar import load_avatar
 from reactive_gest.runtime.clock import VirtualClock
 
 RATE = 100.0

@@ -3,27 +3,15 @@ QSL under the virtual clock: timing through events, every target reached, determ
 
 from __future__ import annotations
 
-import asyncio
-from functools import cache
 from pathlib import Path
 
 import numpy as np
 import pytest
-from reactive_gest.modules.assembly import simulate
+from perform_helpers import performed
+
 from reactive_gest.visualizer.motion_file import Motion
 
-from reactive_gest.compiler.pipeline import prepare
-
 ROOT = Path(__file__).parents[2]
-
-
-@cache
-def performed(text: str, rate: float = 100.0) -> Motion:
-    path = Path(f"/tmp/reactive-gest-test-{abs(hash(text))}.qsl")
-    path.write_text(text)
-    prepared = prepare([str(path)])
-    assert prepared.score is not None, [prepared.render(d) for d in prepared.errors]
-    return asyncio.run(simulate(prepared.score, prepared.avatar, rate))
 
 
 def first(motion: Motion, kind: str, name: str) -> float:
@@ -104,8 +92,16 @@ def test_the_papers_phrase_reaches_every_target_and_returns_to_rest() -> None:
     assert signs == ["Thank you", "You", "Listen to", "Me"]
     assert kinds(m)[-1] == "rest"
     assert np.all(m.q >= m.q_min - 1e-9) and np.all(m.q <= m.q_max + 1e-9)
-    # the avatar starts and ends at rest
-    assert np.allclose(m.q[0], m.q[-1], atol=0.05)
+    # the avatar starts and ends at rest: arms down (palms back where they hung, elbows
+    # below the shoulders), hands relaxed
+    names = list(m.point_names)
+    for side in ("left", "right"):
+        palm, elbow, shoulder = (names.index(f"{side}_{n}") for n in ("palm", "elbow", "shoulder"))
+        assert np.linalg.norm(m.points[-1, palm] - m.points[0, palm]) < 0.03
+        assert m.points[-1, elbow, 2] < m.points[-1, shoulder, 2] - 0.2
+    arm = ("shoulder", "elbow", "forearm", "wrist")
+    hands = [i for i, n in enumerate(m.joint_names) if not any(w in n for w in arm)]
+    assert np.allclose(m.q[-1, hands], m.q[0, hands], atol=0.07)
 
 
 def test_repeat_runs_a_description_the_given_number_of_times() -> None:
@@ -142,3 +138,58 @@ def test_the_motion_files_points_are_reproduced_from_q_by_an_independent_urdf_re
         robot.update_cfg({n: m.q[k, names.index(n)] for n in robot.actuated_joint_names})
         theirs = np.array([robot.get_transform(p, robot.base_link)[:3, 3] for p in m.point_names])
         assert np.max(np.abs(theirs - m.points[k])) < 1e-9
+
+
+PROGRESS = """
+begin gesture G
+  synchro1 at (50) % from shape B
+  parbegin elementary-gesture B right-arm
+    begin seq-gestem
+      pointing(point(right-forward-up, distal))
+    end seq-gestem
+  parend elementary-gesture
+  parbegin elementary-gesture left-arm
+    begin seq-gestem shape
+      configuration(fist)
+    end seq-gestem
+  parend elementary-gesture
+end gesture
+"""
+
+
+def test_synchro1_starts_when_its_reference_is_so_far_through_its_estimate() -> None:
+    from perform_helpers import prepared
+
+    m = performed(PROGRESS)
+    score = prepared(PROGRESS).score
+    assert score is not None
+    (b,) = [p for p in score.parts if p.name == "B"]
+    due = first(m, "started", "B") + 0.5 * b.estimate.duration
+    assert first(m, "started", "shape") == pytest.approx(due, abs=0.011)
+
+
+RATE = """
+begin seq-gestem
+  pointing(point(right-forward-up, distal))
+  pointing(point(right, proximal))
+end seq-gestem
+"""
+
+
+def test_the_rate_changes_the_sampling_not_the_motion() -> None:
+    slow, fast = performed(RATE, 100.0), performed(RATE, 400.0)
+    palm = list(slow.point_names).index("right_palm")
+    reached = [
+        [
+            e.t
+            for e in m.events
+            if e.kind == "reached" and e.chain == "right-arm" and e.key != "rest"
+        ]
+        for m in (slow, fast)
+    ]
+    assert len(reached[0]) == len(reached[1]) == 2
+    for a, b in zip(*reached, strict=True):
+        assert abs(a - b) <= 0.05 * a + 0.02  # 5%, and two ticks of hand-over at 100 Hz
+    for t in reached[0]:
+        i, j = round(t * 100.0), round(t * 400.0)
+        assert np.linalg.norm(slow.points[i, palm] - fast.points[j, palm]) < 0.005

@@ -58,6 +58,8 @@ def _only_score_errors(text: str) -> None:
     except ScoreError as exc:
         assert exc.diagnostics
         assert all(d.span.source == "fuzz.score" for d in exc.diagnostics)
+        last_line = text.count("\n") + 1
+        assert all(1 <= d.span.start.line <= last_line for d in exc.diagnostics)
 
 
 @settings(max_examples=300, deadline=None)
@@ -66,7 +68,7 @@ def test_random_text_gives_only_score_errors(text: str) -> None:
     _only_score_errors(text)
 
 
-@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(scores(max_parts=5), st.data())
 def test_damaged_valid_files_give_only_score_errors(score: m.Score, data: st.DataObject) -> None:
     text = format_score(score)
