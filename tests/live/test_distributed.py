@@ -156,15 +156,22 @@ def test_under_the_real_clock_modules_as_processes_reach_the_same_targets(tmp_pa
     with ExitStack() as stack:
         broker = stack.enter_context(running("broker", "--bind", bus, cwd=tmp_path))
         streams = broker.address("streams")
-        for m in REMOTE:
-            stack.enter_context(running("run", m, "--broker", bus, cwd=tmp_path))
         gate = f"ipc://{tmp_path}/g.cmd"
-        stack.enter_context(
-            running("run", "gateway", "--broker", bus, "--bind", gate, cwd=tmp_path)
-        )
         client = stack.enter_context(Client(gate, timeout=30))
         client.subscribe(streams)
         client.wait_connected()
+        for m in REMOTE:
+            stack.enter_context(running("run", m, "--broker", bus, cwd=tmp_path))
+        stack.enter_context(
+            running("run", "gateway", "--broker", bus, "--bind", gate, cwd=tmp_path)
+        )
+        joined: set[str] = set()
+        for e in client.events(60):  # a real-clock engine does not wait for its modules
+            if isinstance(e, SystemEvent) and e.kind == "module-joined":
+                joined.add(e.module)
+                if joined >= {*REMOTE, "gateway"}:
+                    break
+        assert joined >= {*REMOTE, "gateway"}
         reply = client.request(Perform(qsl=SIGN))
         assert isinstance(reply, Accepted)
         seen = []
