@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 import asyncio
 import importlib.util
-import subprocess
 import sys
 from typing import Any
 
@@ -16,6 +15,7 @@ from .common import has_display
 from .live_args import add_bind, add_rate, show_event, show_reply, stop_on_signals
 from .performing import add_performance_args, prepare_from
 from .serve_cmd import build, print_addresses
+from .viewer_process import ViewerProcess
 
 #: The viewer's module; `play` starts it when it is installed and a display exists.
 VIEWER = "reactive_gest.visualizer.viewer"
@@ -36,7 +36,7 @@ def register(sub: Any) -> None:
     parser.set_defaults(run=run)
 
 
-def viewer(args: argparse.Namespace, streams: str) -> subprocess.Popen[bytes] | None:
+def viewer(args: argparse.Namespace, streams: str) -> ViewerProcess | None:
     """The viewer process, or None (saying why)."""
     if args.no_view:
         return None
@@ -46,23 +46,26 @@ def viewer(args: argparse.Namespace, streams: str) -> subprocess.Popen[bytes] | 
     if not has_display():
         print("no display: playing without the viewer", flush=True)
         return None
-    command = ["view", "--broker", streams, "--height", str(args.height)]
+    command = ["--broker", streams, "--height", str(args.height)]
     command += ["--dominant", args.dominant]
     if args.curve_keys:
         command += ["--curve-keys", args.curve_keys]
-    return subprocess.Popen([sys.executable, "-m", "reactive_gest", *command])
+    return ViewerProcess(command)
 
 
 async def _play(service: Service, args: argparse.Namespace, score: Any) -> int:
     stop = asyncio.Event()
     undo = stop_on_signals(stop)
     done = asyncio.Event()
-    view: subprocess.Popen[bytes] | None = None
+    view: ViewerProcess | None = None
     try:
         async with service:
             print_addresses(service)
+            runner = asyncio.create_task(service.serve(stop))
             view = viewer(args, service.addresses.streams)
-            reply = service.gateway.play(score)
+            if view is not None and not await asyncio.to_thread(view.wait_ready):
+                print("the viewer is slow to start: playing without waiting for it", flush=True)
+            reply = service.gateway.play(score)  # the clock runs: the viewer shows rest first
             print(show_reply(reply), flush=True)
             assert isinstance(reply, Accepted)
 
@@ -72,7 +75,6 @@ async def _play(service: Service, args: argparse.Namespace, score: Any) -> int:
                     done.set()
 
             service.gateway.listeners.append(hear)
-            runner = asyncio.create_task(service.serve(stop))
             waiter = asyncio.create_task(done.wait())
             await asyncio.wait({runner, waiter}, return_when="FIRST_COMPLETED")
             stop.set()
@@ -84,8 +86,7 @@ async def _play(service: Service, args: argparse.Namespace, score: Any) -> int:
     finally:
         undo()
         if view is not None:
-            view.terminate()
-            view.wait(timeout=5)
+            view.stop()
     return 0
 
 

@@ -163,3 +163,22 @@ def test_render_show_without_a_display_skips_the_window_and_succeeds(tmp_path: P
 def no_display() -> dict[str, str]:
     env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
     return {**env, "PYTHONUNBUFFERED": "1"}
+
+
+def test_play_starts_the_viewer_process_and_it_follows_the_performance(tmp_path: Path) -> None:
+    """With a display named, `play` runs `view` as its own process and waits for it to
+    subscribe, so the viewer hears the performance from its start. (This open3d build
+    draws through EGL whatever DISPLAY says, so a made-up display is enough here.)"""
+    sign = tmp_path / "you.qsl"
+    sign.write_text(THANKS.read_text() + "\nbegin phrase Short\n  You\nend phrase\n")
+    with running("play", str(sign), cwd=tmp_path, env={"DISPLAY": ":99"}) as p:
+        assert p.proc.wait(timeout=120) == 0
+        lines = p.drain()
+    if any("could not open a rendering context" in line for line in lines):
+        pytest.skip("open3d here needs a real display")
+    assert lines.index(next(x for x in lines if x.startswith("view: viewing"))) < lines.index(
+        "accepted: request 1"
+    )
+    assert "view: caption Short > You" in lines
+    stopped = next(x for x in lines if x.startswith("view: stopped: drew"))
+    assert int(stopped.split()[3]) > 0
