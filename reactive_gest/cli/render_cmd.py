@@ -102,7 +102,7 @@ def show(motion: Motion, options: FrameOptions) -> None:
 
     try:
         viewer = PoseViewer(avatar_for(motion), options, visible=True, title="reactive-gest")
-    except (RuntimeError, ValueError) as exc:
+    except (ImportError, RuntimeError, ValueError) as exc:
         print(f"could not open a window ({exc}): skipped showing the motion")
         return
     try:

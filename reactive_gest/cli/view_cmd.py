@@ -91,7 +91,7 @@ def run(args: argparse.Namespace) -> int:
     options = FrameOptions(width, height, args.camera, not args.no_trail, True)
     try:
         viewer = PoseViewer(avatar, options, visible=sink is None, title="reactive-gest view")
-    except (RuntimeError, ValueError) as exc:
+    except (ImportError, RuntimeError, ValueError) as exc:
         feed.close()
         print(f"error: {exc}", file=sys.stderr)
         return 1

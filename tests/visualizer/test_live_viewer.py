@@ -25,6 +25,7 @@ from live_view_helpers import (
     wait_frames,
 )
 
+from reactive_gest.cli import main
 from reactive_gest.protocols import codec, topics
 
 pytest.importorskip("open3d")
@@ -123,12 +124,14 @@ def newest_seq(streams: str) -> int:
         ctx.term()
 
 
-def test_view_without_a_display_says_so_and_exits_1(tmp_path: Path) -> None:
-    done = subprocess.run(command("view"), cwd=tmp_path, capture_output=True, text=True,
-                          timeout=60, env=no_display())  # fmt: skip
-    assert done.returncode == 1
-    assert "no display" in done.stderr and "--offscreen" in done.stderr
-    assert "Traceback" not in done.stderr
+def test_view_without_a_display_says_so_and_exits_1(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    assert main(["view"]) == 1
+    err = capsys.readouterr().err
+    assert "no display" in err and "--offscreen" in err
 
 
 @pytest.mark.parametrize(
@@ -140,12 +143,11 @@ def test_view_without_a_display_says_so_and_exits_1(tmp_path: Path) -> None:
     ],
 )
 def test_view_refuses_bad_arguments_in_one_line(
-    tmp_path: Path, args: list[str], message: str
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], args: list[str], message: str
 ) -> None:
-    done = subprocess.run(command("view", "--offscreen", "1", *args), cwd=tmp_path,
-                          capture_output=True, text=True, timeout=60)  # fmt: skip
-    assert done.returncode == 1 and message in done.stderr, done.stderr
-    assert "Traceback" not in done.stderr
+    assert main(["view", "--offscreen", "1", "-o", str(tmp_path / "f"), *args]) == 1
+    err = capsys.readouterr().err
+    assert err.startswith("error: ") and message in err and err.count("\n") == 1
 
 
 def test_render_show_without_a_display_skips_the_window_and_succeeds(tmp_path: Path) -> None:
