@@ -100,6 +100,11 @@ class ArmSms:
         return self._q().copy()
 
     @property
+    def q_view(self) -> Array:
+        """`q` without the copy (valid until the next step or `set_wrist`)."""
+        return self._q()
+
+    @property
     def idle(self) -> bool:
         """True once every target of the sequence is reached or reported out of reach."""
         return self._seq.done
@@ -162,9 +167,7 @@ class ArmSms:
         cmd, dp = arm_command(inputs, leg.movement, self._bell, p, self._lo4_list, self._hi4_list)
         if leg.movement is not None and dp > leg.movement.distance:
             self._seq.stretch(dp)
-        qd = np.array(cmd)
-        f.step(qd, dt)
-        f.clamp(self._lo4, self._hi4)
+        f.step_clamped(cmd, dt, self._lo4_list, self._hi4_list)
         self._t += dt
         return events
 
