@@ -25,6 +25,7 @@ from live_view_helpers import (
     wait_frames,
 )
 
+from reactive_gest.cli import main
 from reactive_gest.protocols import codec, topics
 
 pytest.importorskip("open3d")
@@ -123,12 +124,14 @@ def newest_seq(streams: str) -> int:
         ctx.term()
 
 
-def test_view_without_a_display_says_so_and_exits_1(tmp_path: Path) -> None:
-    done = subprocess.run(command("view"), cwd=tmp_path, capture_output=True, text=True,
-                          timeout=60, env=no_display())  # fmt: skip
-    assert done.returncode == 1
-    assert "no display" in done.stderr and "--offscreen" in done.stderr
-    assert "Traceback" not in done.stderr
+def test_view_without_a_display_says_so_and_exits_1(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    assert main(["view"]) == 1
+    err = capsys.readouterr().err
+    assert "no display" in err and "--offscreen" in err
 
 
 @pytest.mark.parametrize(
@@ -140,12 +143,11 @@ def test_view_without_a_display_says_so_and_exits_1(tmp_path: Path) -> None:
     ],
 )
 def test_view_refuses_bad_arguments_in_one_line(
-    tmp_path: Path, args: list[str], message: str
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], args: list[str], message: str
 ) -> None:
-    done = subprocess.run(command("view", "--offscreen", "1", *args), cwd=tmp_path,
-                          capture_output=True, text=True, timeout=60)  # fmt: skip
-    assert done.returncode == 1 and message in done.stderr, done.stderr
-    assert "Traceback" not in done.stderr
+    assert main(["view", "--offscreen", "1", "-o", str(tmp_path / "f"), *args]) == 1
+    err = capsys.readouterr().err
+    assert err.startswith("error: ") and message in err and err.count("\n") == 1
 
 
 def test_render_show_without_a_display_skips_the_window_and_succeeds(tmp_path: Path) -> None:
@@ -163,3 +165,22 @@ def test_render_show_without_a_display_skips_the_window_and_succeeds(tmp_path: P
 def no_display() -> dict[str, str]:
     env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
     return {**env, "PYTHONUNBUFFERED": "1"}
+
+
+def test_play_starts_the_viewer_process_and_it_follows_the_performance(tmp_path: Path) -> None:
+    """With a display named, `play` runs `view` as its own process and waits for it to
+    subscribe, so the viewer hears the performance from its start. (This open3d build
+    draws through EGL whatever DISPLAY says, so a made-up display is enough here.)"""
+    sign = tmp_path / "you.qsl"
+    sign.write_text(THANKS.read_text() + "\nbegin phrase Short\n  You\nend phrase\n")
+    with running("play", str(sign), cwd=tmp_path, env={"DISPLAY": ":99"}) as p:
+        assert p.proc.wait(timeout=120) == 0
+        lines = p.drain()
+    if any("could not open a rendering context" in line for line in lines):
+        pytest.skip("open3d here needs a real display")
+    assert lines.index(next(x for x in lines if x.startswith("view: viewing"))) < lines.index(
+        "accepted: request 1"
+    )
+    assert "view: caption Short > You" in lines
+    stopped = next(x for x in lines if x.startswith("view: stopped: drew"))
+    assert int(stopped.split()[3]) > 0
