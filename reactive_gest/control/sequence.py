@@ -209,12 +209,13 @@ class Sequencer:
         The weights in plain floats, the sum as one product (numpy's per-call cost rules).
         """
         k = bisect.bisect_left(self._times, s) + 1  # rows of the tables: start first
-        lo, hi = max(k - _REACH, 0), min(k + _REACH, len(self._ptimes_list))
-        times, wins, exp = self._ptimes_list, self._pwin_list, math.exp
-        lam = []
-        for r in range(lo, hi):
-            z = (s - times[r]) / wins[r]
-            lam.append(exp(-z * z))
+        lo = k - _REACH if k > _REACH else 0
+        hi = k + _REACH
+        exp = math.exp
+        lam = [
+            exp(-(((s - tj) / wj) ** 2))
+            for tj, wj in zip(self._ptimes_list[lo:hi], self._pwin_list[lo:hi], strict=True)
+        ]
         total = sum(lam)
         if total < 1e-12:  # far past the last time: the last target alone
             last: Array = self._goals[min(i, len(self._acc) - 1)]

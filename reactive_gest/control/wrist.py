@@ -153,7 +153,9 @@ class WristSms:
         arm_now = self._full[POSITION_JOINTS].tolist()
         prev = self._arm_prev
         if self._arm_seen:
-            arm_rate = [(arm_now[k] - prev[k]) / dt for k in range(4)]
+            n0, n1, n2, n3 = arm_now
+            p0, p1, p2, p3 = prev
+            arm_rate = [(n0 - p0) / dt, (n1 - p1) / dt, (n2 - p2) / dt, (n3 - p3) / dt]
         else:
             arm_rate = [0.0, 0.0, 0.0, 0.0]
         self._arm_prev, self._arm_seen = arm_now, True

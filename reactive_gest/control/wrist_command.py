@@ -72,42 +72,55 @@ def absolute_command(
     """Joint velocities (3) for the rotation error e (world rotation vector)."""
     lead = p.loop.lead
     r0, r1, r2, r3 = arm_rate
-    turn = [row[0] * r0 + row[1] * r1 + row[2] * r2 + row[3] * r3 for row in jw]
-    j = [row[4:7] for row in jw]
-    ep = [
-        e[i] - lead * (j[i][0] * v[0] + j[i][1] * v[1] + j[i][2] * v[2] + turn[i]) for i in range(3)
-    ]
+    (
+        (a0, a1, a2, a3, j00, j01, j02),
+        (b0, b1, b2, b3, j10, j11, j12),
+        (c0, c1, c2, c3, j20, j21, j22),
+    ) = jw
+    t0 = a0 * r0 + a1 * r1 + a2 * r2 + a3 * r3
+    t1 = b0 * r0 + b1 * r1 + b2 * r2 + b3 * r3
+    t2 = c0 * r0 + c1 * r1 + c2 * r2 + c3 * r3
+    v0, v1, v2 = v
+    e0, e1, e2 = e
+    ep0 = e0 - lead * (j00 * v0 + j01 * v1 + j02 * v2 + t0)
+    ep1 = e1 - lead * (j10 * v0 + j11 * v1 + j12 * v2 + t1)
+    ep2 = e2 - lead * (j20 * v0 + j21 * v1 + j22 * v2 + t2)
     if movement is None:
-        w = [p.loop.track_gain * ep[i] for i in range(3)]
+        k = p.loop.track_gain
     else:
-        d = math.sqrt(ep[0] * ep[0] + ep[1] * ep[1] + ep[2] * ep[2])
+        d = math.sqrt(ep0 * ep0 + ep1 * ep1 + ep2 * ep2)
         k = bell.speed(movement, d) / d if d > 1e-12 else 0.0
-        w = [k * ep[i] for i in range(3)]
-    w = [w[i] - turn[i] for i in range(3)]
+    w = [k * ep0 - t0, k * ep1 - t1, k * ep2 - t2]
+    cols = ((j00, j10, j20), (j01, j11, j21), (j02, j12, j22))
     c = []
-    for k in range(3):
-        up = j[0][k] * e[0] + j[1][k] * e[1] + j[2][k] * e[2]
-        room = (hi[k] - q[k]) if up > 0.0 else (q[k] - lo[k])
+    for k3 in range(3):
+        ja, jb, jc = cols[k3]
+        up = ja * e0 + jb * e1 + jc * e2
+        room = (hi[k3] - q[k3]) if up > 0.0 else (q[k3] - lo[k3])
         u = min(max(room / p.limit_margin, 0.0), 1.0)
         c.append(u * u * (3.0 - 2.0 * u))
-    jc = [[j[i][k] * c[k] for k in range(3)] for i in range(3)]
-
-    def dot(a: Vec, b: Vec) -> float:
-        return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-
-    x = solve_damped3(
-        dot(jc[0], j[0]),
-        dot(jc[0], j[1]),
-        dot(jc[0], j[2]),
-        dot(jc[1], j[1]),
-        dot(jc[1], j[2]),
-        dot(jc[2], j[2]),
+    ca, cb, cc = c
+    # rows of J C, and the entries of the symmetric J C J^T
+    k00, k01, k02 = j00 * ca, j01 * cb, j02 * cc
+    k10, k11, k12 = j10 * ca, j11 * cb, j12 * cc
+    k20, k21, k22 = j20 * ca, j21 * cb, j22 * cc
+    x0, x1, x2 = solve_damped3(
+        k00 * j00 + k01 * j01 + k02 * j02,
+        k00 * j10 + k01 * j11 + k02 * j12,
+        k00 * j20 + k01 * j21 + k02 * j22,
+        k10 * j10 + k11 * j11 + k12 * j12,
+        k10 * j20 + k11 * j21 + k12 * j22,
+        k20 * j20 + k21 * j21 + k22 * j22,
         w,
         p.damping,
         0.0,
         1.0,
     )
-    return [jc[0][k] * x[0] + jc[1][k] * x[1] + jc[2][k] * x[2] for k in range(3)]
+    return [
+        k00 * x0 + k10 * x1 + k20 * x2,
+        k01 * x0 + k11 * x1 + k21 * x2,
+        k02 * x0 + k12 * x1 + k22 * x2,
+    ]
 
 
 def relative_command(
