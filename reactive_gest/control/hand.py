@@ -52,6 +52,12 @@ class HandSms:
         self._mult = np.array([m.multiplier for m in chain.mimic], dtype=np.float64)
         self._off = np.array([m.offset for m in chain.mimic], dtype=np.float64)
         self._has_off = bool(np.any(self._off != 0.0))
+        # the coupling as one product x @ P: identity on the driven joints, a mimic joint's
+        # column picks its source times the multiplier (exact: the other terms are zeros)
+        self._couple_matrix = np.eye(20)
+        for m in chain.mimic:
+            self._couple_matrix[:, m.joint] = 0.0
+            self._couple_matrix[m.source, m.joint] = m.multiplier
         self._bell = Bell(self._p.loop.bell)
         self._seq = Sequencer(self._bell, self._p.loop.sequence)
         self._serial = -1
@@ -134,7 +140,7 @@ class HandSms:
 
     def _couple(self) -> None:
         x = self._filter.x
-        x[:, self._dst] = x[:, self._src] * self._mult
+        x = self._filter.x = x @ self._couple_matrix
         if self._has_off:
             x[0, self._dst] += self._off
 
