@@ -61,7 +61,7 @@ class JointFilter:
     update is linear in (q, v, a) and the held command u.
     """
 
-    __slots__ = ("_b", "_c", "_dt", "_m", "_omega", "x")
+    __slots__ = ("_b", "_c", "_dt", "_limits", "_m", "_omega", "x")
 
     def __init__(self, q: Array, omega: float) -> None:
         if not (math.isfinite(omega) and omega > 0.0):
@@ -74,6 +74,7 @@ class JointFilter:
         self._m: Array = np.eye(3)
         self._b: Array = np.zeros((3, 1))
         self._c = coefficients(omega, 0.01)
+        self._limits: tuple[Array, Array, list[float], list[float]] | None = None
 
     @property
     def omega(self) -> float:
@@ -141,12 +142,17 @@ class JointFilter:
     def clamp(self, lower: Array, upper: Array) -> None:
         """Hold the joint limits: a joint on a limit keeps no velocity into it."""
         x = self.x
-        if x.shape[1] <= 4:  # a few joints: plain floats
-            q = x[0].tolist()
-            if all(
-                lo <= v <= hi for v, lo, hi in zip(q, lower.tolist(), upper.tolist(), strict=True)
-            ):
-                return
+        cached = self._limits
+        if cached is None or cached[0] is not lower or cached[1] is not upper:
+            cached = self._limits = (lower, upper, lower.tolist(), upper.tolist())
+        # the usual case, every joint inside: checked in plain floats (cheaper than numpy's
+        # comparisons and reductions at 3 to 20 joints)
+        q = x[0].tolist()
+        if (
+            min(map(float.__sub__, q, cached[2])) >= 0.0
+            and min(map(float.__sub__, cached[3], q)) >= 0.0
+        ):
+            return
         low = x[0] < lower
         high = x[0] > upper
         if low.any() or high.any():
