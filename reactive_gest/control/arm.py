@@ -91,6 +91,7 @@ class ArmSms:
         self._carry_t = -1e9
         self._t = 0.0
         self._x = np.array(chain.fk(self._q()).position, dtype=np.float64)
+        self._x_list: list[float] = self._x.tolist()
         self._seq.load(np.zeros((0, 3)), [], [], False, self._x, self._dist, 0.0)
 
     # -- public face ---------------------------------------------------------------
@@ -134,6 +135,7 @@ class ArmSms:
         win = [t.window for t in targets]
         pose, self._jp, _ = arm_kinematics(self._chain, self._q())
         self._x = np.array(pose.position, dtype=np.float64)
+        self._x_list = self._x.tolist()
         self._carry_from(goals[0] if len(goals) else self._x)
         self._seq.load(goals, acc, win, coarticulated, self._x, self._dist, self._t)
 
@@ -145,6 +147,7 @@ class ArmSms:
     def step_with(self, dt: float, x: Array, jp: Array) -> list[SmsEvent]:
         """`step` with the palm position and position Jacobian (3, 7) already computed."""
         self._x = x
+        self._x_list = x.tolist()
         self._jp = jp
         events = self._seq.update(self._t, self._dist, x)
         leg = self._seq.leg(self._t)
@@ -154,7 +157,7 @@ class ArmSms:
         fade = math.exp(-age / p.carry_time) if age < 6.0 * p.carry_time else 0.0
         goal = leg.goal
         inputs = ArmInputs(
-            x.tolist(),
+            self._x_list,
             goal.tolist(),
             self._proxy_list(goal),
             jp[:, POSITION_JOINTS].tolist(),
@@ -177,8 +180,9 @@ class ArmSms:
         return self._full
 
     def _dist(self, goal: Array) -> float:
-        d = self._x - goal
-        return float(np.sqrt(d @ d))
+        x0, x1, x2 = self._x_list
+        g0, g1, g2 = goal.tolist()
+        return math.sqrt((x0 - g0) ** 2 + (x1 - g1) ** 2 + (x2 - g2) ** 2)
 
     def _carry_from(self, goal: Array) -> None:
         """Momentum kept from the movement under way: the part of the palm's velocity that

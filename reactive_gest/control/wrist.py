@@ -72,6 +72,7 @@ class WristSms:
         self._frames: list[bool] = []
         self._arm_prev: list[float] = self._full[POSITION_JOINTS].tolist()
         self._axes_list: list[list[float]] = self._axes.tolist()
+        self._axes2 = tuple((row[0], row[1]) for row in self._axes_list)
         self._lo_list: list[float] = self._lo.tolist()
         self._hi_list: list[float] = self._hi.tolist()
         self._arm_seen = False
@@ -196,7 +197,7 @@ class WristSms:
             far: float = max(abs(g[6] - q[0]), abs(g[7] - q[1]), abs(g[8] - q[2]))
             return far
         rot = self._rot_list if self._rot_list is not None else self._rot.tolist()
-        (a00, a01), (a10, a11), (a20, a21) = (row[:2] for row in self._axes_list)
+        (a00, a01), (a10, a11), (a20, a21) = self._axes2
         n1 = math.sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]) or 1.0
         n2 = math.sqrt(g[3] * g[3] + g[4] * g[4] + g[5] * g[5]) or 1.0
         c1 = c2 = 0.0
