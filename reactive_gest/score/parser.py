@@ -29,6 +29,8 @@ from .validate import validate_score
 #: Longer texts are refused before parsing (about 100,000 targets; see docs).
 MAX_SCORE_CHARS: Final = 16 * 1024 * 1024
 SCORE_SUFFIX: Final = ".score"
+#: Longer lines are refused before parsing (the printer's longest is about 1,100).
+MAX_LINE_CHARS: Final = 100_000
 _GC_PAUSE_CHARS: Final = 100_000
 #: Syntax errors reported per text, and the largest text read again to find more than one.
 MAX_SYNTAX_ERRORS: Final = 20
@@ -84,6 +86,9 @@ def read_score(text: str, source: str = "<string>", validate: bool = True) -> Pa
     if len(text) > MAX_SCORE_CHARS:
         message = f"score text too large ({len(text)} characters; limit {MAX_SCORE_CHARS})"
         return ParsedScore(None, table, (error(message, point_span(source, 1, 1)),))
+    long_line = _long_line(text, source)
+    if long_line is not None:
+        return ParsedScore(None, table, (long_line,))
     state = ParseState(source)
     try:
         score = _parse(text, state)
@@ -94,6 +99,17 @@ def read_score(text: str, source: str = "<string>", validate: bool = True) -> Pa
     if validate and not diagnostics:
         diagnostics += validate_score(score, state.table)
     return ParsedScore(score, state.table, tuple(diagnostics), text)
+
+
+def _long_line(text: str, source: str = "<string>") -> Diagnostic | None:
+    """A line too long to be written by hand or by the printer (keys are 1,000 at most)."""
+    if len(text) <= MAX_LINE_CHARS:
+        return None
+    for number, line in enumerate(text.split("\n"), start=1):
+        if len(line) > MAX_LINE_CHARS:
+            message = f"line too long ({len(line)} characters; limit {MAX_LINE_CHARS})"
+            return error(message, point_span(source, number, 1))
+    return None
 
 
 def _parse(text: str, state: ParseState) -> Score:

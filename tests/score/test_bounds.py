@@ -19,6 +19,13 @@ def test_text_over_the_size_limit_is_refused_before_parsing(
     ]
 
 
+def test_a_line_over_the_length_limit_is_refused_before_parsing() -> None:
+    text = 'score root "A"\npart "A" seq-gestem right-arm\n  name "' + "x" * 200_000 + '"\n'
+    assert [d.headline() for d in read_score(text, "long.score").diagnostics] == [
+        "long.score:3:1: error: line too long (200009 characters; limit 100000)"
+    ]
+
+
 def test_file_over_the_size_limit_is_refused_before_reading(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
