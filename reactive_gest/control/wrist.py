@@ -7,9 +7,11 @@ whole arm gives now. Two ways to hold an orientation (paper section 4.1):
 - `absolute`: eq. (1) on the hand frame: the rotation error between the hand and the
   target frame, through the angular-velocity Jacobian, every step; when the arm moves,
   the wrist compensates and the hand keeps its orientation in the body frame.
-- `relative`: when the sequence is taken, the wrist angles that give the orientation at
-  the arm's posture of that moment are found (a short damped Gauss-Newton solve), and the
-  loop then drives those angles directly; the hand turns with the forearm afterwards.
+- `relative`: the directions are read in the forearm's frame: the wrist angles that give
+  the orientation when the forearm is in its reference pose (pointing forward, level, the
+  upper arm hanging: `WristParams.reference_posture`) are found once (a short damped
+  Gauss-Newton solve), and the loop drives those angles directly; the hand then turns
+  with the forearm wherever the arm goes.
 
 Reached: absolute when palm and metacarpus are each within `accuracy` rad of the
 target's; relative when every wrist angle is within `accuracy` of its goal.
@@ -23,7 +25,7 @@ from collections.abc import Sequence
 import numpy as np
 import numpy.typing as npt
 
-from .bell import Bell, Movement
+from .bell import Bell
 from .chain import ORIENTATION_JOINTS, POSITION_JOINTS, ArmLike, arm_kinematics
 from .errors import ControlError
 from .filter import JointFilter
@@ -32,6 +34,7 @@ from .params import WristParams
 from .rotation import DirectionOf, hand_axes, rotation_error, target_rotation
 from .sequence import Sequencer
 from .targets import OrientationTarget, SmsEvent
+from .wrist_command import absolute_command, relative_command, rotation_vector, target_frame
 
 Array = npt.NDArray[np.float64]
 _SOLVE_ITERATIONS = 30
@@ -67,6 +70,11 @@ class WristSms:
         self._bell = Bell(self._p.loop.bell)
         self._seq = Sequencer(self._bell, self._p.loop.sequence)
         self._frames: list[bool] = []
+        self._arm_prev: list[float] = self._full[POSITION_JOINTS].tolist()
+        self._axes_list: list[list[float]] = self._axes.tolist()
+        self._lo_list: list[float] = self._lo.tolist()
+        self._hi_list: list[float] = self._hi.tolist()
+        self._arm_seen = False
         self._t = 0.0
         self._rot = np.asarray(chain.fk(self._full).rotation, dtype=np.float64)
         self._seq.load(np.zeros((0, 10)), [], [], False, self._goal_now(), self._dist, 0.0)
@@ -92,7 +100,8 @@ class WristSms:
     def set_targets(
         self, targets: Sequence[OrientationTarget], coarticulated: bool, arm_q: Array | None = None
     ) -> None:
-        """Take a new sequence now; `arm_q` (7,) is the arm's posture (default: last seen)."""
+        """Take a new sequence now; `arm_q` (7,) is the arm's posture (default: last seen;
+        it is where absolute targets start from)."""
         for k, target in enumerate(targets):
             if not isinstance(target, OrientationTarget):
                 kind = type(target).__name__
@@ -132,16 +141,30 @@ class WristSms:
         leg = self._seq.leg(self._t)
         loop = self._p.loop
         f = self._filter
-        j = jw[:, ORIENTATION_JOINTS]
-        if self._absolute(leg.goal):
-            e = rotation_error(rotation, self._target_frame(leg.goal))
-            ep = e - loop.lead * (j @ f.v)
-            w = self._command(leg.movement, ep)
-            c = constraint_weights(f.q, j.T @ e, self._lo, self._hi, self._p.limit_margin)
-            qd = damped_inverse_apply(j * c, j, self._p.damping, w)
+        arm_now = self._full[POSITION_JOINTS].tolist()
+        prev = self._arm_prev
+        if self._arm_seen:
+            arm_rate = [(arm_now[k] - prev[k]) / dt for k in range(4)]
         else:
-            ep = (leg.goal[6:9] - f.q) - loop.lead * f.v
-            qd = self._command(leg.movement, ep, inf_norm=True)
+            arm_rate = [0.0, 0.0, 0.0, 0.0]
+        self._arm_prev, self._arm_seen = arm_now, True
+        goal = leg.goal.tolist()
+        q, v = f.q.tolist(), f.v.tolist()
+        if goal[9] > 0.5:
+            # feedback on the hand frame's error, plus feedforward cancelling the turn the
+            # arm gives the hand (the arm's rate estimated from its last two postures)
+            current = rotation.tolist()
+            aim = target_frame(goal, self._axes_list)
+            e = rotation_vector(current, aim)
+            if e is None:  # half a turn: the array form finds the axis
+                e = rotation_error(rotation, np.array(aim)).tolist()
+            cmd = absolute_command(
+                e, jw.tolist(), q, v, arm_rate, leg.movement, self._bell, self._p,
+                self._lo_list, self._hi_list,
+            )  # fmt: skip
+        else:
+            cmd = relative_command(goal, q, v, leg.movement, self._bell, self._p)
+        qd = np.array(cmd)
         np.clip(qd, -loop.max_speed, loop.max_speed, out=qd)
         f.step(qd, dt)
         f.clamp(self._lo, self._hi)
@@ -149,14 +172,6 @@ class WristSms:
         return events
 
     # -- internals ------------------------------------------------------------------
-    def _command(self, movement: Movement | None, ep: Array, inf_norm: bool = False) -> Array:
-        if movement is None:
-            return self._p.loop.track_gain * ep
-        d = float(np.max(np.abs(ep))) if inf_norm else float(np.sqrt(ep @ ep))
-        if d < 1e-12:
-            return np.zeros(3)
-        return ep * (self._bell.speed(movement, d) / d)
-
     @staticmethod
     def _absolute(goal: Array) -> bool:
         return bool(goal[9] > 0.5)
@@ -188,9 +203,10 @@ class WristSms:
         return np.concatenate((palm, meta, joints, [1.0 if target.frame == "absolute" else 0.0]))
 
     def _solve(self, goal: Array) -> Array:
-        """Wrist angles nearest to the frame `goal` at the arm's current posture, in limits."""
+        """Wrist angles nearest to the frame `goal` at the reference forearm, in limits."""
         full = self._full.copy()
-        q = full[ORIENTATION_JOINTS].copy()
+        full[POSITION_JOINTS] = self._p.reference_posture
+        q = np.zeros(3)
         for _ in range(_SOLVE_ITERATIONS):
             full[ORIENTATION_JOINTS] = q
             e = rotation_error(np.asarray(self._chain.fk(full).rotation), goal)
