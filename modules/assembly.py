@@ -8,8 +8,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ..avatar import Avatar, metacarpus_direction, palm_normal
-from ..avatar.hand import REST_HAND
+from ..avatar import Avatar
+from ..compiler.avatar_geometry import AvatarGeometry
+from ..compiler.defaults import DEFAULTS
 from ..runtime.clock import VirtualClock
 from ..runtime.engine import Engine
 from ..runtime.module import Module
@@ -34,21 +35,17 @@ HOLD_AFTER_REST = 0.2
 MAX_SECONDS = 3600.0
 
 
-def _vec(a: object) -> tuple[float, float, float]:
-    x, y, z = (float(v) for v in a)  # type: ignore[attr-defined]
-    return (x, y, z)
-
-
 def rest_tracks(avatar: Avatar) -> dict[Chain, Track]:
-    """The tracks that take every chain back to the rest posture."""
+    """The tracks that take every chain back to the rest posture (the compiler's default
+    accuracies; the rest orientation held in the body frame)."""
+    rest = AvatarGeometry(avatar)
+    d = DEFAULTS
     out: dict[Chain, Track] = {}
     for side in ("left", "right"):
-        arm = avatar.arm(side)
-        pose = arm.fk(arm.rest)
-        spot = SpatialTarget(_vec(pose.position), 0.02)
-        palm, meta = _vec(palm_normal(pose.rotation)), _vec(metacarpus_direction(pose.rotation))
-        turn = OrientationTarget(palm, meta, "absolute", 0.12)
-        shape = ConfigurationTarget(tuple(float(a) for a in REST_HAND), 0.06)
+        spot = SpatialTarget(rest.rest_hand_position(side), d.end_accuracy)
+        palm, meta = rest.rest_orientation(side)
+        turn = OrientationTarget(palm, meta, "absolute", d.orientation_accuracy)
+        shape = ConfigurationTarget(rest.rest_hand(), d.configuration_accuracy)
         out[f"{side}-arm"] = Track(f"{side}-arm", (spot,))  # type: ignore[index]
         out[f"{side}-wrist"] = Track(f"{side}-wrist", (turn,))  # type: ignore[index]
         out[f"{side}-hand"] = Track(f"{side}-hand", (shape,))  # type: ignore[index]

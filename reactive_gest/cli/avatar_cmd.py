@@ -37,11 +37,18 @@ def register(sub: Any) -> None:
     parser.set_defaults(run=run)
 
 
-def run(args: argparse.Namespace) -> int:
+def load_or_report(args: argparse.Namespace) -> Avatar | None:
+    """The avatar the body options name, or None after printing why it cannot be read."""
     try:
-        avatar = load_avatar(args.height, args.dominant, args.source)
+        return load_avatar(args.height, args.dominant, args.source)
     except AvatarError as exc:
         print(f"error: {exc}", file=sys.stderr)
+        return None
+
+
+def run(args: argparse.Namespace) -> int:
+    avatar = load_or_report(args)
+    if avatar is None:
         return 1
     if args.describe:
         sys.stdout.write("\n".join(describe(avatar)) + "\n")

@@ -7,8 +7,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from ..avatar import AvatarError, SignSpace, load_avatar
-from .avatar_cmd import add_body_options
+from ..avatar import SignSpace
+from .avatar_cmd import add_body_options, load_or_report
 
 
 def register(sub: Any) -> None:
@@ -27,10 +27,8 @@ def register(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    try:
-        avatar = load_avatar(args.height, args.dominant, args.source)
-    except AvatarError as exc:
-        print(f"error: {exc}", file=sys.stderr)
+    avatar = load_or_report(args)
+    if avatar is None:
         return 1
     space = SignSpace(avatar)
     side = args.side or avatar.dominant
