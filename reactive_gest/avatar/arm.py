@@ -15,6 +15,7 @@ right-handed).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -25,6 +26,9 @@ from .errors import AvatarError
 from .readonly import ReadOnly
 
 Arr = NDArray[np.float64]
+Floats = tuple[float, ...]
+#: Three rows of a matrix, in plain floats.
+Rows = Sequence[Floats]
 
 
 @dataclass(frozen=True)
@@ -152,6 +156,23 @@ class ArmChain(ReadOnly):
         out = np.array(flat)
         jac = out[12:].reshape(7, 6).T
         return HandPose(out[9:12], out[:9].reshape(3, 3)), jac[:3], jac[3:]
+
+    def kinematics_floats(self, q: list[float]) -> tuple[Floats, Rows, Rows, Rows]:
+        """`kinematics` in plain floats for 7 angles given as floats: palm centre, the hand
+        frame's rows, the rows of the position and the angular Jacobians (7 columns each).
+
+        For the control loops, which work on floats: no arrays built to be taken apart."""
+        frame, joints = self._forward(q)
+        ex, ey, ez = frame[9:]
+        cols = [
+            (wy * (ez - pz) - wz * (ey - py), wz * (ex - px) - wx * (ez - pz),
+             wx * (ey - py) - wy * (ex - px), wx, wy, wz)
+            for px, py, pz, wx, wy, wz in joints
+        ]  # fmt: skip
+        if len(cols) != ARM_JOINTS:
+            raise AvatarError(f"{self.side} arm: q has {len(q)} angles, expected 7")
+        j = list(zip(*cols, strict=True))
+        return frame[9:], (frame[0:3], frame[3:6], frame[6:9]), j[0:3], j[3:6]
 
     def _angles(self, q: Arr) -> list[float]:
         angles: list[float] = np.asarray(q, dtype=np.float64).ravel().tolist()

@@ -20,9 +20,16 @@ import numpy.typing as npt
 
 from .arm_command import ArmInputs, arm_command
 from .bell import Bell
-from .chain import ORIENTATION_JOINTS, POSITION_JOINTS, ArmLike, arm_kinematics
+from .chain import (
+    ORIENTATION_JOINTS,
+    POSITION_JOINTS,
+    ArmLike,
+    Floats,
+    Rows,
+    arm_kinematics_floats,
+)
 from .errors import ControlError
-from .filter import JointFilter
+from .filter import FloatFilter
 from .params import ArmParams
 from .sequence import Sequencer
 from .targets import PositionTarget, SmsEvent
@@ -52,7 +59,10 @@ class ArmState:
 
 
 class ArmSms:
-    """Drives one arm's palm centre through a sequence of spherical targets."""
+    """Drives one arm's palm centre through a sequence of spherical targets.
+
+    The state is held in plain floats (`FloatFilter`): each step works on floats, and the
+    `*_floats` methods let a caller that has the kinematics as floats skip the arrays."""
 
     def __init__(self, chain: ArmLike, params: ArmParams | None = None, q0: Array | None = None):
         self._chain = chain
@@ -64,8 +74,8 @@ class ArmSms:
         if q.shape != (7,) or not np.all(np.isfinite(q)):
             raise ControlError(f"arm start posture must be 7 finite angles, got {q}")
         q = np.clip(q, self._lower, self._upper)
-        self._full = q
-        self._filter = JointFilter(q[POSITION_JOINTS], loop.omega)
+        self._filter = FloatFilter(q[POSITION_JOINTS].tolist(), loop.omega)
+        self._wrist: list[float] = q[ORIENTATION_JOINTS].tolist()
         self._lo4 = self._lower[POSITION_JOINTS]
         self._hi4 = self._upper[POSITION_JOINTS]
         self._lo4_list: list[float] = self._lo4.tolist()
@@ -86,24 +96,28 @@ class ArmSms:
         self._shoulder_list: list[float] = self._shoulder.tolist()
         self._seq.plan_distance = self._plan_dist
         self._seq.plan_speed = self._speed_towards
-        self._jp = np.zeros((3, 7))
-        self._carry = np.zeros(3)
+        self._jp: Rows = ((0.0,) * 7,) * 3
+        self._carry: list[float] = [0.0, 0.0, 0.0]
         self._carry_t = -1e9
         self._t = 0.0
-        self._x = np.array(chain.fk(self._q()).position, dtype=np.float64)
-        self._x_list: list[float] = self._x.tolist()
-        self._seq.load(np.zeros((0, 3)), [], [], False, self._x, self._dist, 0.0)
+        self._x_list: Floats = tuple(np.asarray(chain.fk(q).position, dtype=np.float64).tolist())
+        self._seq.load(np.zeros((0, 3)), [], [], False, self._x(), self._dist, 0.0)
 
     # -- public face ---------------------------------------------------------------
     @property
     def q(self) -> Array:
         """The arm's 7 joint angles (rad); the last three are the wrist SMS's, as last set."""
-        return self._q().copy()
+        return np.array(self._filter.q + self._wrist)
 
     @property
     def q_view(self) -> Array:
-        """`q` without the copy (valid until the next step or `set_wrist`)."""
-        return self._q()
+        """`q` (the state is held in floats: every read builds a new array)."""
+        return np.array(self._filter.q + self._wrist)
+
+    @property
+    def q_floats(self) -> list[float]:
+        """`q` as 7 floats (a new list)."""
+        return self._filter.q + self._wrist
 
     @property
     def idle(self) -> bool:
@@ -118,12 +132,17 @@ class ArmSms:
     def state(self) -> ArmState:
         dq = np.zeros(7)
         dq[POSITION_JOINTS] = self._filter.v
-        palm = np.array(self._chain.fk(self._q()).position, dtype=np.float64)
-        return ArmState(self._t, self.q, dq, palm, self._seq.index, self.idle)
+        q = self.q
+        palm = np.array(self._chain.fk(q).position, dtype=np.float64)
+        return ArmState(self._t, q, dq, palm, self._seq.index, self.idle)
 
     def set_wrist(self, q_wrist: Array) -> None:
         """The forearm rotation and wrist angles (3,), as the wrist SMS has them."""
-        self._full[ORIENTATION_JOINTS] = q_wrist
+        self._wrist = np.broadcast_to(np.asarray(q_wrist, dtype=np.float64), (3,)).tolist()
+
+    def set_wrist_floats(self, q_wrist: list[float]) -> None:
+        """`set_wrist` with 3 floats; the list is kept, not copied (do not change it)."""
+        self._wrist = q_wrist
 
     def set_targets(self, targets: Sequence[PositionTarget], coarticulated: bool) -> None:
         """Take a new sequence now, from the current state (the motion goes on smoothly)."""
@@ -133,21 +152,27 @@ class ArmSms:
         goals = np.array([t.position for t in targets], dtype=np.float64).reshape(-1, 3)
         acc = [t.accuracy for t in targets]
         win = [t.window for t in targets]
-        pose, self._jp, _ = arm_kinematics(self._chain, self._q())
-        self._x = np.array(pose.position, dtype=np.float64)
-        self._x_list = self._x.tolist()
-        self._carry_from(goals[0] if len(goals) else self._x)
-        self._seq.load(goals, acc, win, coarticulated, self._x, self._dist, self._t)
+        x, _, self._jp, _ = arm_kinematics_floats(self._chain, self.q_floats)
+        self._x_list = x
+        here = self._x()
+        self._carry_from(goals[0] if len(goals) else here)
+        self._seq.load(goals, acc, win, coarticulated, here, self._dist, self._t)
 
     def step(self, dt: float) -> list[SmsEvent]:
         """Advance the loop by dt seconds; report what happened at the state it started from."""
-        pose, jp, _ = arm_kinematics(self._chain, self._q())
-        return self.step_with(dt, np.asarray(pose.position, dtype=np.float64), jp)
+        x, _, jp, _ = arm_kinematics_floats(self._chain, self.q_floats)
+        return self.step_floats(dt, x, jp)
 
     def step_with(self, dt: float, x: Array, jp: Array) -> list[SmsEvent]:
         """`step` with the palm position and position Jacobian (3, 7) already computed."""
-        self._x = x
-        self._x_list = x.tolist()
+        return self.step_floats(
+            dt, np.asarray(x, dtype=np.float64).tolist(), np.asarray(jp, dtype=np.float64).tolist()
+        )
+
+    def step_floats(self, dt: float, x: Floats, jp: Rows) -> list[SmsEvent]:
+        """`step_with` in plain floats: the palm position (3) and the Jacobian's 3 rows (at
+        least the 4 columns of joints 0-3); both are kept, not copied (do not change them)."""
+        self._x_list = x
         self._jp = jp
         events = self._seq.update(self._t, self._dist, x)
         leg = self._seq.leg(self._t)
@@ -155,17 +180,18 @@ class ArmSms:
         f = self._filter
         age = self._t - self._carry_t
         fade = math.exp(-age / p.carry_time) if age < 6.0 * p.carry_time else 0.0
-        goal = leg.goal
+        goal: list[float] = leg.goal.tolist()
+        done = self._seq.done
         inputs = ArmInputs(
-            self._x_list,
-            goal.tolist(),
+            x,
+            goal,
             self._proxy_list(goal),
-            jp[:, POSITION_JOINTS].tolist(),
-            f.q.tolist(),
-            f.v.tolist(),
-            self._posture_for(goal),
-            (self._carry * fade).tolist() if fade > 0.0 else None,
-            self._seq.done,
+            jp,
+            f.q,
+            f.v,
+            self._posture_list if done else self._posture_for(goal),
+            [c * fade for c in self._carry] if fade > 0.0 else None,
+            done,
         )
         cmd, dp = arm_command(inputs, leg.movement, self._bell, p, self._lo4_list, self._hi4_list)
         if leg.movement is not None and dp > leg.movement.distance:
@@ -175,9 +201,15 @@ class ArmSms:
         return events
 
     # -- internals ------------------------------------------------------------------
-    def _q(self) -> Array:
-        self._full[POSITION_JOINTS] = self._filter.q
-        return self._full
+    def _x(self) -> Array:
+        """The palm position of the last step, as an array."""
+        return np.array(self._x_list, dtype=np.float64)
+
+    def _palm_velocity(self) -> Array:
+        """The palm's velocity from joints 0-3 (J v), as an array."""
+        j4 = np.array([row[:4] for row in self._jp], dtype=np.float64)
+        out: Array = j4 @ np.array(self._filter.v)
+        return out
 
     def _dist(self, goal: Array) -> float:
         x0, x1, x2 = self._x_list
@@ -188,38 +220,40 @@ class ArmSms:
         """Momentum kept from the movement under way: the part of the palm's velocity that
         does not already head for the new goal fades over `carry_time` instead of being
         dropped at once (the new bell takes over the part that does)."""
-        v = self._jp[:, POSITION_JOINTS] @ self._filter.v
-        to = goal - self._x
+        v = self._palm_velocity()
+        to = goal - self._x()
         n = float(np.sqrt(to @ to))
         along = max(float(v @ to) / n, 0.0) if n > 1e-12 else 0.0
-        self._carry = v - (along / n) * to if n > 1e-12 else v
+        carry = v - (along / n) * to if n > 1e-12 else v
+        self._carry = carry.tolist()
         self._carry_t = self._t
 
-    def _posture_for(self, goal: Array) -> list[float]:
+    def _posture_for(self, goal: list[float]) -> list[float]:
         """The posture the redundancy resolves towards for a hand goal: the natural signing
         posture in the sign space, the rest posture (arm hanging) for a goal at the hand's
         rest position, blended over the `_REST_BLEND` metres between."""
-        gx, gy, gz = goal.tolist()
+        gx, gy, gz = goal
         rx, ry, rz = self._rest_palm_list
         w = min(math.sqrt((rx - gx) ** 2 + (ry - gy) ** 2 + (rz - gz) ** 2) / _REST_BLEND, 1.0)
-        return [r + w * (n - r) for r, n in zip(self._rest4_list, self._posture_list, strict=True)]
+        r0, r1, r2, r3 = self._rest4_list
+        n0, n1, n2, n3 = self._posture_list
+        return [r0 + w * (n0 - r0), r1 + w * (n1 - r1), r2 + w * (n2 - r2), r3 + w * (n3 - r3)]
 
     def _speed_towards(self, goal: Array) -> float:
         """The palm's current speed along the direction to `goal` (m/s)."""
-        to = goal - self._x
+        to = goal - self._x()
         n = float(np.sqrt(to @ to))
         if n < 1e-12:
             return 0.0
-        v = self._jp[:, POSITION_JOINTS] @ self._filter.v
+        v = self._palm_velocity()
         return float(v @ to) / n
 
     def _plan_dist(self, goal: Array) -> float:
-        d = self._x - self._proxy(goal)
+        d = self._x() - self._proxy(goal)
         return float(np.sqrt(d @ d))
 
-    def _proxy_list(self, goal: Array) -> list[float]:
+    def _proxy_list(self, g: list[float]) -> list[float]:
         """`_proxy` in plain floats."""
-        g: list[float] = goal.tolist()
         if self._reach is None:
             return g
         sx, sy, sz = self._shoulder_list

@@ -9,6 +9,7 @@ predicted palm, C, the posture pull in the null space, one damped 3x3 solve.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 from .bell import Bell, Movement
@@ -16,21 +17,23 @@ from .limits import solve_damped3
 from .params import ArmParams
 
 Vec = list[float]
+Floats = Sequence[float]
 
 
 @dataclass
 class ArmInputs:
     """One step's state, as float lists: palm x, goal, the goal's reachable proxy, the
-    position Jacobian rows j (3 x 4), joint angles q and velocities v (4)."""
+    position Jacobian rows j (3 x 4: further columns are not read), joint angles q and
+    velocities v (4)."""
 
-    x: Vec
-    goal: Vec
-    proxy: Vec
-    j: list[Vec]
-    q: Vec
-    v: Vec
-    posture: Vec
-    carry: Vec | None
+    x: Floats
+    goal: Floats
+    proxy: Floats
+    j: Sequence[Floats]
+    q: Floats
+    v: Floats
+    posture: Floats
+    carry: Floats | None
     holding: bool
 
 
@@ -88,7 +91,7 @@ def arm_command(
         gp, post = p.posture_gain, s.posture
         pull = [gp * c[k4] * (post[k4] - q[k4]) for k4 in range(4)]
 
-    def dot(a: Vec, b: Vec) -> float:
+    def dot(a: Floats, b: Floats) -> float:
         return a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3]
 
     rhs = [xd0 - dot(j0, pull), xd1 - dot(j1, pull), xd2 - dot(j2, pull)]

@@ -19,7 +19,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .arm import ArmSms
-from .chain import ArmLike, HandChain, Mimic, arm_kinematics
+from .chain import ArmLike, HandChain, Mimic, arm_kinematics_floats
 from .errors import ControlError
 from .hand import HandSms
 from .params import ArmParams, HandParams, WristParams
@@ -153,22 +153,22 @@ class AvatarSms:
         out: list[tuple[str, SmsEvent]] = []
         for s in SIDES:
             arm, wrist, hand = self.arms[s], self.wrists[s], self.hands[s]
-            arm.set_wrist(wrist.q_view)
-            q = arm.q_view  # read at once: the kinematics and the wrist copy what they need
-            pose, jp, jw = arm_kinematics(self._chains[s], q)
-            wrist.set_arm(q)
+            arm.set_wrist_floats(wrist.q_floats)
+            q = arm.q_floats
+            x, rotation, jp, jw = arm_kinematics_floats(self._chains[s], q)
+            wrist.set_arm_floats(q)
             names = self._names[s]
-            events = arm.step_with(dt, pose.position, jp)
+            events = arm.step_floats(dt, x, jp)
             if events:
                 out.extend((names[0], e) for e in events)
-            events = wrist.step_with(dt, pose.rotation, jw)
+            events = wrist.step_floats(dt, rotation, jw)
             if events:
                 out.extend((names[1], e) for e in events)
             events = hand.step(dt)
             if events:
                 out.extend((names[2], e) for e in events)
         for s in SIDES:
-            self.arms[s].set_wrist(self.wrists[s].q_view)
+            self.arms[s].set_wrist_floats(self.wrists[s].q_floats)
         self._t += dt
         return out
 

@@ -6,6 +6,7 @@ from the avatar's joint table (see `hand_chain`).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -15,6 +16,9 @@ import numpy.typing as npt
 from .errors import ControlError
 
 Array = npt.NDArray[np.float64]
+Floats = Sequence[float]
+#: A matrix's rows in plain floats.
+Rows = Sequence[Sequence[float]]
 
 
 class PoseLike(Protocol):
@@ -52,6 +56,20 @@ def arm_kinematics(chain: ArmLike, q: Array) -> tuple[PoseLike, Array, Array]:
         return pose, jp, jw
     jp, jw = chain.jacobians(q)
     return chain.fk(q), jp, jw
+
+
+def arm_kinematics_floats(chain: ArmLike, q: list[float]) -> tuple[Floats, Rows, Rows, Rows]:
+    """`arm_kinematics` in plain floats: palm centre, the hand frame's rows and the rows of
+    both Jacobians, directly when the chain offers `kinematics_floats` (what the loops'
+    arithmetic works on: no arrays built only to be taken apart again)."""
+    floats = getattr(chain, "kinematics_floats", None)
+    if floats is not None:
+        x, rot, jp, jw = floats(q)
+        return x, rot, jp, jw
+    pose, jp_a, jw_a = arm_kinematics(chain, np.array(q, dtype=np.float64))
+    position = np.asarray(pose.position, dtype=np.float64).tolist()
+    rotation = np.asarray(pose.rotation, dtype=np.float64).tolist()
+    return position, rotation, jp_a.tolist(), jw_a.tolist()
 
 
 #: Joints of the arm chain the arm SMS drives (the hand's position) and the wrist SMS

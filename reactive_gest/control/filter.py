@@ -109,36 +109,6 @@ class JointFilter:
             self._for(dt)
         self.x = self._m @ self.x + self._b * command
 
-    def step_clamped(
-        self, command: list[float], dt: float, lower: list[float], upper: list[float]
-    ) -> None:
-        """`step` then `clamp`, in plain floats: for a chain of a few joints (the arm's 4,
-        the wrist's 3) numpy's per-call cost is most of the time of the two."""
-        if dt != self._dt:
-            self._for(dt)
-        c = self._c
-        qw, qa, ww, wa, aw, aa = c.q_w, c.q_a, c.w_w, c.w_a, c.a_w, c.a_a
-        bq, bw, ba = dt - qw, 1.0 - ww, -aw
-        q0, v0, a0 = self.x.tolist()
-        q, v, a = [], [], []
-        for k, u in enumerate(command):
-            qk, vk, ak = q0[k], v0[k], a0[k]
-            qn = qk + qw * vk + qa * ak + bq * u
-            vn = ww * vk + wa * ak + bw * u
-            an = aw * vk + aa * ak + ba * u
-            if qn < lower[k]:
-                qn = lower[k]
-                if vn < 0.0:
-                    vn = an = 0.0
-            elif qn > upper[k]:
-                qn = upper[k]
-                if vn > 0.0:
-                    vn = an = 0.0
-            q.append(qn)
-            v.append(vn)
-            a.append(an)
-        self.x = np.array((q, v, a))
-
     def clamp(self, lower: Array, upper: Array) -> None:
         """Hold the joint limits: a joint on a limit keeps no velocity into it."""
         x = self.x
@@ -165,3 +135,57 @@ class JointFilter:
         """Joint angles `horizon` seconds ahead at the current velocity (the forward model)."""
         out: Array = self.x[0] + horizon * self.x[1]
         return out
+
+
+class FloatFilter:
+    """L for a chain of a few joints (the arm's 4, the wrist's 3), the state in plain floats.
+
+    At that size numpy's per-call cost is most of a step's time, and the loops read and
+    write the state as floats anyway: `q`, `v`, `a` are lists, replaced (not changed in
+    place) at every step. The same exact update as `JointFilter`, then the limit clamp.
+    """
+
+    __slots__ = ("_coef", "_dt", "_omega", "a", "q", "v")
+
+    def __init__(self, q: list[float], omega: float) -> None:
+        if not (math.isfinite(omega) and omega > 0.0):
+            raise ControlError(f"filter bandwidth must be > 0 rad/s, got {omega}")
+        self._omega = omega
+        self.q: list[float] = [float(x) for x in q]
+        self.v: list[float] = [0.0] * len(self.q)
+        self.a: list[float] = [0.0] * len(self.q)
+        self._dt = -1.0
+        self._coef = (0.0,) * 9
+
+    def _for(self, dt: float) -> None:
+        c = coefficients(self._omega, dt)
+        qw, ww, aw = c.q_w, c.w_w, c.a_w
+        self._coef = (qw, c.q_a, ww, c.w_a, aw, c.a_a, dt - qw, 1.0 - ww, -aw)
+        self._dt = dt
+
+    def step_clamped(
+        self, command: list[float], dt: float, lower: list[float], upper: list[float]
+    ) -> None:
+        """Advance by dt with the command held, then hold the limits: a joint on a limit
+        keeps no velocity into it."""
+        if dt != self._dt:
+            self._for(dt)
+        qw, qa, ww, wa, aw, aa, bq, bw, ba = self._coef
+        q, v, a = [], [], []
+        rows = zip(self.q, self.v, self.a, command, lower, upper, strict=True)
+        for qk, vk, ak, u, lo, hi in rows:
+            qn = qk + qw * vk + qa * ak + bq * u
+            vn = ww * vk + wa * ak + bw * u
+            an = aw * vk + aa * ak + ba * u
+            if qn < lo:
+                qn = lo
+                if vn < 0.0:
+                    vn = an = 0.0
+            elif qn > hi:
+                qn = hi
+                if vn > 0.0:
+                    vn = an = 0.0
+            q.append(qn)
+            v.append(vn)
+            a.append(an)
+        self.q, self.v, self.a = q, v, a

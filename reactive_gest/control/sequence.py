@@ -233,7 +233,9 @@ class Sequencer:
         if m is not None and distance > m.distance and not self.done:
             self._movement = dataclasses.replace(m, distance=distance)
 
-    def update(self, t: float, distance: Distance, here: Array | None = None) -> list[SmsEvent]:
+    def update(
+        self, t: float, distance: Distance, here: npt.ArrayLike | None = None
+    ) -> list[SmsEvent]:
         """Check the state at time t against the current target; advance and report.
 
         `here` is the chain's state as a goal vector: once the last target is found out

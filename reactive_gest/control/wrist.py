@@ -26,9 +26,9 @@ import numpy as np
 import numpy.typing as npt
 
 from .bell import Bell
-from .chain import ORIENTATION_JOINTS, POSITION_JOINTS, ArmLike, arm_kinematics
+from .chain import ORIENTATION_JOINTS, POSITION_JOINTS, ArmLike, Rows, arm_kinematics_floats
 from .errors import ControlError
-from .filter import JointFilter
+from .filter import FloatFilter
 from .limits import constraint_weights, damped_inverse_apply
 from .params import WristParams
 from .rotation import DirectionOf, hand_axes, rotation_error, target_rotation
@@ -46,7 +46,10 @@ def _unit(v: Array) -> Array:
 
 
 class WristSms:
-    """Drives one hand's orientation (palm and metacarpus directions)."""
+    """Drives one hand's orientation (palm and metacarpus directions).
+
+    The state is held in plain floats, as in `ArmSms`; the `*_floats` methods take the
+    kinematics as floats."""
 
     def __init__(
         self,
@@ -65,30 +68,35 @@ class WristSms:
         full = np.array(chain.rest if q0 is None else q0, dtype=np.float64)
         if full.shape != (7,) or not np.all(np.isfinite(full)):
             raise ControlError(f"wrist start posture must be 7 finite arm angles, got {full}")
-        self._full = np.clip(full, lower, upper)
-        self._filter = JointFilter(self._full[ORIENTATION_JOINTS], self._p.loop.omega)
+        full = np.clip(full, lower, upper)
+        self._arm: list[float] = full[POSITION_JOINTS].tolist()  # the arm's joints 0-3
+        self._filter = FloatFilter(full[ORIENTATION_JOINTS].tolist(), self._p.loop.omega)
         self._bell = Bell(self._p.loop.bell)
         self._seq = Sequencer(self._bell, self._p.loop.sequence)
         self._frames: list[bool] = []
-        self._arm_prev: list[float] = self._full[POSITION_JOINTS].tolist()
+        self._arm_prev: list[float] = self._arm
         self._axes_list: list[list[float]] = self._axes.tolist()
         self._axes2 = tuple((row[0], row[1]) for row in self._axes_list)
         self._lo_list: list[float] = self._lo.tolist()
         self._hi_list: list[float] = self._hi.tolist()
         self._arm_seen = False
         self._t = 0.0
-        self._rot = np.asarray(chain.fk(self._full).rotation, dtype=np.float64)
-        self._rot_list: list[list[float]] | None = None  # _rot as floats, once a step has it
+        self._rot: Rows = np.asarray(chain.fk(full).rotation, dtype=np.float64).tolist()
         self._seq.load(np.zeros((0, 10)), [], [], False, self._goal_now(), self._dist, 0.0)
 
     @property
     def q(self) -> Array:
         """The forearm rotation and the two wrist angles (3,), rad."""
-        return self._filter.q.copy()
+        return np.array(self._filter.q)
 
     @property
     def q_view(self) -> Array:
-        """`q` without the copy (valid until the next step)."""
+        """`q` (the state is held in floats: every read builds a new array)."""
+        return np.array(self._filter.q)
+
+    @property
+    def q_floats(self) -> list[float]:
+        """`q` as 3 floats (the state's own list: replaced at each step, never changed)."""
         return self._filter.q
 
     @property
@@ -102,7 +110,7 @@ class WristSms:
     @property
     def rotation(self) -> Array:
         """The hand frame at the start of the last step (3, 3)."""
-        return self._rot.copy()
+        return np.array(self._rot, dtype=np.float64)
 
     def set_targets(
         self, targets: Sequence[OrientationTarget], coarticulated: bool, arm_q: Array | None = None
@@ -114,10 +122,9 @@ class WristSms:
                 kind = type(target).__name__
                 raise ControlError(f"wrist target {k} is a {kind}, not an orientation")
         if arm_q is not None:
-            self._full[POSITION_JOINTS] = np.asarray(arm_q, dtype=np.float64)[POSITION_JOINTS]
-        self._full[ORIENTATION_JOINTS] = self._filter.q
-        self._rot = np.asarray(self._chain.fk(self._full).rotation, dtype=np.float64)
-        self._rot_list = None
+            self.set_arm(arm_q)
+        rot = self._chain.fk(self._full()).rotation
+        self._rot = np.asarray(rot, dtype=np.float64).tolist()
         goals = [self._goal_of(t) for t in targets]
         self._frames = [t.frame == "absolute" for t in targets]
         self._seq.load(
@@ -132,45 +139,50 @@ class WristSms:
 
     def set_arm(self, arm_q: Array) -> None:
         """The arm's current posture (7,; joints 0-3 are read), as the arm SMS has it."""
-        self._full[POSITION_JOINTS] = np.asarray(arm_q, dtype=np.float64)[POSITION_JOINTS]
+        self._arm = np.asarray(arm_q, dtype=np.float64)[POSITION_JOINTS].tolist()
+
+    def set_arm_floats(self, arm_q: Sequence[float]) -> None:
+        """`set_arm` with the arm's angles as floats (at least joints 0-3)."""
+        self._arm = list(arm_q[0:4])
 
     def step(self, dt: float, arm_q: Array) -> list[SmsEvent]:
         """Advance by dt with the arm at `arm_q` (7,; joints 0-3 are used)."""
         self.set_arm(arm_q)
-        full = self._full
-        full[ORIENTATION_JOINTS] = self._filter.q
-        pose, _, jw = arm_kinematics(self._chain, full)
-        return self.step_with(dt, np.asarray(pose.rotation, dtype=np.float64), jw)
+        _, rot, _, jw = arm_kinematics_floats(self._chain, self._arm + self._filter.q)
+        return self.step_floats(dt, rot, jw)
 
     def step_with(self, dt: float, rotation: Array, jw: Array) -> list[SmsEvent]:
         """`step` with the hand rotation and angular Jacobian (3, 7) of the current arm."""
+        rot = np.asarray(rotation, dtype=np.float64).tolist()
+        return self.step_floats(dt, rot, np.asarray(jw, dtype=np.float64).tolist())
+
+    def step_floats(self, dt: float, rotation: Rows, jw: Rows) -> list[SmsEvent]:
+        """`step_with` in plain floats: the rows of the hand rotation and of the angular
+        Jacobian (7 columns); both are kept, not copied (do not change them)."""
         self._rot = rotation
-        current: list[list[float]] = rotation.tolist()
-        self._rot_list = current
         events = self._seq.update(self._t, self._dist)
         leg = self._seq.leg(self._t)
         loop = self._p.loop
         f = self._filter
-        arm_now = self._full[POSITION_JOINTS].tolist()
-        prev = self._arm_prev
+        arm_now = self._arm
         if self._arm_seen:
             n0, n1, n2, n3 = arm_now
-            p0, p1, p2, p3 = prev
+            p0, p1, p2, p3 = self._arm_prev
             arm_rate = [(n0 - p0) / dt, (n1 - p1) / dt, (n2 - p2) / dt, (n3 - p3) / dt]
         else:
             arm_rate = [0.0, 0.0, 0.0, 0.0]
         self._arm_prev, self._arm_seen = arm_now, True
         goal = leg.goal.tolist()
-        q, v = f.q.tolist(), f.v.tolist()
+        q, v = f.q, f.v
         if goal[9] > 0.5:
             # feedback on the hand frame's error, plus feedforward cancelling the turn the
             # arm gives the hand (the arm's rate estimated from its last two postures)
             aim = target_frame(goal, self._axes_list)
-            e = rotation_vector(current, aim)
+            e = rotation_vector(rotation, aim)
             if e is None:  # half a turn: the array form finds the axis
-                e = rotation_error(rotation, np.array(aim)).tolist()
+                e = rotation_error(np.array(rotation), np.array(aim)).tolist()
             cmd = absolute_command(
-                e, jw.tolist(), q, v, arm_rate, leg.movement, self._bell, self._p,
+                e, jw, q, v, arm_rate, leg.movement, self._bell, self._p,
                 self._lo_list, self._hi_list,
             )  # fmt: skip
         else:
@@ -181,6 +193,10 @@ class WristSms:
         return events
 
     # -- internals ------------------------------------------------------------------
+    def _full(self) -> Array:
+        """The arm's 7 angles as this SMS has them: the arm's 0-3 as last set, its own 4-6."""
+        return np.array(self._arm + self._filter.q, dtype=np.float64)
+
     @staticmethod
     def _absolute(goal: Array) -> bool:
         return bool(goal[9] > 0.5)
@@ -193,10 +209,10 @@ class WristSms:
     def _dist(self, goal: Array) -> float:
         g: list[float] = goal.tolist()
         if not g[9] > 0.5:
-            q = self._filter.q.tolist()
+            q = self._filter.q
             far: float = max(abs(g[6] - q[0]), abs(g[7] - q[1]), abs(g[8] - q[2]))
             return far
-        rot = self._rot_list if self._rot_list is not None else self._rot.tolist()
+        rot = self._rot
         (a00, a01), (a10, a11), (a20, a21) = self._axes2
         n1 = math.sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]) or 1.0
         n2 = math.sqrt(g[3] * g[3] + g[4] * g[4] + g[5] * g[5]) or 1.0
@@ -209,7 +225,7 @@ class WristSms:
         return math.acos(cos)
 
     def _goal_now(self) -> Array:
-        r = self._rot @ self._axes
+        r = np.array(self._rot, dtype=np.float64) @ self._axes
         return np.concatenate((r[:, 0], r[:, 1], self._filter.q, [0.0]))
 
     def _goal_of(self, target: OrientationTarget) -> Array:
@@ -220,7 +236,7 @@ class WristSms:
 
     def _solve(self, goal: Array) -> Array:
         """Wrist angles nearest to the frame `goal` at the reference forearm, in limits."""
-        full = self._full.copy()
+        full = self._full()
         full[POSITION_JOINTS] = self._p.reference_posture
         q = np.zeros(3)
         for _ in range(_SOLVE_ITERATIONS):

@@ -8,6 +8,7 @@ error, the feedforward of the arm's turn, C and the damped 3x3 solve.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 from .bell import Bell, Movement
 from .limits import solve_damped3
@@ -15,6 +16,8 @@ from .params import WristParams
 
 Vec = list[float]
 Mat = list[list[float]]
+Floats = Sequence[float]
+Rows = Sequence[Sequence[float]]
 
 
 def _unit(x: float, y: float, z: float) -> Vec:
@@ -22,7 +25,7 @@ def _unit(x: float, y: float, z: float) -> Vec:
     return [x / n, y / n, z / n]
 
 
-def target_frame(goal: Vec, axes: Mat) -> Mat:
+def target_frame(goal: Floats, axes: Rows) -> Mat:
     """The hand rotation whose palm and metacarpus are the goal's first two directions."""
     p = _unit(goal[0], goal[1], goal[2])
     d = goal[3] * p[0] + goal[4] * p[1] + goal[5] * p[2]
@@ -37,7 +40,7 @@ def target_frame(goal: Vec, axes: Mat) -> Mat:
     ]  # fmt: skip
 
 
-def rotation_vector(current: Mat, target: Mat) -> Vec | None:
+def rotation_vector(current: Rows, target: Rows) -> Vec | None:
     """Axis * angle taking `current` to `target`; None near half a turn (use the array form)."""
     (c00, c01, c02), (c10, c11, c12), (c20, c21, c22) = current
     r = [
@@ -58,16 +61,16 @@ def rotation_vector(current: Mat, target: Mat) -> Vec | None:
 
 
 def absolute_command(
-    e: Vec,
-    jw: Mat,
-    q: Vec,
-    v: Vec,
-    arm_rate: Vec,
+    e: Floats,
+    jw: Rows,
+    q: Floats,
+    v: Floats,
+    arm_rate: Floats,
     movement: Movement | None,
     bell: Bell,
     p: WristParams,
-    lo: Vec,
-    hi: Vec,
+    lo: Floats,
+    hi: Floats,
 ) -> Vec:
     """Joint velocities (3) for the rotation error e (world rotation vector)."""
     lead = p.loop.lead
@@ -124,7 +127,7 @@ def absolute_command(
 
 
 def relative_command(
-    goal: Vec, q: Vec, v: Vec, movement: Movement | None, bell: Bell, p: WristParams
+    goal: Floats, q: Floats, v: Floats, movement: Movement | None, bell: Bell, p: WristParams
 ) -> Vec:
     """Joint velocities (3) driving the wrist angles to the goal's (joint space)."""
     lead = p.loop.lead
