@@ -185,7 +185,7 @@ class ArmSms:
         inputs = ArmInputs(
             x,
             goal,
-            self._proxy_list(goal),
+            self._proxy_list(goal) if leg.movement is not None else goal,
             jp,
             f.q,
             f.v,

@@ -13,7 +13,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 from .bell import Bell, Movement
-from .limits import solve_damped3
+from .limits import solve_damped3, weight
 from .params import ArmParams
 
 Vec = list[float]
@@ -74,43 +74,49 @@ def arm_command(
             f = top_hand / fast
             xd0, xd1, xd2 = xd0 * f, xd1 * f, xd2 * f
     # C: the descent direction -J^T e decides which limit a joint is pushed towards
-    q, margin = s.q, p.limit_margin
-    c = []
-    for k4 in range(4):
-        down = -(j0[k4] * e0 + j1[k4] * e1 + j2[k4] * e2)
-        room = (hi[k4] - q[k4]) if down > 0.0 else (q[k4] - lo[k4])
-        u = min(max(room / margin, 0.0), 1.0)
-        c.append(u * u * (3.0 - 2.0 * u))
-    ca, cb, cc, cd = c
-    jc0 = [j0[0] * ca, j0[1] * cb, j0[2] * cc, j0[3] * cd]
-    jc1 = [j1[0] * ca, j1[1] * cb, j1[2] * cc, j1[3] * cd]
-    jc2 = [j2[0] * ca, j2[1] * cb, j2[2] * cc, j2[3] * cd]
+    a0, a1, a2, a3 = j0[0:4]
+    b0, b1, b2, b3 = j1[0:4]
+    d0, d1, d2, d3 = j2[0:4]
+    q0, q1, q2, q3 = s.q
+    lo0, lo1, lo2, lo3 = lo
+    hi0, hi1, hi2, hi3 = hi
+    margin = p.limit_margin
+    ca = weight(-(a0 * e0 + b0 * e1 + d0 * e2), q0, lo0, hi0, margin)
+    cb = weight(-(a1 * e0 + b1 * e1 + d1 * e2), q1, lo1, hi1, margin)
+    cc = weight(-(a2 * e0 + b2 * e1 + d2 * e2), q2, lo2, hi2, margin)
+    cd = weight(-(a3 * e0 + b3 * e1 + d3 * e2), q3, lo3, hi3, margin)
+    # rows of J C
+    ka0, ka1, ka2, ka3 = a0 * ca, a1 * cb, a2 * cc, a3 * cd
+    kb0, kb1, kb2, kb3 = b0 * ca, b1 * cb, b2 * cc, b3 * cd
+    kd0, kd1, kd2, kd3 = d0 * ca, d1 * cb, d2 * cc, d3 * cd
     if s.holding:
-        pull = [0.0, 0.0, 0.0, 0.0]
-    else:
-        gp, post = p.posture_gain, s.posture
-        pull = [gp * c[k4] * (post[k4] - q[k4]) for k4 in range(4)]
-
-    def dot(a: Floats, b: Floats) -> float:
-        return a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3]
-
-    rhs = [xd0 - dot(j0, pull), xd1 - dot(j1, pull), xd2 - dot(j2, pull)]
-
+        u0 = u1 = u2 = u3 = 0.0
+    else:  # the posture pull, in the same solve: its part in the task is taken out
+        gp = p.posture_gain
+        n0, n1, n2, n3 = s.posture
+        u0, u1 = gp * ca * (n0 - q0), gp * cb * (n1 - q1)
+        u2, u3 = gp * cc * (n2 - q2), gp * cd * (n3 - q3)
     w0, w1, w2 = solve_damped3(
-        dot(jc0, j0),
-        dot(jc0, j1),
-        dot(jc0, j2),
-        dot(jc1, j1),
-        dot(jc1, j2),
-        dot(jc2, j2),
-        rhs,
+        ka0 * a0 + ka1 * a1 + ka2 * a2 + ka3 * a3,
+        ka0 * b0 + ka1 * b1 + ka2 * b2 + ka3 * b3,
+        ka0 * d0 + ka1 * d1 + ka2 * d2 + ka3 * d3,
+        kb0 * b0 + kb1 * b1 + kb2 * b2 + kb3 * b3,
+        kb0 * d0 + kb1 * d1 + kb2 * d2 + kb3 * d3,
+        kd0 * d0 + kd1 * d1 + kd2 * d2 + kd3 * d3,
+        [
+            xd0 - (a0 * u0 + a1 * u1 + a2 * u2 + a3 * u3),
+            xd1 - (b0 * u0 + b1 * u1 + b2 * u2 + b3 * u3),
+            xd2 - (d0 * u0 + d1 * u1 + d2 * u2 + d3 * u3),
+        ],
         p.damping,
         p.singular_damping,
         p.manipulability,
     )
     top = loop.max_speed
-    qd = []
-    for k4 in range(4):
-        value = pull[k4] + jc0[k4] * w0 + jc1[k4] * w1 + jc2[k4] * w2
-        qd.append(min(max(value, -top), top))
-    return qd, dp
+    qd = [
+        u0 + ka0 * w0 + kb0 * w1 + kd0 * w2,
+        u1 + ka1 * w0 + kb1 * w1 + kd1 * w2,
+        u2 + ka2 * w0 + kb2 * w1 + kd2 * w2,
+        u3 + ka3 * w0 + kb3 * w1 + kd3 * w2,
+    ]
+    return [min(max(value, -top), top) for value in qd], dp

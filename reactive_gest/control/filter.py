@@ -9,6 +9,7 @@ discretisation error at any rate; only the command's sampling changes with dt.
 from __future__ import annotations
 
 import math
+import operator
 from dataclasses import dataclass
 
 import numpy as np
@@ -118,10 +119,7 @@ class JointFilter:
         # the usual case, every joint inside: checked in plain floats (cheaper than numpy's
         # comparisons and reductions at 3 to 20 joints)
         q = x[0].tolist()
-        if (
-            min(map(float.__sub__, q, cached[2])) >= 0.0
-            and min(map(float.__sub__, cached[3], q)) >= 0.0
-        ):
+        if all(map(operator.le, cached[2], q)) and all(map(operator.le, q, cached[3])):
             return
         low = x[0] < lower
         high = x[0] > upper

@@ -105,7 +105,8 @@ class HandSms:
         leg = self._seq.leg(self._t)
         loop = self._p.loop
         f = self._filter
-        ep = (leg.goal - f.q) - loop.lead * f.v
+        x = f.x
+        ep = (leg.goal - x[0]) - loop.lead * x[1]
         if leg.movement is None:
             qd = loop.track_gain * ep
         else:

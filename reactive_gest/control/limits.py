@@ -23,14 +23,16 @@ def constraint_weights(
 
     Plain floats: chains have 3 or 4 driven joints, where numpy's per-call cost dominates.
     """
-    out = []
-    for qi, di, lo, hi in zip(
-        q.tolist(), direction.tolist(), lower.tolist(), upper.tolist(), strict=True
-    ):
-        x = ((hi - qi) if di > 0.0 else (qi - lo)) / margin
-        x = 0.0 if x < 0.0 else (1.0 if x > 1.0 else x)
-        out.append(x * x * (3.0 - 2.0 * x))
-    return np.array(out)
+    rows = zip(q.tolist(), direction.tolist(), lower.tolist(), upper.tolist(), strict=True)
+    return np.array([weight(di, qi, lo, hi, margin) for qi, di, lo, hi in rows])
+
+
+def weight(push: float, q: float, lo: float, hi: float, margin: float) -> float:
+    """C's weight of one joint at angle q: 1 away from the limit it is pushed towards (the
+    upper one if `push` > 0), falling smoothly to 0 on that limit over `margin`."""
+    x = ((hi - q) if push > 0.0 else (q - lo)) / margin
+    x = 0.0 if x < 0.0 else (1.0 if x > 1.0 else x)
+    return x * x * (3.0 - 2.0 * x)
 
 
 def damped_inverse_apply(

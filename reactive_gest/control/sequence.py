@@ -102,8 +102,11 @@ class Sequencer:
         self._points: Array = np.zeros((1, 1))
         self._ptimes: Array = np.zeros(1)
         self._pwin: Array = np.ones(1)
-        self._ptimes_list: list[float] = []
-        self._pwin_list: list[float] = []
+        self._pairs: list[tuple[float, float]] = []  # (t_j, tau_j) of the table's rows
+        self._half: list[float] = []  # when each via point is passed: halfway to the next
+        self._near_k = -1  # the rows the blend sums, for the current time: [lo, hi)
+        self._near_pairs: list[tuple[float, float]] = []
+        self._near_points: Array = np.zeros((0, 1))
 
     @property
     def index(self) -> int:
@@ -140,8 +143,9 @@ class Sequencer:
         self._points = np.vstack((self._start[None, :], self._goals))
         self._ptimes = np.array([0.0, *self._times])
         self._pwin = np.array([self._windows[0] if self._windows else 1.0, *self._windows])
-        self._ptimes_list = self._ptimes.tolist()
-        self._pwin_list = self._pwin.tolist()
+        self._pairs = list(zip(self._ptimes.tolist(), self._pwin.tolist(), strict=True))
+        self._half = [0.5 * (a + b) for a, b in zip(self._times, self._times[1:], strict=False)]
+        self._near_k = -1
         self._offset = self._blend(0.0, 0) - self._start if self._co else self._start * 0.0
         self._begin(distance, t)
 
@@ -209,18 +213,21 @@ class Sequencer:
         The weights in plain floats, the sum as one product (numpy's per-call cost rules).
         """
         k = bisect.bisect_left(self._times, s) + 1  # rows of the tables: start first
-        lo = k - _REACH if k > _REACH else 0
-        hi = k + _REACH
+        if k != self._near_k:  # moved on: the rows summed change once per target
+            lo = k - _REACH if k > _REACH else 0
+            self._near_pairs = self._pairs[lo : k + _REACH]
+            self._near_points = self._points[lo : k + _REACH]
+            self._near_k = k
         exp = math.exp
-        lam = [
-            exp(-(((s - tj) / wj) ** 2))
-            for tj, wj in zip(self._ptimes_list[lo:hi], self._pwin_list[lo:hi], strict=True)
-        ]
+        lam = []
+        for tj, wj in self._near_pairs:
+            x = (s - tj) / wj
+            lam.append(exp(-x * x))
         total = sum(lam)
         if total < 1e-12:  # far past the last time: the last target alone
             last: Array = self._goals[min(i, len(self._acc) - 1)]
             return last if fade == 0.0 else last - self._offset * fade
-        out: Array = np.dot(lam, self._points[lo:hi])
+        out: Array = np.dot(lam, self._near_points)
         out *= 1.0 / total
         if fade != 0.0:
             out -= self._offset * fade
@@ -246,11 +253,7 @@ class Sequencer:
             i = self._index
             d = distance(self._goals[i])
             # a coarticulated via point is behind once the next target outweighs it
-            passed = (
-                self._co
-                and i + 1 < len(self._acc)
-                and t - self._t0 > 0.5 * (self._times[i] + self._times[i + 1])
-            )
+            passed = self._co and i + 1 < len(self._acc) and t - self._t0 > self._half[i]
             if d <= self._acc[i] or passed:
                 events.append(SmsEvent("reached", i, t, d))
             elif self._stalled(t, d, i):

@@ -34,7 +34,13 @@ from .params import WristParams
 from .rotation import DirectionOf, hand_axes, rotation_error, target_rotation
 from .sequence import Sequencer
 from .targets import OrientationTarget, SmsEvent
-from .wrist_command import absolute_command, relative_command, rotation_vector, target_frame
+from .wrist_command import (
+    absolute_command,
+    frame_error,
+    hand_frame,
+    relative_command,
+    target_frame,
+)
 
 Array = npt.NDArray[np.float64]
 _SOLVE_ITERATIONS = 30
@@ -76,12 +82,12 @@ class WristSms:
         self._frames: list[bool] = []
         self._arm_prev: list[float] = self._arm
         self._axes_list: list[list[float]] = self._axes.tolist()
-        self._axes2 = tuple((row[0], row[1]) for row in self._axes_list)
         self._lo_list: list[float] = self._lo.tolist()
         self._hi_list: list[float] = self._hi.tolist()
         self._arm_seen = False
         self._t = 0.0
         self._rot: Rows = np.asarray(chain.fk(full).rotation, dtype=np.float64).tolist()
+        self._hand = hand_frame(self._rot, self._axes_list)
         self._seq.load(np.zeros((0, 10)), [], [], False, self._goal_now(), self._dist, 0.0)
 
     @property
@@ -125,6 +131,7 @@ class WristSms:
             self.set_arm(arm_q)
         rot = self._chain.fk(self._full()).rotation
         self._rot = np.asarray(rot, dtype=np.float64).tolist()
+        self._hand = hand_frame(self._rot, self._axes_list)
         goals = [self._goal_of(t) for t in targets]
         self._frames = [t.frame == "absolute" for t in targets]
         self._seq.load(
@@ -160,6 +167,7 @@ class WristSms:
         """`step_with` in plain floats: the rows of the hand rotation and of the angular
         Jacobian (7 columns); both are kept, not copied (do not change them)."""
         self._rot = rotation
+        self._hand = hand_frame(rotation, self._axes_list)
         events = self._seq.update(self._t, self._dist)
         leg = self._seq.leg(self._t)
         loop = self._p.loop
@@ -177,10 +185,10 @@ class WristSms:
         if goal[9] > 0.5:
             # feedback on the hand frame's error, plus feedforward cancelling the turn the
             # arm gives the hand (the arm's rate estimated from its last two postures)
-            aim = target_frame(goal, self._axes_list)
-            e = rotation_vector(rotation, aim)
+            e = frame_error(goal, self._hand)
             if e is None:  # half a turn: the array form finds the axis
-                e = rotation_error(np.array(rotation), np.array(aim)).tolist()
+                aim = np.array(target_frame(goal, self._axes_list))
+                e = rotation_error(np.array(rotation), aim).tolist()
             cmd = absolute_command(
                 e, jw, q, v, arm_rate, leg.movement, self._bell, self._p,
                 self._lo_list, self._hi_list,
@@ -212,15 +220,12 @@ class WristSms:
             q = self._filter.q
             far: float = max(abs(g[6] - q[0]), abs(g[7] - q[1]), abs(g[8] - q[2]))
             return far
-        rot = self._rot
-        (a00, a01), (a10, a11), (a20, a21) = self._axes2
+        (h00, h01, _), (h10, h11, _), (h20, h21, _) = self._hand
         n1 = math.sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]) or 1.0
         n2 = math.sqrt(g[3] * g[3] + g[4] * g[4] + g[5] * g[5]) or 1.0
-        c1 = c2 = 0.0
-        for k in range(3):  # (rot @ axes)[:, 0] . palm, [:, 1] . metacarpus
-            r0, r1, r2 = rot[k]
-            c1 += (r0 * a00 + r1 * a10 + r2 * a20) * g[k]
-            c2 += (r0 * a01 + r1 * a11 + r2 * a21) * g[3 + k]
+        # the hand's palm and metacarpus against the goal's
+        c1 = h00 * g[0] + h10 * g[1] + h20 * g[2]
+        c2 = h01 * g[3] + h11 * g[4] + h21 * g[5]
         cos: float = max(-1.0, min(1.0, min(c1 / n1, c2 / n2)))
         return math.acos(cos)
 

@@ -11,7 +11,7 @@ import math
 from collections.abc import Sequence
 
 from .bell import Bell, Movement
-from .limits import solve_damped3
+from .limits import solve_damped3, weight
 from .params import WristParams
 
 Vec = list[float]
@@ -40,17 +40,38 @@ def target_frame(goal: Floats, axes: Rows) -> Mat:
     ]  # fmt: skip
 
 
-def rotation_vector(current: Rows, target: Rows) -> Vec | None:
-    """Axis * angle taking `current` to `target`; None near half a turn (use the array form)."""
-    (c00, c01, c02), (c10, c11, c12), (c20, c21, c22) = current
-    r = [
-        [t0 * c00 + t1 * c01 + t2 * c02, t0 * c10 + t1 * c11 + t2 * c12,
-         t0 * c20 + t1 * c21 + t2 * c22]
-        for t0, t1, t2 in target
+def hand_frame(rotation: Rows, axes: Rows) -> Mat:
+    """The hand's palm, metacarpus and third axis in the world (rows of rotation @ axes)."""
+    (a00, a01, a02), (a10, a11, a12), (a20, a21, a22) = axes
+    return [
+        [r0 * a00 + r1 * a10 + r2 * a20, r0 * a01 + r1 * a11 + r2 * a21,
+         r0 * a02 + r1 * a12 + r2 * a22]
+        for r0, r1, r2 in rotation
     ]  # fmt: skip
-    cos = max(-1.0, min(1.0, 0.5 * (r[0][0] + r[1][1] + r[2][2] - 1.0)))
+
+
+def frame_error(goal: Floats, hand: Rows) -> Vec | None:
+    """Axis * angle (world) taking the hand frame to the goal's, from the goal's first two
+    directions and `hand_frame`; None near half a turn (use the array form)."""
+    p = _unit(goal[0], goal[1], goal[2])
+    d = goal[3] * p[0] + goal[4] * p[1] + goal[5] * p[2]
+    m = _unit(goal[3] - d * p[0], goal[4] - d * p[1], goal[5] - d * p[2])
+    p0, p1, p2 = p
+    m0, m1, m2 = m
+    c0, c1, c2 = p1 * m2 - p2 * m1, p2 * m0 - p0 * m2, p0 * m1 - p1 * m0
+    (h00, h01, h02), (h10, h11, h12), (h20, h21, h22) = hand
+    # r = target @ current^T = (world axes of the goal) @ hand^T
+    cos = 0.5 * (
+        p0 * h00 + m0 * h01 + c0 * h02 + p1 * h10 + m1 * h11 + c1 * h12
+        + p2 * h20 + m2 * h21 + c2 * h22 - 1.0
+    )  # fmt: skip
+    axis = (
+        p2 * h10 + m2 * h11 + c2 * h12 - (p1 * h20 + m1 * h21 + c1 * h22),
+        p0 * h20 + m0 * h21 + c0 * h22 - (p2 * h00 + m2 * h01 + c2 * h02),
+        p1 * h00 + m1 * h01 + c1 * h02 - (p0 * h10 + m0 * h11 + c0 * h12),
+    )
+    cos = max(-1.0, min(1.0, cos))
     angle = math.acos(cos)
-    axis = [r[2][1] - r[1][2], r[0][2] - r[2][0], r[1][0] - r[0][1]]
     s = math.sin(angle)
     if s > 1e-6:
         k = 0.5 * angle / s
@@ -94,15 +115,13 @@ def absolute_command(
         d = math.sqrt(ep0 * ep0 + ep1 * ep1 + ep2 * ep2)
         k = bell.speed(movement, d) / d if d > 1e-12 else 0.0
     w = [k * ep0 - t0, k * ep1 - t1, k * ep2 - t2]
-    cols = ((j00, j10, j20), (j01, j11, j21), (j02, j12, j22))
-    c = []
-    for k3 in range(3):
-        ja, jb, jc = cols[k3]
-        up = ja * e0 + jb * e1 + jc * e2
-        room = (hi[k3] - q[k3]) if up > 0.0 else (q[k3] - lo[k3])
-        u = min(max(room / p.limit_margin, 0.0), 1.0)
-        c.append(u * u * (3.0 - 2.0 * u))
-    ca, cb, cc = c
+    q0, q1, q2 = q
+    lo0, lo1, lo2 = lo
+    hi0, hi1, hi2 = hi
+    margin = p.limit_margin
+    ca = weight(j00 * e0 + j10 * e1 + j20 * e2, q0, lo0, hi0, margin)
+    cb = weight(j01 * e0 + j11 * e1 + j21 * e2, q1, lo1, hi1, margin)
+    cc = weight(j02 * e0 + j12 * e1 + j22 * e2, q2, lo2, hi2, margin)
     # rows of J C, and the entries of the symmetric J C J^T
     k00, k01, k02 = j00 * ca, j01 * cb, j02 * cc
     k10, k11, k12 = j10 * ca, j11 * cb, j12 * cc
