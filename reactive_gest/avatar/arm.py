@@ -164,11 +164,10 @@ class ArmChain(ReadOnly):
         For the control loops, which work on floats: no arrays built to be taken apart."""
         frame, joints = self._forward(q)
         ex, ey, ez = frame[9:]
-        cols = [
-            (wy * (ez - pz) - wz * (ey - py), wz * (ex - px) - wx * (ez - pz),
-             wx * (ey - py) - wy * (ex - px), wx, wy, wz)
-            for px, py, pz, wx, wy, wz in joints
-        ]  # fmt: skip
+        cols = []
+        for px, py, pz, wx, wy, wz in joints:
+            dx, dy, dz = ex - px, ey - py, ez - pz
+            cols.append((wy * dz - wz * dy, wz * dx - wx * dz, wx * dy - wy * dx, wx, wy, wz))
         if len(cols) != ARM_JOINTS:
             raise AvatarError(f"{self.side} arm: q has {len(q)} angles, expected 7")
         j = list(zip(*cols, strict=True))

@@ -21,7 +21,7 @@ import numpy.typing as npt
 from .arm import ArmSms
 from .chain import ArmLike, HandChain, Mimic, arm_kinematics_floats
 from .errors import ControlError
-from .hand import HandSms
+from .hand import HandPair, HandSms
 from .params import ArmParams, HandParams, WristParams
 from .rotation import DirectionOf
 from .targets import ConfigurationTarget, OrientationTarget, PositionTarget, SmsEvent
@@ -110,6 +110,7 @@ class AvatarSms:
         self.hands = {
             s: HandSms(hand_chain(avatar, s), p.hand, q[self._hand_idx[s]]) for s in SIDES
         }
+        self._hand_pair = HandPair(self.hands["left"], self.hands["right"])
         self._names = {s: (f"{s}-arm", f"{s}-wrist", f"{s}-hand") for s in SIDES}
         self._t = 0.0
 
@@ -151,8 +152,9 @@ class AvatarSms:
     def step(self, dt: float) -> list[tuple[str, SmsEvent]]:
         """Advance every loop by dt; the events of this step, tagged with their chain."""
         out: list[tuple[str, SmsEvent]] = []
+        hand_events = dict(zip(SIDES, self._hand_pair.step(dt), strict=True))
         for s in SIDES:
-            arm, wrist, hand = self.arms[s], self.wrists[s], self.hands[s]
+            arm, wrist = self.arms[s], self.wrists[s]
             arm.set_wrist_floats(wrist.q_floats)
             q = arm.q_floats
             x, rotation, jp, jw = arm_kinematics_floats(self._chains[s], q)
@@ -164,7 +166,7 @@ class AvatarSms:
             events = wrist.step_floats(dt, rotation, jw)
             if events:
                 out.extend((names[1], e) for e in events)
-            events = hand.step(dt)
+            events = hand_events[s]
             if events:
                 out.extend((names[2], e) for e in events)
         for s in SIDES:

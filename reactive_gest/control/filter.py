@@ -162,16 +162,22 @@ class FloatFilter:
         self._dt = dt
 
     def step_clamped(
-        self, command: list[float], dt: float, lower: list[float], upper: list[float]
+        self,
+        command: list[float],
+        dt: float,
+        lower: list[float],
+        upper: list[float],
+        top: float = math.inf,
     ) -> None:
-        """Advance by dt with the command held, then hold the limits: a joint on a limit
-        keeps no velocity into it."""
+        """Advance by dt with the command held (bounded to +-top), then hold the limits: a
+        joint on a limit keeps no velocity into it."""
         if dt != self._dt:
             self._for(dt)
         qw, qa, ww, wa, aw, aa, bq, bw, ba = self._coef
         q, v, a = [], [], []
         rows = zip(self.q, self.v, self.a, command, lower, upper, strict=True)
-        for qk, vk, ak, u, lo, hi in rows:
+        for qk, vk, ak, command_k, lo, hi in rows:
+            u = -top if command_k < -top else (top if command_k > top else command_k)
             qn = qk + qw * vk + qa * ak + bq * u
             vn = ww * vk + wa * ak + bw * u
             an = aw * vk + aa * ak + ba * u

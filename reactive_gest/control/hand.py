@@ -101,22 +101,13 @@ class HandSms:
 
     def step(self, dt: float) -> list[SmsEvent]:
         """Advance every finger by dt; report what happened at the state it started from."""
-        events = self._seq.update(self._t, self._dist)
-        leg = self._seq.leg(self._t)
+        events, qd = self._command()
         loop = self._p.loop
-        f = self._filter
-        x = f.x
-        ep = (leg.goal - x[0]) - loop.lead * x[1]
-        if leg.movement is None:
-            qd = loop.track_gain * ep
-        else:
-            if leg.serial != self._serial:
-                self._plan(leg.goal, leg.movement.accuracy, leg.serial)
-            qd = self._bell_command(ep)
         # the mimic joints' commands do not matter: each joint's filter is its own, and
         # `_couple` overwrites the mimic joints' whole state after the step
         np.maximum(qd, -loop.max_speed, out=qd)
         np.minimum(qd, loop.max_speed, out=qd)
+        f = self._filter
         f.step(qd, dt)
         f.clamp(self._chain.lower, self._chain.upper)
         self._couple()
@@ -124,6 +115,19 @@ class HandSms:
         return events
 
     # -- internals ------------------------------------------------------------------
+    def _command(self) -> tuple[list[SmsEvent], Array]:
+        """The events at the current state and the joint-velocity command (not yet bounded)."""
+        events = self._seq.update(self._t, self._dist)
+        leg = self._seq.leg(self._t)
+        loop = self._p.loop
+        x = self._filter.x
+        ep = (leg.goal - x[0]) - loop.lead * x[1]
+        if leg.movement is None:
+            return events, loop.track_gain * ep
+        if leg.serial != self._serial:
+            self._plan(leg.goal, leg.movement.accuracy, leg.serial)
+        return events, self._bell_command(ep)
+
     def _plan(self, goal: Array, accuracy: float, serial: int) -> None:
         change = np.abs(goal - self._filter.q).reshape(FINGERS, 4).max(axis=1)
         self._fingers = [self._bell.plan(float(c), accuracy) for c in change]
@@ -140,10 +144,60 @@ class HandSms:
         return out
 
     def _couple(self) -> None:
-        x = self._filter.x
-        x = self._filter.x = x @ self._couple_matrix
+        self._filter.x = self._filter.x @ self._couple_matrix
         if self._has_off:
-            x[0, self._dst] += self._off
+            self._couple_offsets()
+
+    def _couple_offsets(self) -> None:
+        self._filter.x[0, self._dst] += self._off
 
     def _dist(self, goal: Array) -> float:
         return float(np.abs(goal - self._filter.q).max())
+
+
+class HandPair:
+    """Both hands stepped as one (3, 40) filter state: the same arithmetic as two `step`s
+    (each hand's own sequence and command), with the filter, the bound on the command, the
+    limits and the coupling run once on both, which halves numpy's per-call cost of it.
+
+    Each hand's filter state is left as a view of the shared one, so the hands stay usable
+    on their own (`q`, `set_targets`, even `step`: the pair then gathers them again)."""
+
+    def __init__(self, left: HandSms, right: HandSms) -> None:
+        self._hands = (left, right)
+        loop = left._p.loop
+        if loop.omega != right._p.loop.omega or loop.max_speed != right._p.loop.max_speed:
+            raise ControlError("a hand pair needs the same filter bandwidth and speed bound")
+        self._top = loop.max_speed
+        self._filter = JointFilter(np.concatenate((left._filter.q, right._filter.q)), loop.omega)
+        chains = (left._chain, right._chain)
+        self._lower = np.concatenate([c.lower for c in chains])
+        self._upper = np.concatenate([c.upper for c in chains])
+        self._couple = np.zeros((40, 40))
+        self._couple[:20, :20] = left._couple_matrix
+        self._couple[20:, 20:] = right._couple_matrix
+        self._offsets = left._has_off or right._has_off
+        self._views: tuple[Array, Array] | None = None
+
+    def step(self, dt: float) -> tuple[list[SmsEvent], list[SmsEvent]]:
+        """Advance both hands by dt; each hand's events, as its own `step` gives them."""
+        left, right = self._hands
+        events_left, qd_left = left._command()
+        events_right, qd_right = right._command()
+        qd = np.concatenate((qd_left, qd_right))
+        np.maximum(qd, -self._top, out=qd)
+        np.minimum(qd, self._top, out=qd)
+        f = self._filter
+        views = self._views
+        if views is None or left._filter.x is not views[0] or right._filter.x is not views[1]:
+            f.x = np.concatenate((left._filter.x, right._filter.x), axis=1)  # stepped alone
+        f.step(qd, dt)
+        f.clamp(self._lower, self._upper)
+        x = f.x = f.x @ self._couple
+        self._views = left._filter.x, right._filter.x = x[:, :20], x[:, 20:]
+        if self._offsets:  # in place, on the shared state
+            left._couple_offsets()
+            right._couple_offsets()
+        left._t += dt
+        right._t += dt
+        return events_left, events_right

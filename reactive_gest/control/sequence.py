@@ -190,7 +190,7 @@ class Sequencer:
 
     def leg(self, t: float) -> Leg:
         """The goal the loop pulls to at time t."""
-        if self.done:  # hold the last goal, in the same mode (no change of law)
+        if self._index >= len(self._acc):  # done: hold the last goal, in the same mode
             mode = None if self._co else self._movement
             return Leg(self._hold, self._index, mode, self._serial)
         i = self._index

@@ -35,10 +35,13 @@ from .rotation import DirectionOf, hand_axes, rotation_error, target_rotation
 from .sequence import Sequencer
 from .targets import OrientationTarget, SmsEvent
 from .wrist_command import (
+    Mat,
     absolute_command,
     frame_error,
     hand_frame,
+    permuted_frame,
     relative_command,
+    signed_permutation,
     target_frame,
 )
 
@@ -86,8 +89,9 @@ class WristSms:
         self._hi_list: list[float] = self._hi.tolist()
         self._arm_seen = False
         self._t = 0.0
+        self._picks = signed_permutation(self._axes_list)
         self._rot: Rows = np.asarray(chain.fk(full).rotation, dtype=np.float64).tolist()
-        self._hand = hand_frame(self._rot, self._axes_list)
+        self._hand = self._frame(self._rot)
         self._seq.load(np.zeros((0, 10)), [], [], False, self._goal_now(), self._dist, 0.0)
 
     @property
@@ -131,7 +135,7 @@ class WristSms:
             self.set_arm(arm_q)
         rot = self._chain.fk(self._full()).rotation
         self._rot = np.asarray(rot, dtype=np.float64).tolist()
-        self._hand = hand_frame(self._rot, self._axes_list)
+        self._hand = self._frame(self._rot)
         goals = [self._goal_of(t) for t in targets]
         self._frames = [t.frame == "absolute" for t in targets]
         self._seq.load(
@@ -167,7 +171,7 @@ class WristSms:
         """`step_with` in plain floats: the rows of the hand rotation and of the angular
         Jacobian (7 columns); both are kept, not copied (do not change them)."""
         self._rot = rotation
-        self._hand = hand_frame(rotation, self._axes_list)
+        self._hand = self._frame(rotation)
         events = self._seq.update(self._t, self._dist)
         leg = self._seq.leg(self._t)
         loop = self._p.loop
@@ -195,12 +199,17 @@ class WristSms:
             )  # fmt: skip
         else:
             cmd = relative_command(goal, q, v, leg.movement, self._bell, self._p)
-        top = loop.max_speed
-        f.step_clamped([min(max(c, -top), top) for c in cmd], dt, self._lo_list, self._hi_list)
+        f.step_clamped(cmd, dt, self._lo_list, self._hi_list, loop.max_speed)
         self._t += dt
         return events
 
     # -- internals ------------------------------------------------------------------
+    def _frame(self, rotation: Rows) -> Mat:
+        """The hand's axes in the world, for `_dist` and the frame error."""
+        if self._picks is not None:
+            return permuted_frame(rotation, self._picks)
+        return hand_frame(rotation, self._axes_list)
+
     def _full(self) -> Array:
         """The arm's 7 angles as this SMS has them: the arm's 0-3 as last set, its own 4-6."""
         return np.array(self._arm + self._filter.q, dtype=np.float64)

@@ -50,6 +50,26 @@ def hand_frame(rotation: Rows, axes: Rows) -> Mat:
     ]  # fmt: skip
 
 
+def signed_permutation(axes: Rows) -> tuple[tuple[int, float], ...] | None:
+    """For axes that only permute the hand's axes and flip their signs (as the avatar's do):
+    per hand axis, the rotation's column and the sign (`permuted_frame`); else None."""
+    picks = []
+    for j in range(3):
+        column = [axes[k][j] for k in range(3)]
+        k = max(range(3), key=lambda i: abs(column[i]))
+        if abs(column[k]) != 1.0 or any(column[i] != 0.0 for i in range(3) if i != k):
+            return None
+        picks.append((k, column[k]))
+    return tuple(picks)
+
+
+def permuted_frame(rotation: Rows, picks: tuple[tuple[int, float], ...]) -> Mat:
+    """`hand_frame` for axes that are a `signed_permutation`: the same numbers, exactly (the
+    products by 1 and 0 it leaves out are exact)."""
+    (k0, s0), (k1, s1), (k2, s2) = picks
+    return [[s0 * row[k0], s1 * row[k1], s2 * row[k2]] for row in rotation]
+
+
 def frame_error(goal: Floats, hand: Rows) -> Vec | None:
     """Axis * angle (world) taking the hand frame to the goal's, from the goal's first two
     directions and `hand_frame`; None near half a turn (use the array form)."""
