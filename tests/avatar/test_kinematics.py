@@ -11,6 +11,7 @@ import yourdfpy
 from avatar_helpers import random_q
 
 from reactive_gest.avatar import Avatar, load_avatar, metacarpus_direction, palm_normal
+from reactive_gest.avatar.errors import AvatarError
 from reactive_gest.avatar.model import shipped_urdf_text
 from reactive_gest.avatar.urdf import scaled_urdf
 
@@ -87,6 +88,23 @@ def test_batched_forms_equal_the_single_ones(avatar: Avatar) -> None:
         assert np.allclose(batch.rotation[k], pose.rotation, atol=1e-13)
         assert np.allclose(jp_b[k], jp, atol=1e-13)
         assert np.allclose(jw_b[k], jw, atol=1e-13)
+
+
+@pytest.mark.parametrize("side", ["left", "right"])
+def test_the_float_form_gives_the_array_forms_numbers_exactly(avatar: Avatar, side: str) -> None:
+    arm = avatar.arm(side)
+    for q in np.random.default_rng(4).uniform(arm.lower, arm.upper, size=(20, 7)):
+        x, rotation, jp, jw = arm.kinematics_floats(q.tolist())
+        pose, jp_a, jw_a = arm.kinematics(q)
+        assert list(x) == pose.position.tolist()
+        assert [list(row) for row in rotation] == pose.rotation.tolist()
+        assert [list(row) for row in jp] == jp_a.tolist()
+        assert [list(row) for row in jw] == jw_a.tolist()
+
+
+def test_the_float_form_refuses_a_wrong_number_of_angles(avatar: Avatar) -> None:
+    with pytest.raises(AvatarError, match="expected 7"):
+        avatar.arm("right").kinematics_floats([0.0] * 6)
 
 
 def test_hand_frame_is_a_rotation_and_its_helpers_are_unit_axes(avatar: Avatar) -> None:
