@@ -23,7 +23,7 @@ from .chain import HandChain
 from .errors import ControlError
 from .filter import JointFilter
 from .params import HandParams
-from .sequence import Sequencer
+from .sequence import Leg, Sequencer
 from .targets import ConfigurationTarget, SmsEvent
 
 Array = npt.NDArray[np.float64]
@@ -117,16 +117,22 @@ class HandSms:
     # -- internals ------------------------------------------------------------------
     def _command(self) -> tuple[list[SmsEvent], Array]:
         """The events at the current state and the joint-velocity command (not yet bounded)."""
-        events = self._seq.update(self._t, self._dist)
-        leg = self._seq.leg(self._t)
-        loop = self._p.loop
+        events, leg = self._leg()
         x = self._filter.x
-        ep = (leg.goal - x[0]) - loop.lead * x[1]
+        return events, self._velocity(leg, (leg.goal - x[0]) - self._p.loop.lead * x[1])
+
+    def _leg(self) -> tuple[list[SmsEvent], Leg]:
+        events = self._seq.update(self._t, self._dist)
+        return events, self._seq.leg(self._t)
+
+    def _velocity(self, leg: Leg, ep: Array) -> Array:
+        """The command for the predicted error `ep` (goal - q - lead v)."""
         if leg.movement is None:
-            return events, loop.track_gain * ep
+            out: Array = self._p.loop.track_gain * ep
+            return out
         if leg.serial != self._serial:
             self._plan(leg.goal, leg.movement.accuracy, leg.serial)
-        return events, self._bell_command(ep)
+        return self._bell_command(ep)
 
     def _plan(self, goal: Array, accuracy: float, serial: int) -> None:
         change = np.abs(goal - self._filter.q).reshape(FINGERS, 4).max(axis=1)
@@ -152,7 +158,8 @@ class HandSms:
         self._filter.x[0, self._dst] += self._off
 
     def _dist(self, goal: Array) -> float:
-        return float(np.abs(goal - self._filter.q).max())
+        far: float = max(np.abs(goal - self._filter.x[0]).tolist())
+        return far
 
 
 class HandPair:
@@ -166,9 +173,9 @@ class HandPair:
     def __init__(self, left: HandSms, right: HandSms) -> None:
         self._hands = (left, right)
         loop = left._p.loop
-        if loop.omega != right._p.loop.omega or loop.max_speed != right._p.loop.max_speed:
-            raise ControlError("a hand pair needs the same filter bandwidth and speed bound")
-        self._top = loop.max_speed
+        if loop != right._p.loop:
+            raise ControlError("a hand pair needs the same loop parameters for both hands")
+        self._top, self._lead, self._gain = loop.max_speed, loop.lead, loop.track_gain
         self._filter = JointFilter(np.concatenate((left._filter.q, right._filter.q)), loop.omega)
         chains = (left._chain, right._chain)
         self._lower = np.concatenate([c.lower for c in chains])
@@ -182,15 +189,22 @@ class HandPair:
     def step(self, dt: float) -> tuple[list[SmsEvent], list[SmsEvent]]:
         """Advance both hands by dt; each hand's events, as its own `step` gives them."""
         left, right = self._hands
-        events_left, qd_left = left._command()
-        events_right, qd_right = right._command()
-        qd = np.concatenate((qd_left, qd_right))
-        np.maximum(qd, -self._top, out=qd)
-        np.minimum(qd, self._top, out=qd)
+        events_left, leg_left = left._leg()
+        events_right, leg_right = right._leg()
         f = self._filter
         views = self._views
         if views is None or left._filter.x is not views[0] or right._filter.x is not views[1]:
             f.x = np.concatenate((left._filter.x, right._filter.x), axis=1)  # stepped alone
+        x = f.x
+        ep = (np.concatenate((leg_left.goal, leg_right.goal)) - x[0]) - self._lead * x[1]
+        if leg_left.movement is None and leg_right.movement is None:
+            qd = self._gain * ep  # both track their coarticulated blends
+        else:
+            qd = np.concatenate(
+                (left._velocity(leg_left, ep[:20]), right._velocity(leg_right, ep[20:]))
+            )
+        np.maximum(qd, -self._top, out=qd)
+        np.minimum(qd, self._top, out=qd)
         f.step(qd, dt)
         f.clamp(self._lower, self._upper)
         x = f.x = f.x @ self._couple
