@@ -103,7 +103,8 @@ class ArmChain(ReadOnly):
                     r20 * f00 + r21 * f10 + r22 * f20, r20 * f01 + r21 * f11 + r22 * f21,
                     r20 * f02 + r21 * f12 + r22 * f22,
                 )  # fmt: skip
-            c, s = cos(sign * angle), sin(sign * angle)
+            turn = sign * angle
+            c, s = cos(turn), sin(turn)
             if kind == 0:  # R <- R Rx: columns y, z turn
                 r01, r02, r11, r12, r21, r22 = (
                     r01 * c + r02 * s, r02 * c - r01 * s, r11 * c + r12 * s,

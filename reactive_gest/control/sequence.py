@@ -198,8 +198,10 @@ class Sequencer:
             return Leg(self._goals[i], i, self._movement, self._serial)
         s = t - self._t0
         # the pull starts where the chain is: the blend's offset at s = 0 fades out with
-        # the start point's own weight, so the target of the loop does not jump
-        fade = math.exp(-((s / self._windows[0]) ** 2))
+        # the start point's own weight, so the target of the loop does not jump (past 4.56
+        # windows the weight is below 1e-9, taken as 0)
+        w0 = self._windows[0]
+        fade = math.exp(-((s / w0) ** 2)) if s < 4.56 * w0 else 0.0
         return Leg(self._blend(s, i, fade if fade > 1e-9 else 0.0), i, None, self._serial)
 
     def _blend(self, s: float, i: int, fade: float = 0.0) -> Array:
