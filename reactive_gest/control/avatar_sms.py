@@ -2,8 +2,9 @@
 
 `AvatarSms` steps every SMS of the avatar on one clock, sharing each arm's forward
 kinematics between its arm SMS and its wrist SMS (one FK and one Jacobian per arm per
-step). It is what the laws experiments and the benchmark drive; the runtime runs the
-per-chain classes as separate tasks instead.
+step, in plain floats) and stepping both hands' filters as one state (`HandPair`). It is
+what the laws experiments and the benchmark drive; the runtime runs the per-chain classes
+as separate tasks instead.
 
 Chains are named as in the score: `left-arm`, `right-arm`, `left-wrist`,
 `right-wrist`, `left-hand`, `right-hand`.

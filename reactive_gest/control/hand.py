@@ -9,6 +9,7 @@ coupling theta3 = 2/3 theta2 is held at every step: the mimic joints are not dri
 set from their source joint.
 
 A configuration target is reached when every angle is within `accuracy` of its goal.
+`HandPair` steps two hands as one (3, 40) filter state, with the same result.
 """
 
 from __future__ import annotations
