@@ -140,7 +140,7 @@ class FloatFilter:
 
     At that size numpy's per-call cost is most of a step's time, and the loops read and
     write the state as floats anyway: `q`, `v`, `a` are lists, replaced (not changed in
-    place) at every step. The same exact update as `JointFilter`, then the limit clamp.
+    place) at every step. `JointFilter`'s exact update written per joint, then the clamp.
     """
 
     __slots__ = ("_coef", "_dt", "_omega", "a", "q", "v")
