@@ -48,6 +48,8 @@ class Coordinator:
         self.stop_requested = False
         self._counts: Counter[str] = Counter()
         self._ended: set[str] = set()
+        #: The members a driver stepped through the tick under way.
+        self._stepped: set[str] = set()
         self._seen: dict[str, float] = {}
         self._left: set[str] = set()
         self.events: list[SystemEvent] = []
@@ -87,16 +89,30 @@ class Coordinator:
             self._counts.update(self.ep.take_counts())
             tick = ctl.Tick(index=index, t=index / self.clock.rate_hz, counts=dict(self._counts))
             self._counts.clear()
-            self.ep.publish(topics.CLOCK, tick, count=False)
+            driver = self.driver if self.driver is not None and self.driver.active else None
+            if driver is None or not self.virtual:  # a driver hands the tick over itself
+                self.ep.publish(topics.CLOCK, tick, count=False)
             self.ep.tick = index
             self.next_index = index + 1
+            if driver is not None:
+                await self._drive(driver, tick)
             if self.virtual:
-                if self.driver is not None and self.driver.active:
-                    await asyncio.sleep(0)  # the loop stays responsive (taps, signals)
-                    await self.driver.tick(index)
                 await self._collect(index)
             else:
                 await self._drain()
+
+    async def _drive(self, driver: LocalDriver, tick: ctl.Tick) -> None:
+        """Let ``driver`` run ``tick`` on the local members and take their ends of tick."""
+        if self.virtual:
+            await asyncio.sleep(0)  # the loop stays responsive (taps, signals)
+        done = await driver.tick(tick)
+        self._counts.update(driver.take_counts())
+        if self.virtual and not done:  # handed back part way: the rest need the bus's tick
+            self.ep.publish(topics.CLOCK, tick, count=False)
+        now = time.monotonic()
+        for name in driver.stepped & self.members:
+            self._seen[name] = now
+        self._stepped = set(driver.stepped)
 
     async def stop(self, timeout: float = 5.0) -> None:
         """Ask every member to stop and wait until they have left (or ``timeout`` s)."""
@@ -135,7 +151,10 @@ class Coordinator:
 
     async def _collect(self, index: int) -> None:
         """Wait for every member's end of tick ``index``, adding up their counts."""
-        self._ended.clear()
+        self._ended = self._stepped & self.members
+        self._stepped = set()
+        for inc in self.ep.take_queued():
+            self._watch(inc, index)
         while self._ended < self.members:
             batch = await self.ep.receive(timeout=self.stall_timeout)
             if not batch:
@@ -160,11 +179,7 @@ class Coordinator:
 
     def _watch(self, inc: Incoming, index: int | None = None) -> None:
         msg = inc.message
-        if isinstance(msg, ctl.TickEnd) and msg.src == ENGINE and self.driver is not None:
-            if index is not None and msg.index == index:  # the driver's, for those it stepped
-                self._ended.update(self.driver.stepped & self.members)
-                self._counts.update(msg.counts)
-        elif isinstance(msg, ctl.TickEnd) and msg.src in self.members:
+        if isinstance(msg, ctl.TickEnd) and msg.src in self.members:
             self._seen[msg.src] = time.monotonic()
             if index is not None and msg.index == index:
                 self._ended.add(msg.src)

@@ -1,15 +1,24 @@
-"""The virtual clock's fast path: one task drives every local module's tick in turn.
+"""The fast path: one task drives every local module's tick in turn, under either clock.
 
-With every member in the engine's process and the broker on the loop, the barrier's
-ping-pong through separate tasks costs several event-loop iterations per module and
-tick, far more than the work. Then the coordinator announces tick k as usual, pumps the
-broker synchronously, and steps each runner in a fixed order: the runner takes what its
-socket holds without waiting and runs tick k once the barrier's counts are met; their
-ends of tick are folded into one. Every message still goes through the real sockets and
-the broker, framed and stamped as on the general path, and the barrier's rules are
-unchanged, so the results are bit-for-bit the same.
-A message that has not arrived yet is awaited on the runner's socket; a runner that is
-asked to stop hands every runner back to its own task (the general protocol).
+With the modules in the engine's process, the general protocol (each module a task that
+awaits its socket, a `Tick` and a `TickEnd` on the bus per module and tick) costs
+several event-loop iterations and bus messages per module and tick, far more than the
+work. Instead the coordinator hands each tick to the driver, which steps each runner in
+a fixed order: the runner takes what its socket holds and runs the tick.
+
+- Virtual clock: the runner waits, as on the general path, until every message of the
+  tick before has arrived (the barrier's counts travel in the `Tick` object the driver
+  hands over), so the results are bit-for-bit those of the general path. The ends of
+  tick are folded into the driver's counts. Neither the ticks nor their ends then cross
+  the bus: they are the runtime's own messages and every member is local.
+- Real clock: the runner takes what has arrived and runs the tick at once; the broker is
+  pumped after each runner, so targets the RTC sends reach the SMS tasks, and their
+  states the pose module, in the same tick. The ticks still go out on the bus for the
+  modules in other processes.
+
+Every data message still goes through the real sockets and the broker, framed and
+stamped as on the general path. A runner asked to stop hands every runner back to its
+own task (the general protocol).
 """
 
 from __future__ import annotations
@@ -19,9 +28,7 @@ from collections import Counter
 from collections.abc import Sequence
 
 from reactive_gest.protocols import control as ctl
-from reactive_gest.protocols import topics
 
-from .bus import Endpoint
 from .loop_broker import LoopBroker
 from .runner import ModuleRunner
 
@@ -30,13 +37,13 @@ class LocalDriver:
     """Steps ``runners`` (parked after their start) from the coordinator's task."""
 
     def __init__(
-        self, runners: Sequence[ModuleRunner], broker: LoopBroker, endpoint: Endpoint
+        self, runners: Sequence[ModuleRunner], broker: LoopBroker | None, *, virtual: bool
     ) -> None:
         self.runners = list(runners)
-        self.broker, self.ep = broker, endpoint
+        self.broker, self.virtual = broker, virtual
         self.release = asyncio.Event()
         self.counts: Counter[str] = Counter()
-        #: The members whose end of the tick under way the driver's `TickEnd` stands for.
+        #: The members that have run the tick under way (all of them, unless one stopped).
         self.stepped: set[str] = set()
         for runner in self.runners:
             runner.park(self.release, self.counts)
@@ -45,26 +52,30 @@ class LocalDriver:
     def active(self) -> bool:
         return not self.release.is_set()
 
-    async def tick(self, index: int) -> bool:
-        """Run tick ``index`` on every runner; False if it handed them back instead.
-
-        The runners' ends of tick are folded into one `TickEnd` (from the engine's own
-        endpoint, with the counts added up): one message on the bus instead of one each."""
-        self.broker.pump()
+    async def tick(self, tick: ctl.Tick) -> bool:
+        """Run ``tick`` on every runner; False if it handed them back part way."""
+        self._pump()
         self.stepped.clear()
-        done = True
         for runner in self.runners:
-            if not await runner.drive(index):
+            if not await runner.drive(tick):
                 self.hand_back()
-                done = False
-                break
+                return False
             self.stepped.add(runner.module.name)
-        end = ctl.TickEnd(src=self.ep.name, index=index, counts=dict(self.counts))
+            if not self.virtual:
+                self._pump()
+        self._pump()
+        return True
+
+    def take_counts(self) -> dict[str, int]:
+        """What the stepped runners published per topic since the last call."""
+        out = dict(self.counts)
         self.counts.clear()
-        self.ep.publish(topics.TICK_END, end, count=False)
-        self.broker.pump()
-        return done
+        return out
 
     def hand_back(self) -> None:
         """Let every runner run its own loop again (for stopping, or a stopping module)."""
         self.release.set()
+
+    def _pump(self) -> None:
+        if self.broker is not None:
+            self.broker.pump()

@@ -57,7 +57,9 @@ class Engine:
         self._on_loop = broker is None if broker_on_loop is None else broker_on_loop
         self._base = broker or f"inproc://bus-{uuid.uuid4().hex}"
         self._members = set(names)
-        self._fast = fast_path and not remote and clock.kind == "virtual"
+        # under the virtual clock the barrier's fast path needs every member local; under
+        # the real clock the local ones are driven and the others tick on their own
+        self._fast = fast_path and (not remote or clock.kind == "real")
         self._stall, self._join, self._hwm = stall_timeout, join_timeout, hwm
         self._liveness = liveness
         self._security = security
@@ -112,9 +114,12 @@ class Engine:
                 )
                 self.runners.append(runner)
                 self._tg.create_task(runner.run(), name=f"module {module.name}")
-            if self._fast and isinstance(self._broker, LoopBroker):
+            on_loop = isinstance(self._broker, LoopBroker)
+            if self._fast and self.runners and (on_loop or self.clock.kind == "real"):
                 self._coordinator.driver = LocalDriver(
-                    self.runners, self._broker, self._coordinator.ep
+                    self.runners,
+                    self._broker if isinstance(self._broker, LoopBroker) else None,
+                    virtual=self.clock.kind == "virtual",
                 )
             await self._coordinator.gather(self._join)
             await self._coordinator.start()

@@ -183,28 +183,39 @@ class ModuleRunner:
 
     def park(self, release: asyncio.Event, folded: Counter[str]) -> None:
         """After its start, wait for ``release`` instead of looping: a driver steps it and
-        publishes one end of tick for all it steps, with their counts added in ``folded``."""
+        takes its ends of tick, their counts added up in ``folded``."""
         self._release, self._folded = release, folded
 
-    async def drive(self, index: int) -> bool:
-        """Take what has arrived, awaiting what is missing, until tick ``index`` has run;
-        False if the module was asked to stop (it then needs its own loop)."""
+    async def drive(self, tick: ctl.Tick) -> bool:
+        """Run ``tick`` (handed over by a driver): under the virtual clock once every message
+        of the tick before has arrived (awaited if missing), under the real clock with what
+        has arrived; False if the module was asked to stop (it then needs its own loop)."""
         try:
+            self._pending.append(tick)
             while True:
                 batch, self._backlog = self._backlog, []
                 batch += self.ep.take_queued()
                 for inc in batch:
                     await self._take(inc)
                 if self._stopping:
+                    self._pending.remove(tick)
                     return False
+                if not self._virtual:
+                    self._pending.clear()
+                    await self._run_tick(tick.index)
+                    return True
                 while self._pending and self._ready(self._pending[0]):
                     await self._virtual_tick(self._pending.pop(0))
-                if self._done >= index:
+                if self._done >= tick.index:
                     return True
                 self._backlog = await self._receive(self._stall)
         except BaseException:
             self._failed = True
             raise
+
+    @property
+    def _driven(self) -> bool:
+        return self._release is not None and not self._release.is_set()
 
     def _is_control(self, topic: str) -> bool:
         return topic == topics.CLOCK or topic == self._control
@@ -223,7 +234,10 @@ class ModuleRunner:
     async def _take(self, inc: Incoming) -> None:
         if self._is_control(inc.topic):
             if isinstance(inc.message, ctl.Tick) and inc.topic == topics.CLOCK:
-                self._pending.append(inc.message)
+                # a driven runner gets its ticks from the driver; a tick already run (the
+                # bus's copy of one a driver handed over before handing back) is old news
+                if not self._driven and inc.message.index > self._done:
+                    self._pending.append(inc.message)
             elif isinstance(inc.message, ctl.Stop):
                 self._stopping = True
         elif not self._wanted(inc.topic):
@@ -265,8 +279,8 @@ class ModuleRunner:
         self._end_tick(index)
 
     def _end_tick(self, index: int) -> None:
-        release, folded = self._release, self._folded
-        if index >= 0 and release is not None and folded is not None and not release.is_set():
+        folded = self._folded
+        if index >= 0 and folded is not None and self._driven:
             folded.update(self.ep.take_counts())
             return
         end = ctl.TickEnd(src=self.module.name, index=index, counts=self.ep.take_counts())
