@@ -17,7 +17,7 @@ from __future__ import annotations
 import asyncio
 import contextlib
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from typing import Any
 
 import msgspec
@@ -51,6 +51,8 @@ class GatewayModule(Module):
     """Commands in (ROUTER at ``bind``, or `submit`), replies back, orders to the RTC."""
 
     subscriptions = (topics.EVENT, topics.SYSTEM, topics.STATE, topics.POSE)
+    #: What the gateway listens to when the engine tells it who is alive (`roster`).
+    _WITH_ROSTER = (topics.EVENT, topics.SYSTEM)
 
     def __init__(
         self,
@@ -67,6 +69,9 @@ class GatewayModule(Module):
         #: The stream address `status` gives clients (set by whoever runs the broker).
         self.streams = ""
         self.listeners: list[Listener] = []
+        #: The engine's living members, when the gateway runs in the engine's process
+        #: (set before the engine starts): then it need not watch every state and pose.
+        self.roster: Callable[[], Iterable[str]] | None = None
         self._outbox: list[Order] = []
         self._seen: dict[str, float] = {}
         self._ctx: zmq.asyncio.Context | None = None
@@ -94,8 +99,14 @@ class GatewayModule(Module):
         """Book an already compiled Score (what `play` does with files)."""
         return self._order(self.commands.place(score, mode, after, self.now))
 
+    def topics(self) -> tuple[str, ...]:
+        return self.subscriptions if self.roster is None else self._WITH_ROSTER
+
     def alive(self) -> list[str]:
-        """Modules heard from lately (their state, pose or events), and this one."""
+        """The engine's living members, or else the modules heard from lately (their
+        state, pose or events); and this one."""
+        if self.roster is not None:
+            return sorted({self.name, *self.roster()})
         limit = time.monotonic() - ALIVE_FOR
         return sorted({self.name, *(n for n, t in self._seen.items() if t >= limit)})
 

@@ -99,6 +99,7 @@ class Service:
         self.security = security_for(where, curve_keys)
         gateway_security = security_for(where, curve_keys)
         self.gateway = GatewayModule(avatar, gateway_bind if bind else None, curve=gateway_security)
+        self.gateway.roster = lambda: self.engine.coordinator.members
         mods = embedded_modules(avatar)
         self.rtc = mods.rtc
         local = [m for m in mods.all if m is not mods.recorder]

@@ -3,8 +3,11 @@
 The arm and wrist loops of one side share the arm's seven joints and one forward
 kinematics per step, so they live in one task (a wrist task of its own would see the
 arm's posture a tick late, and the coupling would then depend on the rate); the fingers
-need nothing from the arm and run in a task per hand. Each task steps on the clock,
-publishes its chain state every tick and `reached` / `unreachable` events as they come.
+need nothing from the arm and run in a task per hand. Each task steps on the clock and
+publishes `reached` / `unreachable` events as they come, and its chain state at its first
+tick and then whenever the angles change. A chain that has settled (idle, and its last
+step changed nothing) is not stepped until new targets come: its loops' clocks advance,
+which is all a step would do, so a resting hand or arm costs next to nothing.
 """
 
 from __future__ import annotations
@@ -33,6 +36,7 @@ class _SmsModule(Module):
         super().__init__(name)
         self.side = side
         self.seq = 0
+        self._last: list[float] | None = None
 
     def _take(self, message: Any, feeders: dict[str, Feeder]) -> None:
         if not isinstance(message, TargetTrack) or message.chain not in feeders:
@@ -78,6 +82,11 @@ class _SmsModule(Module):
         )
 
     def _state(self, chain: str, q: np.ndarray, t: float) -> None:
+        """Publish the chain's angles if they differ from the last ones published."""
+        now = q.tolist()
+        if now == self._last:
+            return
+        self._last = now
         self.publish(topics.state(chain), ChainState(chain=chain, t=t, seq=self.seq, q=q))
         self.seq += 1
 
@@ -108,6 +117,10 @@ class ArmModule(_SmsModule):
 
     async def on_tick(self, tick: Tick) -> None:
         arm, wrist = self.arm, self.wrist
+        if arm.settled and wrist.settled:
+            arm.rest(tick.dt)
+            wrist.rest(tick.dt)
+            return
         arm.set_wrist(wrist.q)
         q = arm.q
         pose = self.chain.fk(q)
@@ -141,6 +154,9 @@ class HandModule(_SmsModule):
         self._take(message, {f"{self.side}-hand": self.feeder})
 
     async def on_tick(self, tick: Tick) -> None:
+        if self.hand.settled:
+            self.hand.rest(tick.dt)
+            return
         events = self.hand.step(tick.dt)
         t = tick.t + tick.dt
         name = f"{self.side}-hand"

@@ -25,6 +25,7 @@ from .errors import ControlError
 from .filter import JointFilter
 from .params import ArmParams
 from .sequence import Sequencer
+from .settle import came_to_rest
 from .targets import PositionTarget, SmsEvent
 
 Array = npt.NDArray[np.float64]
@@ -89,6 +90,7 @@ class ArmSms:
         self._jp = np.zeros((3, 7))
         self._carry = np.zeros(3)
         self._carry_t = -1e9
+        self._still = False
         self._t = 0.0
         self._x = np.array(chain.fk(self._q()).position, dtype=np.float64)
         self._x_list: list[float] = self._x.tolist()
@@ -121,6 +123,20 @@ class ArmSms:
         palm = np.array(self._chain.fk(self._q()).position, dtype=np.float64)
         return ArmState(self._t, self.q, dq, palm, self._seq.index, self.idle)
 
+    @property
+    def settled(self) -> bool:
+        """Idle, with nothing carried left to fade, and the last step ended at rest
+        (`settle`): further steps would move it by next to nothing, until new targets come
+        (or the wrist moves the hand)."""
+        return (
+            self._still and self._seq.done and self._t - self._carry_t >= 6.0 * self._p.carry_time
+        )
+
+    def rest(self, dt: float) -> None:
+        """Advance the clock by dt without stepping (while `settled`: a step would move
+        nothing that matters)."""
+        self._t += dt
+
     def set_wrist(self, q_wrist: Array) -> None:
         """The forearm rotation and wrist angles (3,), as the wrist SMS has them."""
         self._full[ORIENTATION_JOINTS] = q_wrist
@@ -138,6 +154,7 @@ class ArmSms:
         self._x_list = self._x.tolist()
         self._carry_from(goals[0] if len(goals) else self._x)
         self._seq.load(goals, acc, win, coarticulated, self._x, self._dist, self._t)
+        self._still = False
 
     def step(self, dt: float) -> list[SmsEvent]:
         """Advance the loop by dt seconds; report what happened at the state it started from."""
@@ -149,6 +166,7 @@ class ArmSms:
         self._x = x
         self._x_list = x.tolist()
         self._jp = jp
+        before = self._filter.x.tolist() if self._seq.done else None
         events = self._seq.update(self._t, self._dist, x)
         leg = self._seq.leg(self._t)
         p = self._p
@@ -171,6 +189,7 @@ class ArmSms:
         if leg.movement is not None and dp > leg.movement.distance:
             self._seq.stretch(dp)
         f.step_clamped(cmd, dt, self._lo4_list, self._hi4_list)
+        self._still = before is not None and came_to_rest(before, f.x.tolist())
         self._t += dt
         return events
 

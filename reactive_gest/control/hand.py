@@ -24,6 +24,7 @@ from .errors import ControlError
 from .filter import JointFilter
 from .params import HandParams
 from .sequence import Sequencer
+from .settle import came_to_rest
 from .targets import ConfigurationTarget, SmsEvent
 
 Array = npt.NDArray[np.float64]
@@ -64,6 +65,7 @@ class HandSms:
         self._fingers: list[Movement] = []
         self._t = 0.0
         self._seq.load(np.zeros((0, 20)), [], [], False, q, self._dist, 0.0)
+        self._still = False
 
     @property
     def q(self) -> Array:
@@ -73,6 +75,17 @@ class HandSms:
     @property
     def idle(self) -> bool:
         return self._seq.done
+
+    @property
+    def settled(self) -> bool:
+        """Idle, and the last step ended at rest (`settle`): further steps would move
+        it by next to nothing, until new targets come."""
+        return self._still and self._seq.done
+
+    def rest(self, dt: float) -> None:
+        """Advance the clock by dt without stepping (while `settled`: a step would move
+        nothing that matters)."""
+        self._t += dt
 
     @property
     def t(self) -> float:
@@ -98,9 +111,11 @@ class HandSms:
             self._dist,
             self._t,
         )
+        self._still = False
 
     def step(self, dt: float) -> list[SmsEvent]:
         """Advance every finger by dt; report what happened at the state it started from."""
+        before = self._filter.x.tolist() if self._seq.done else None
         events = self._seq.update(self._t, self._dist)
         leg = self._seq.leg(self._t)
         loop = self._p.loop
@@ -119,6 +134,7 @@ class HandSms:
         f.step(qd, dt)
         f.clamp(self._chain.lower, self._chain.upper)
         self._couple()
+        self._still = before is not None and came_to_rest(before, self._filter.x.tolist())
         self._t += dt
         return events
 

@@ -33,6 +33,7 @@ from .limits import constraint_weights, damped_inverse_apply
 from .params import WristParams
 from .rotation import DirectionOf, hand_axes, rotation_error, target_rotation
 from .sequence import Sequencer
+from .settle import came_to_rest
 from .targets import OrientationTarget, SmsEvent
 from .wrist_command import absolute_command, relative_command, rotation_vector, target_frame
 
@@ -80,6 +81,7 @@ class WristSms:
         self._rot = np.asarray(chain.fk(self._full).rotation, dtype=np.float64)
         self._rot_list: list[list[float]] | None = None  # _rot as floats, once a step has it
         self._seq.load(np.zeros((0, 10)), [], [], False, self._goal_now(), self._dist, 0.0)
+        self._still = False
 
     @property
     def q(self) -> Array:
@@ -103,6 +105,17 @@ class WristSms:
     def rotation(self) -> Array:
         """The hand frame at the start of the last step (3, 3)."""
         return self._rot.copy()
+
+    @property
+    def settled(self) -> bool:
+        """Idle, and the last step ended at rest (`settle`): with the arm settled too,
+        further steps would move it by next to nothing, until new targets come."""
+        return self._still and self._seq.done
+
+    def rest(self, dt: float) -> None:
+        """Advance the clock by dt without stepping (while `settled` and the arm is too:
+        a step would move nothing that matters)."""
+        self._t += dt
 
     def set_targets(
         self, targets: Sequence[OrientationTarget], coarticulated: bool, arm_q: Array | None = None
@@ -129,6 +142,7 @@ class WristSms:
             self._dist,
             self._t,
         )
+        self._still = False
 
     def set_arm(self, arm_q: Array) -> None:
         """The arm's current posture (7,; joints 0-3 are read), as the arm SMS has it."""
@@ -147,6 +161,7 @@ class WristSms:
         self._rot = rotation
         current: list[list[float]] = rotation.tolist()
         self._rot_list = current
+        before = self._filter.x.tolist() if self._seq.done else None
         events = self._seq.update(self._t, self._dist)
         leg = self._seq.leg(self._t)
         loop = self._p.loop
@@ -177,6 +192,7 @@ class WristSms:
             cmd = relative_command(goal, q, v, leg.movement, self._bell, self._p)
         top = loop.max_speed
         f.step_clamped([min(max(c, -top), top) for c in cmd], dt, self._lo_list, self._hi_list)
+        self._still = before is not None and came_to_rest(before, f.x.tolist())
         self._t += dt
         return events
 
