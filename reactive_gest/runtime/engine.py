@@ -3,7 +3,8 @@
 The embedded default needs nothing started by hand: the broker listens on a private
 inproc address and every local module runs as a task of one task group. Give a broker
 address (ipc:// or tcp://) and ``remote`` names, and modules in other processes
-(`run_module_process`) join the same bus and, under the virtual clock, the same barrier.
+(`run_module_process`) join the same bus and, under the virtual clock, the same barrier;
+the local modules still meet on the private inproc address.
 """
 
 from __future__ import annotations
@@ -54,7 +55,7 @@ class Engine:
         if duplicates:
             raise ValueError(f"module names must be unique: {', '.join(duplicates)}")
         self.modules, self.clock = list(modules), clock
-        self._on_loop = broker is None if broker_on_loop is None else broker_on_loop
+        self._on_loop = True if broker_on_loop is None else broker_on_loop
         self._base = broker or f"inproc://bus-{uuid.uuid4().hex}"
         self._members = set(names)
         # under the virtual clock the barrier's fast path needs every member local; under
@@ -174,17 +175,22 @@ class Engine:
                 raise
 
     def _make_broker(self, ctx: zmq.asyncio.Context) -> Broker | LoopBroker:
-        """On the loop for the private inproc bus, a thread for an ipc/tcp address (unless
-        ``broker_on_loop`` says otherwise)."""
+        """On the engine's loop (the local modules then meet on a private inproc address,
+        other processes at ``broker``), unless ``broker_on_loop`` is False or CURVE is on:
+        then libzmq's proxy in a thread (where CURVE applies to every connection)."""
         address = BrokerAddress.parse(self._base)
         if self._on_loop and self._security is None:
-            return LoopBroker(ctx, address, hwm=self._hwm)
+            local = None
+            if not self._base.startswith("inproc://"):
+                local = BrokerAddress.parse(f"inproc://bus-{uuid.uuid4().hex}")
+            return LoopBroker(ctx, address, hwm=self._hwm, local=local)
         sync_ctx: zmq.Context[zmq.Socket[bytes]] = zmq.Context.shadow(ctx.underlying)
         return Broker(sync_ctx, address, hwm=self._hwm, security=self._security)
 
     def _endpoint(self, name: str) -> Endpoint:
         assert self._ctx is not None and self._broker is not None
-        ep = Endpoint(self._ctx, self._broker.address, name, hwm=self._hwm, security=self._security)
+        local = self._broker.local if isinstance(self._broker, LoopBroker) else self._broker.address
+        ep = Endpoint(self._ctx, local, name, hwm=self._hwm, security=self._security)
         self._endpoints.append(ep)
         return ep
 

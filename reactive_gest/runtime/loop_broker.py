@@ -4,6 +4,9 @@ When every socket of an inproc bus is serviced by one thread, no message wakes a
 thread. On a busy two-core machine each cross-thread wake-up may cost a context switch,
 more than forwarding the frames in Python: simulations ran 20-25% faster this way.
 Same sockets and rules as `Broker` (XSUB subscribed to everything, filtering at XPUB).
+A broker that listens on ipc or tcp for other processes also listens on a private inproc
+address for the engine's own modules (`local`): their messages then never leave the
+loop's thread (over loopback tcp, each message sent costs some 80 us of system calls).
 """
 
 from __future__ import annotations
@@ -34,6 +37,7 @@ class LoopBroker:
         *,
         hwm: int = DEFAULT_HWM,
         max_message_bytes: int = 4 * 1024 * 1024,
+        local: BrokerAddress | None = None,
     ) -> None:
         self._xsub = context.socket(zmq.XSUB)
         self._xpub = context.socket(zmq.XPUB)
@@ -45,13 +49,18 @@ class LoopBroker:
         try:
             self._xsub.bind(address.publish)
             self._xpub.bind(address.subscribe)
+            self.address = BrokerAddress(
+                self._xsub.getsockopt_string(zmq.LAST_ENDPOINT),
+                self._xpub.getsockopt_string(zmq.LAST_ENDPOINT),
+            )
+            if local is not None:
+                self._xsub.bind(local.publish)
+                self._xpub.bind(local.subscribe)
         except zmq.ZMQError as exc:
             self._close()
             raise OSError(f"broker cannot listen on {address}: {exc}") from None
-        self.address = BrokerAddress(
-            self._xsub.getsockopt_string(zmq.LAST_ENDPOINT),
-            self._xpub.getsockopt_string(zmq.LAST_ENDPOINT),
-        )
+        #: Where the engine's own modules connect (the same as `address` unless given).
+        self.local = local or self.address
         self._in: zmq.Socket[bytes] = zmq.Socket.shadow(self._xsub.underlying)
         self._out: zmq.Socket[bytes] = zmq.Socket.shadow(self._xpub.underlying)
         self._in.send(b"\x01")  # subscribe to everything, upstream
