@@ -29,21 +29,40 @@ class PoseModule(Module):
         self.avatar = avatar
         self.q = np.array(avatar.rest_q, dtype=np.float64)
         self.t = 0.0
-        self._slots: dict[str, list[int]] = {}
+        self._slots: dict[str, slice | list[int]] = {}
+        self._sizes: dict[str, int] = {}
         for side in ("left", "right"):
-            self._slots[f"{side}-arm"] = list(avatar.arm_indices(side))
-            self._slots[f"{side}-hand"] = list(avatar.hand_indices(side))
+            for chain, idx in (
+                (f"{side}-arm", avatar.arm_indices(side)),
+                (f"{side}-hand", avatar.hand_indices(side)),
+            ):
+                self._slots[chain] = _as_slice(list(idx))
+                self._sizes[chain] = len(idx)
+        self._pose = avatar.apply_mimic(self.q)
+        self._changed = False
 
     async def on_message(self, topic: str, message: Any) -> None:
         if not isinstance(message, ChainState):
             return
         slots = self._slots.get(message.chain)
         q = np.asarray(message.q, dtype=np.float64)
-        if slots is None or q.shape != (len(slots),) or not np.all(np.isfinite(q)):
+        if slots is None or q.shape != (self._sizes[message.chain],):
+            return
+        if not np.isfinite(q).all():
             return
         self.q[slots] = q
         self.t = max(self.t, message.t)
+        self._changed = True
 
     async def on_tick(self, tick: Tick) -> None:
-        q = self.avatar.apply_mimic(self.q)
-        self.publish(topics.POSE, PoseFrame(t=tick.t, seq=tick.index, q=q))
+        if self._changed:  # chains publish only when they move: most ticks change little
+            self._pose = self.avatar.apply_mimic(self.q)
+            self._changed = False
+        self.publish(topics.POSE, PoseFrame(t=tick.t, seq=tick.index, q=self._pose))
+
+
+def _as_slice(indices: list[int]) -> slice | list[int]:
+    """A run of consecutive indices as a slice (a view, cheaper to assign than a list)."""
+    if indices and indices == list(range(indices[0], indices[0] + len(indices))):
+        return slice(indices[0], indices[0] + len(indices))
+    return indices

@@ -21,7 +21,7 @@ class RecorderModule(Module):
     """Subscribes to `pose` and `event`; never ticks."""
 
     subscriptions = (topics.POSE, topics.EVENT)
-    ticks = False
+    receives_ticks = False
 
     def __init__(self, avatar: Avatar, name: str = "recorder") -> None:
         super().__init__(name)

@@ -123,9 +123,21 @@ class Avatar(ReadOnly):
     def apply_mimic(self, q: Arr) -> Arr:
         """q with every mimic joint set from its source (works on (J,) and (N, J))."""
         out = np.array(q, dtype=np.float64)
-        for name, m in self.mimic.items():
-            out[..., self._index[name]] = m.multiplier * out[..., self._index[m.source]] + m.offset
+        dst, src, mult, off = self._mimic_arrays
+        if dst.size:  # one pass: no source is itself a mimic joint (checked when built)
+            out[..., dst] = mult * out[..., src] + off
         return out
+
+    @cached_property
+    def _mimic_arrays(self) -> tuple[NDArray[np.intp], NDArray[np.intp], Arr, Arr]:
+        dst = [self._index[name] for name in self.mimic]
+        src = [self._index[m.source] for m in self.mimic.values()]
+        if set(dst) & set(src):
+            raise AvatarError(f"{self.source}: a mimic joint follows another mimic joint")
+        mult = [m.multiplier for m in self.mimic.values()]
+        off = [m.offset for m in self.mimic.values()]
+        return (np.array(dst, dtype=np.intp), np.array(src, dtype=np.intp),
+                np.array(mult, dtype=np.float64), np.array(off, dtype=np.float64))  # fmt: skip
 
     @cached_property
     def rest_q(self) -> Arr:

@@ -32,7 +32,7 @@ ZERO_COPY_BYTES = 64 * 1024
 MAX_CACHED_TOPICS = 1024
 _MORE = int(zmq.NOBLOCK | zmq.SNDMORE)
 _LAST = int(zmq.NOBLOCK)
-_EVENTS, _POLLIN, _RCVMORE = int(zmq.EVENTS), int(zmq.POLLIN), int(zmq.RCVMORE)
+_EVENTS, _POLLIN = int(zmq.EVENTS), int(zmq.POLLIN)
 _STAMP_ENC = msgspec.msgpack.Encoder()
 _STAMP_DEC = msgspec.msgpack.Decoder(tuple[str, int, int])
 
@@ -143,15 +143,19 @@ class Endpoint:
         return out
 
     def _drain(self, out: list[Incoming]) -> None:
-        """Frame by frame with int options: no raised `zmq.Again` at the end, no enums
-        (together a third of the cost of ``recv_multipart(NOBLOCK)`` in a loop)."""
+        """Frame by frame: one look at the socket's events per message, and each frame's
+        `more` flag read from the frame, not asked of the socket (every socket option
+        read costs a lookup in pyzmq's enum; together half the cost of
+        ``recv_multipart(NOBLOCK)`` in a loop)."""
         get, recv = self._sub_sync.get, self._sub_sync.recv
         for _ in range(MAX_DRAIN):
             if not cast(int, get(_EVENTS)) & _POLLIN:
                 return
-            frames = [recv(_LAST)]
-            while get(_RCVMORE):
-                frames.append(recv(_LAST))
+            frame = recv(_LAST, copy=False)
+            frames = [frame.bytes]
+            while frame.more:
+                frame = recv(_LAST, copy=False)
+                frames.append(frame.bytes)
             self._accept(frames, out)
 
     def _accept(self, frames: list[bytes], out: list[Incoming]) -> None:

@@ -23,6 +23,9 @@ from .errors import JoinFailed, ModuleFailed, Stalled
 from .wiring import wire
 
 ENGINE = "engine"
+#: Under the virtual clock's fast path, the ticks run between two turns of the event loop
+#: (a tick there takes well under a millisecond; a turn costs about a tenth of one).
+YIELD_EVERY = 8
 
 
 class Coordinator:
@@ -103,7 +106,7 @@ class Coordinator:
 
     async def _drive(self, driver: LocalDriver, tick: ctl.Tick) -> None:
         """Let ``driver`` run ``tick`` on the local members and take their ends of tick."""
-        if self.virtual:
+        if self.virtual and tick.index % YIELD_EVERY == 0:
             await asyncio.sleep(0)  # the loop stays responsive (taps, signals)
         done = await driver.tick(tick)
         self._counts.update(driver.take_counts())

@@ -66,6 +66,11 @@ class Scheduler:
     parent: dict[str, str] = field(init=False)
     state: dict[str, _State] = field(init=False)
     holder: dict[Chain, str] = field(init=False, default_factory=dict)
+    #: Bumped whenever a part starts, ends or is reset: the parts that may start (not
+    #: started, parent running) change only then, so `advance` need not look at all.
+    _changes: int = field(init=False, default=0)
+    _waiting_at: int = field(init=False, default=-1)
+    _waiting_list: list[tuple[int, str, Part]] = field(init=False, default_factory=list)
 
     def __post_init__(self) -> None:
         self.parts = self.score.by_key()
@@ -77,17 +82,42 @@ class Scheduler:
         return self.state[self.score.root].ended is not None
 
     def advance(self, t: float) -> list[Action]:
-        """Fire every trigger due at `t` (call once per tick)."""
+        """Fire every trigger due at `t` (call once per tick).
+
+        Passes over the parts in score order until none starts, as if looking at every
+        part, but only at those that may start (`_waiting`); after a start, the pass goes
+        on from the part that started, over the parts that may start now."""
         out: list[Action] = []
         progress = True
         while progress:
             progress = False
-            for key, part in self.parts.items():
-                st = self.state[key]
-                if st.started is None and self._armed(key) and self._fired(part, t):
-                    out += self._start(part, t)
-                    progress = True
+            reached, again = -1, True
+            while again:
+                again = False
+                waiting, seen = self._waiting(), self._changes
+                for index, key, part in waiting:
+                    if index <= reached:
+                        continue
+                    reached = index
+                    st = self.state[key]
+                    if st.started is None and self._armed(key) and self._fired(part, t):
+                        out += self._start(part, t)
+                        progress = True
+                        if self._changes != seen:
+                            again = True
+                            break
         return out
+
+    def _waiting(self) -> list[tuple[int, str, Part]]:
+        """The parts not started whose parent runs, in score order (kept until a change)."""
+        if self._waiting_at != self._changes:
+            self._waiting_list = [
+                (i, key, part)
+                for i, (key, part) in enumerate(self.parts.items())
+                if self.state[key].started is None and self._armed(key)
+            ]
+            self._waiting_at = self._changes
+        return self._waiting_list
 
     def target_done(self, chain: Chain, leaf: str, index: int, t: float) -> list[Action]:
         """A chain reports target `index` of `leaf` reached (or out of reach)."""
@@ -129,6 +159,7 @@ class Scheduler:
     def _start(self, part: Part, t: float) -> list[Action]:
         st = self.state[part.key]
         st.started, st.ended, st.run = t, None, 0
+        self._changes += 1
         out: list[Action] = [PartEvent("started", part.key, part.name, part.arm, t)]
         return out + self._begin_run(part, t)
 
@@ -158,6 +189,7 @@ class Scheduler:
         if st.ended is not None:
             return []
         st.ended = t
+        self._changes += 1
         out: list[Action] = []
         for child in part.children:  # a part cut short ends what it still runs
             if self.state[child].started is not None:
@@ -177,6 +209,7 @@ class Scheduler:
         return all(self.state[c].ended is not None for c in self.parts[key].children)
 
     def _reset_children(self, part: Part) -> None:
+        self._changes += 1
         stack = list(part.children)
         while stack:
             key = stack.pop()

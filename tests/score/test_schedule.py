@@ -2,6 +2,10 @@
 
 from __future__ import annotations
 
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from score.score_strategies import scores
+
 from reactive_gest.score.model import (
     AfterEnd,
     AfterStart,
@@ -142,3 +146,52 @@ def test_a_leaf_that_takes_a_busy_chain_preempts_it() -> None:
     p = Player(score, delay=1.0)
     p.run()
     assert p.time_of("ended", "a") == p.time_of("started", "b")
+
+
+class _EveryPartScheduler(Scheduler):
+    """The scheduler as it was first written: `advance` looks at every part each pass."""
+
+    def advance(self, t: float) -> list:  # type: ignore[override]
+        out: list = []
+        progress = True
+        while progress:
+            progress = False
+            for key, part in self.parts.items():
+                if self.state[key].started is None and self._armed(key) and self._fired(part, t):
+                    out += self._start(part, t)
+                    progress = True
+        return out
+
+
+def _actions(scheduler: Scheduler, delay: float) -> list[tuple[object, ...]]:
+    """Every action in order, driven like `Player` (each track reached after `delay`)."""
+    log: list[tuple[object, ...]] = []
+    pending: list[tuple[float, Dispatch]] = []
+
+    def take(actions: list, t: float) -> None:
+        nonlocal pending
+        for a in actions:
+            if isinstance(a, PartEvent):
+                log.append((a.kind, a.key, round(a.t, 6)))
+            else:
+                log.append(("dispatch", a.chain, a.leaf, a.first, round(t, 6)))
+                pending = [(due, d) for due, d in pending if d.chain != a.chain]
+                pending.append((t + delay, a))
+
+    t = 0.0
+    while not scheduler.done and t < 20.0:
+        take(scheduler.advance(t), t)
+        due = [(d_t, d) for d_t, d in pending if d_t <= t + 1e-9]
+        pending = [p for p in pending if p not in due]
+        for _, d in due:
+            take(scheduler.target_done(d.chain, d.leaf, d.first + len(d.targets) - 1, t), t)
+        t = round(t + 0.01, 9)
+    return log
+
+
+@settings(max_examples=150, deadline=None)
+@given(scores(max_parts=12), st.sampled_from([0.0, 0.03, 0.25]))
+def test_advance_fires_what_a_look_at_every_part_fires_in_the_same_order(
+    score: Score, delay: float
+) -> None:
+    assert _actions(Scheduler(score), delay) == _actions(_EveryPartScheduler(score), delay)
