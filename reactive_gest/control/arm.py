@@ -32,6 +32,7 @@ from .errors import ControlError
 from .filter import FloatFilter
 from .params import ArmParams
 from .sequence import Sequencer
+from .settle import came_to_rest
 from .targets import PositionTarget, SmsEvent
 
 Array = npt.NDArray[np.float64]
@@ -99,6 +100,7 @@ class ArmSms:
         self._jp: Rows = ((0.0,) * 7,) * 3
         self._carry: list[float] = [0.0, 0.0, 0.0]
         self._carry_t = -1e9
+        self._still = False
         self._t = 0.0
         self._x_list: Floats = tuple(np.asarray(chain.fk(q).position, dtype=np.float64).tolist())
         self._seq.load(np.zeros((0, 3)), [], [], False, self._x(), self._dist, 0.0)
@@ -136,6 +138,20 @@ class ArmSms:
         palm = np.array(self._chain.fk(q).position, dtype=np.float64)
         return ArmState(self._t, q, dq, palm, self._seq.index, self.idle)
 
+    @property
+    def settled(self) -> bool:
+        """Idle, with nothing carried left to fade, and the last step ended at rest
+        (`settle`): further steps would move it by next to nothing, until new targets come
+        (or the wrist moves the hand)."""
+        return (
+            self._still and self._seq.done and self._t - self._carry_t >= 6.0 * self._p.carry_time
+        )
+
+    def rest(self, dt: float) -> None:
+        """Advance the clock by dt without stepping (while `settled`: a step would move
+        nothing that matters)."""
+        self._t += dt
+
     def set_wrist(self, q_wrist: Array) -> None:
         """The forearm rotation and wrist angles (3,), as the wrist SMS has them."""
         self._wrist = np.broadcast_to(np.asarray(q_wrist, dtype=np.float64), (3,)).tolist()
@@ -157,6 +173,7 @@ class ArmSms:
         here = self._x()
         self._carry_from(goals[0] if len(goals) else here)
         self._seq.load(goals, acc, win, coarticulated, here, self._dist, self._t)
+        self._still = False
 
     def step(self, dt: float) -> list[SmsEvent]:
         """Advance the loop by dt seconds; report what happened at the state it started from."""
@@ -174,10 +191,11 @@ class ArmSms:
         least the 4 columns of joints 0-3); both are kept, not copied (do not change them)."""
         self._x_list = x
         self._jp = jp
+        f = self._filter
+        before = f.state if self._seq.done else None
         events = self._seq.update(self._t, self._dist, x)
         leg = self._seq.leg(self._t)
         p = self._p
-        f = self._filter
         age = self._t - self._carry_t
         fade = math.exp(-age / p.carry_time) if age < 6.0 * p.carry_time else 0.0
         goal: list[float] = leg.goal.tolist()
@@ -197,6 +215,7 @@ class ArmSms:
         if leg.movement is not None and dp > leg.movement.distance:
             self._seq.stretch(dp)
         f.step_clamped(cmd, dt, self._lo4_list, self._hi4_list)
+        self._still = before is not None and came_to_rest(before, f.state)
         self._t += dt
         return events
 

@@ -155,6 +155,11 @@ class FloatFilter:
         self._dt = -1.0
         self._coef = (0.0,) * 9
 
+    @property
+    def state(self) -> tuple[list[float], list[float], list[float]]:
+        """The rows q, v, a (the lists themselves: a step replaces them, never changes them)."""
+        return self.q, self.v, self.a
+
     def _for(self, dt: float) -> None:
         c = coefficients(self._omega, dt)
         qw, ww, aw = c.q_w, c.w_w, c.a_w

@@ -25,6 +25,7 @@ from .errors import ControlError
 from .filter import JointFilter
 from .params import HandParams
 from .sequence import Leg, Sequencer
+from .settle import came_to_rest
 from .targets import ConfigurationTarget, SmsEvent
 
 Array = npt.NDArray[np.float64]
@@ -65,6 +66,7 @@ class HandSms:
         self._fingers: list[Movement] = []
         self._t = 0.0
         self._seq.load(np.zeros((0, 20)), [], [], False, q, self._dist, 0.0)
+        self._still = False
 
     @property
     def q(self) -> Array:
@@ -74,6 +76,17 @@ class HandSms:
     @property
     def idle(self) -> bool:
         return self._seq.done
+
+    @property
+    def settled(self) -> bool:
+        """Idle, and the last step ended at rest (`settle`): further steps would move
+        it by next to nothing, until new targets come."""
+        return self._still and self._seq.done
+
+    def rest(self, dt: float) -> None:
+        """Advance the clock by dt without stepping (while `settled`: a step would move
+        nothing that matters)."""
+        self._t += dt
 
     @property
     def t(self) -> float:
@@ -99,9 +112,11 @@ class HandSms:
             self._dist,
             self._t,
         )
+        self._still = False
 
     def step(self, dt: float) -> list[SmsEvent]:
         """Advance every finger by dt; report what happened at the state it started from."""
+        before = self._filter.x.tolist() if self._seq.done else None
         events, qd = self._command()
         loop = self._p.loop
         # the mimic joints' commands do not matter: each joint's filter is its own, and
@@ -112,6 +127,7 @@ class HandSms:
         f.step(qd, dt)
         f.clamp(self._chain.lower, self._chain.upper)
         self._couple()
+        self._still = before is not None and came_to_rest(before, self._filter.x.tolist())
         self._t += dt
         return events
 
@@ -190,6 +206,7 @@ class HandPair:
     def step(self, dt: float) -> tuple[list[SmsEvent], list[SmsEvent]]:
         """Advance both hands by dt; each hand's events, as its own `step` gives them."""
         left, right = self._hands
+        before = [h._filter.x.tolist() if h._seq.done else None for h in self._hands]
         events_left, leg_left = left._leg()
         events_right, leg_right = right._leg()
         f = self._filter
@@ -213,6 +230,7 @@ class HandPair:
         if self._offsets:  # in place, on the shared state
             left._couple_offsets()
             right._couple_offsets()
-        left._t += dt
-        right._t += dt
+        for hand, rows in zip(self._hands, before, strict=True):
+            hand._still = rows is not None and came_to_rest(rows, hand._filter.x.tolist())
+            hand._t += dt
         return events_left, events_right

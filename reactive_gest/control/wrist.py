@@ -33,6 +33,7 @@ from .limits import constraint_weights, damped_inverse_apply
 from .params import WristParams
 from .rotation import DirectionOf, hand_axes, rotation_error, target_rotation
 from .sequence import Sequencer
+from .settle import came_to_rest
 from .targets import OrientationTarget, SmsEvent
 from .wrist_command import (
     Mat,
@@ -93,6 +94,7 @@ class WristSms:
         self._rot: Rows = np.asarray(chain.fk(full).rotation, dtype=np.float64).tolist()
         self._hand = self._frame(self._rot)
         self._seq.load(np.zeros((0, 10)), [], [], False, self._goal_now(), self._dist, 0.0)
+        self._still = False
 
     @property
     def q(self) -> Array:
@@ -122,6 +124,17 @@ class WristSms:
         """The hand frame at the start of the last step (3, 3)."""
         return np.array(self._rot, dtype=np.float64)
 
+    @property
+    def settled(self) -> bool:
+        """Idle, and the last step ended at rest (`settle`): with the arm settled too,
+        further steps would move it by next to nothing, until new targets come."""
+        return self._still and self._seq.done
+
+    def rest(self, dt: float) -> None:
+        """Advance the clock by dt without stepping (while `settled` and the arm is too:
+        a step would move nothing that matters)."""
+        self._t += dt
+
     def set_targets(
         self, targets: Sequence[OrientationTarget], coarticulated: bool, arm_q: Array | None = None
     ) -> None:
@@ -147,6 +160,7 @@ class WristSms:
             self._dist,
             self._t,
         )
+        self._still = False
 
     def set_arm(self, arm_q: Array) -> None:
         """The arm's current posture (7,; joints 0-3 are read), as the arm SMS has it."""
@@ -172,10 +186,11 @@ class WristSms:
         Jacobian (7 columns); both are kept, not copied (do not change them)."""
         self._rot = rotation
         self._hand = self._frame(rotation)
+        f = self._filter
+        before = f.state if self._seq.done else None
         events = self._seq.update(self._t, self._dist)
         leg = self._seq.leg(self._t)
         loop = self._p.loop
-        f = self._filter
         arm_now = self._arm
         if self._arm_seen:
             n0, n1, n2, n3 = arm_now
@@ -200,6 +215,7 @@ class WristSms:
         else:
             cmd = relative_command(goal, q, v, leg.movement, self._bell, self._p)
         f.step_clamped(cmd, dt, self._lo_list, self._hi_list, loop.max_speed)
+        self._still = before is not None and came_to_rest(before, f.state)
         self._t += dt
         return events
 

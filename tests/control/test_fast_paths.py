@@ -45,7 +45,7 @@ def test_a_hand_pair_moves_both_hands_as_their_own_steps_do(
     _give(paired, left, right, co)
     _give(single, left, right, co)
     pair = HandPair(*paired)
-    for k in range(90):
+    for k in range(140):  # long enough for a hand given one target to settle (about 100)
         if k == alone_at:
             assert paired[0].step(0.01) == single[0].step(0.01)
             continue
@@ -56,7 +56,7 @@ def test_a_hand_pair_moves_both_hands_as_their_own_steps_do(
         ]
         for a, b in zip(paired, single, strict=True):
             assert np.allclose(a.q, b.q, rtol=0.0, atol=1e-12)
-            assert a.idle == b.idle
+            assert (a.idle, a.settled) == (b.idle, b.settled)
 
 
 @settings(max_examples=40, deadline=None)
