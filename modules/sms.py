@@ -19,6 +19,7 @@ import numpy as np
 from ..avatar import Avatar, Side, metacarpus_direction, palm_normal
 from ..control.arm import ArmSms
 from ..control.avatar_sms import AvatarParams, hand_chain
+from ..control.chain import arm_kinematics_floats
 from ..control.hand import HandSms
 from ..control.wrist import WristSms
 from ..protocols import topics
@@ -81,13 +82,13 @@ class _SmsModule(Module):
             ),
         )
 
-    def _state(self, chain: str, q: np.ndarray, t: float) -> None:
+    def _state(self, chain: str, q: list[float], t: float) -> None:
         """Publish the chain's angles if they differ from the last ones published."""
-        now = q.tolist()
-        if now == self._last:
+        if q == self._last:
             return
-        self._last = now
-        self.publish(topics.state(chain), ChainState(chain=chain, t=t, seq=self.seq, q=q))
+        self._last = list(q)
+        state = ChainState(chain=chain, t=t, seq=self.seq, q=np.array(q, dtype=np.float64))
+        self.publish(topics.state(chain), state)
         self.seq += 1
 
 
@@ -121,19 +122,18 @@ class ArmModule(_SmsModule):
             arm.rest(tick.dt)
             wrist.rest(tick.dt)
             return
-        arm.set_wrist(wrist.q)
-        q = arm.q
-        pose = self.chain.fk(q)
-        jp, jw = self.chain.jacobians(q)
-        wrist.set_arm(q)
-        arm_events = arm.step_with(tick.dt, pose.position, jp)
-        wrist_events = wrist.step_with(tick.dt, pose.rotation, jw)
-        arm.set_wrist(wrist.q)
+        arm.set_wrist_floats(wrist.q_floats)
+        q = arm.q_floats
+        x, rotation, jp, jw = arm_kinematics_floats(self.chain, q)
+        wrist.set_arm_floats(q)
+        arm_events = arm.step_floats(tick.dt, x, jp)
+        wrist_events = wrist.step_floats(tick.dt, rotation, jw)
+        arm.set_wrist_floats(wrist.q_floats)
         t = tick.t + tick.dt
         name_arm, name_wrist = f"{self.side}-arm", f"{self.side}-wrist"
         self._publish_events(name_arm, self.feeders[name_arm].events(arm_events), t)
         self._publish_events(name_wrist, self.feeders[name_wrist].events(wrist_events), t)
-        self._state(name_arm, arm.q, t)
+        self._state(name_arm, arm.q_floats, t)
 
 
 class HandModule(_SmsModule):
@@ -161,4 +161,4 @@ class HandModule(_SmsModule):
         t = tick.t + tick.dt
         name = f"{self.side}-hand"
         self._publish_events(name, self.feeder.events(events), t)
-        self._state(name, self.hand.q, t)
+        self._state(name, self.hand.q.tolist(), t)
