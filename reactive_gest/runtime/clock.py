@@ -1,21 +1,19 @@
 """One clock for every module: a real-time clock and a virtual one, with the same ticks.
 
 Modules see only `Tick` (index, t = index / rate): the same module code runs under both.
-The real-time clock is one master task: it sleeps until shortly before each deadline and
-then spins (yielding to the loop) to it. The sleep is a ``time.sleep`` on a helper thread
-(the loop's own timers wake about 2 ms late here: epoll rounds up to whole milliseconds),
-and the spin margin adapts to how late those sleeps have been.
+The real-time clock is one master task that awaits each deadline; how it wakes (a kernel
+timer fd, or sleep then spin where there is none) is in `timer.py`.
 """
 
 from __future__ import annotations
 
-import asyncio
 import time
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from typing import Literal, Protocol
 
 import numpy as np
+
+from .timer import SleepSpinWaker, TimerFdWaker, TimerKind, Waker
 
 MIN_RATE_HZ = 1.0
 MAX_RATE_HZ = 10_000.0
@@ -90,51 +88,96 @@ class VirtualClock:
     def lateness(self) -> Lateness:
         return Lateness(0, 0.0, 0.0, 0.0, 0)
 
+    def close(self) -> None:
+        pass
+
 
 class RealTimeClock:
-    """Wall-clock ticks: sleep, then spin to the deadline; missed ticks are skipped."""
+    """Wall-clock ticks, never early; missed ticks are skipped (``t`` stays wall time).
+
+    ``timer`` says how it wakes: ``"timerfd"`` (Linux: a kernel timer fd read by the
+    running loop, no spinning) or ``"sleep-spin"`` (elsewhere: a helper thread's sleep,
+    then a spin to the deadline). ``"auto"`` takes the first that works here. Call
+    ``close()`` when done (the fd is also closed when the clock is collected).
+    """
 
     kind: Literal["real"] = "real"
 
-    def __init__(self, rate_hz: float, *, spin_min: float = 2e-4, spin_max: float = 1.5e-3) -> None:
+    def __init__(
+        self,
+        rate_hz: float,
+        *,
+        spin_min: float = 2e-4,
+        spin_max: float = 1.5e-3,
+        timer: Literal["auto", "timerfd", "sleep-spin"] = "auto",
+    ) -> None:
         self.rate_hz = _check_rate(rate_hz)
-        self._spin_min, self._spin_max = spin_min, spin_max
-        self._spin = spin_max
+        self._spin = (spin_min, spin_max)
+        self._waker = self._make_waker(timer)
         self._t0 = time.perf_counter()
         self._late = np.zeros(_WINDOW)
-        self._over = np.zeros(_WINDOW)
         self._n = 0
         self._skipped = 0
-        self._sleeper = ThreadPoolExecutor(1, thread_name_prefix="clock")
+        self._waiting = False
+        self._closed = False
+
+    def _make_waker(self, timer: str) -> Waker:
+        if timer not in ("auto", "timerfd", "sleep-spin"):
+            raise ValueError(f"unknown clock timer {timer!r} (auto, timerfd or sleep-spin)")
+        if timer != "sleep-spin":
+            try:
+                return TimerFdWaker()
+            except OSError as exc:
+                if timer == "timerfd":
+                    raise ValueError(f"no timer fd on this system: {exc}") from exc
+        return SleepSpinWaker(*self._spin)
+
+    @property
+    def timer(self) -> TimerKind:
+        """How this clock wakes: ``"timerfd"`` or ``"sleep-spin"``."""
+        return self._waker.kind
+
+    @property
+    def t0(self) -> float:
+        """The ``time.perf_counter()`` time of tick 0 (CLOCK_MONOTONIC on Linux)."""
+        return self._t0
 
     def start(self) -> None:
         self._t0 = time.perf_counter()
 
     async def wait(self, index: int) -> int:
-        period = 1.0 / self.rate_hz
+        if self._closed:
+            raise RuntimeError("the real-time clock is closed")
+        if self._waiting:
+            raise RuntimeError("the real-time clock is already being waited on by another task")
+        self._waiting = True
+        try:
+            return await self._wait(index)
+        finally:
+            self._waiting = False
+
+    async def _wait(self, index: int) -> int:
         now = time.perf_counter()
         behind = int((now - self._t0) * self.rate_hz) - index
         if behind >= 1:
             self._skipped += behind
             index += behind
-        deadline = self._t0 + index * period
-        nap = deadline - now - self._spin
-        if nap > 0:
-            await asyncio.get_running_loop().run_in_executor(self._sleeper, time.sleep, nap)
-            self._over[self._n % _WINDOW] = time.perf_counter() - (now + nap)
-        while time.perf_counter() < deadline:
-            await asyncio.sleep(0)
+        deadline = self._t0 + index / self.rate_hz
+        if now < deadline:
+            try:
+                await self._waker.until(deadline)
+            except NotImplementedError:  # a loop without add_reader: fall back for good
+                self._waker.close()
+                self._waker = SleepSpinWaker(*self._spin)
+                await self._waker.until(deadline)
         self._late[self._n % _WINDOW] = time.perf_counter() - deadline
         self._n += 1
-        if self._n % 64 == 0:
-            self._adapt()
         return index
 
-    def _adapt(self) -> None:
-        """Spin for the 99th percentile of recent oversleeping, plus a little."""
-        n = min(self._n, _WINDOW)
-        want = float(np.percentile(self._over[:n], 99)) + 1e-4
-        self._spin = min(self._spin_max, max(self._spin_min, want))
+    def close(self) -> None:
+        """Release the timer (fd, or helper thread); the clock cannot wait afterwards."""
+        self._closed = True
+        self._waker.close()
 
     def lateness(self) -> Lateness:
         n = min(self._n, _WINDOW)
