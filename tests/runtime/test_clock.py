@@ -7,13 +7,14 @@ sleep-then-spin fallback): the engine must behave the same whichever one a syste
 from __future__ import annotations
 
 import asyncio
+import contextlib
 import gc
 import os
 import sys
 import time
 
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from reactive_gest.runtime import RealTimeClock, Tick, VirtualClock
@@ -22,8 +23,14 @@ linux_only = pytest.mark.skipif(not sys.platform.startswith("linux"), reason="ti
 TIMERS = [pytest.param("timerfd", marks=linux_only), "sleep-spin"]
 
 
-def open_fds() -> int:
-    return len(os.listdir("/proc/self/fd"))
+def open_timer_fds() -> int:
+    """Timer fds this process holds (other tests' sockets and threads come and go)."""
+    gc.collect()  # what earlier tests left unreachable goes now, not in the middle of a test
+    count = 0
+    for name in os.listdir("/proc/self/fd"):
+        with contextlib.suppress(OSError):  # closed meanwhile (the listing's own fd, ...)
+            count += os.readlink(f"/proc/self/fd/{name}") == "anon_inode:[timerfd]"
+    return count
 
 
 @given(st.integers(-1, 10**7), st.sampled_from([25.0, 100.0, 120.0, 1000.0]))
@@ -81,6 +88,25 @@ def test_waits_ahead_repeated_and_behind_return_the_due_tick_never_early(timer: 
         # ahead: exactly the tick asked for, unless it was a whole period overdue by then
         assert index == asked or (index > asked and elapsed >= (asked + 1) / 200.0)
     assert got[3][1] >= 6 and got[5][1] >= 9  # behind: the latest due tick instead
+
+
+@pytest.mark.parametrize("timer", TIMERS)
+@settings(max_examples=25, deadline=None)
+@given(asked=st.lists(st.integers(-3, 40), min_size=1, max_size=8))
+def test_any_sequence_of_waits_is_never_early_and_counts_what_it_skips(
+    timer: str, asked: list[int]
+) -> None:
+    rate = 10_000.0  # short waits: the whole sequence takes at most a few milliseconds
+    clock = RealTimeClock(rate, timer=timer)  # type: ignore[arg-type]
+    got = asyncio.run(run_ticks(clock, asked))
+    clock.close()
+    jumped = 0
+    for k, index, elapsed in got:
+        assert elapsed >= index / rate
+        assert index == k or (index > k and elapsed >= (k + 1) / rate)
+        jumped += index - k
+    assert clock.lateness().count == len(asked)
+    assert clock.lateness().skipped == jumped
 
 
 @pytest.mark.parametrize("timer", TIMERS)
@@ -161,15 +187,15 @@ def test_two_tasks_cannot_wait_on_one_clock(timer: str) -> None:
 
 @linux_only
 def test_linux_clocks_wake_on_a_timer_fd_and_close_it() -> None:
-    before = open_fds()
+    before = open_timer_fds()
     clocks = [RealTimeClock(1000.0) for _ in range(8)]
     assert {clock.timer for clock in clocks} == {"timerfd"}
-    assert open_fds() == before + 8
+    assert open_timer_fds() == before + 8
     for clock in clocks:
         asyncio.run(run_ticks(clock, [0, 1, 2]))
         clock.close()
         clock.close()  # closing twice is fine
-    assert open_fds() == before
+    assert open_timer_fds() == before
     with pytest.raises(RuntimeError, match="closed"):
         asyncio.run(clocks[0].wait(0))
 
@@ -177,21 +203,19 @@ def test_linux_clocks_wake_on_a_timer_fd_and_close_it() -> None:
 @linux_only
 def test_a_clock_never_closed_releases_its_fd_when_collected() -> None:
     """Also from the loop: a stale fd number left in its selector would break the next one."""
-    before = open_fds()
+    before = open_timer_fds()
 
     async def one_clock() -> list[tuple[int, int, float]]:
         clock = RealTimeClock(1000.0)
         return await run_ticks(clock, [0, 1])  # registered with this loop, then dropped
 
     async def main() -> None:
-        in_loop = open_fds()  # with the loop's own selector and self-pipe
         for _ in range(3):  # the same fd number comes back each time
             assert len(await one_clock()) == 2
-            gc.collect()
-            assert open_fds() == in_loop
+            assert open_timer_fds() == before
 
     asyncio.run(main())
-    assert open_fds() == before
+    assert open_timer_fds() == before
 
 
 def test_a_timer_fd_can_be_asked_for_and_an_unknown_timer_is_refused() -> None:
