@@ -108,7 +108,7 @@ async def measure(rate: float, trials: int) -> dict[str, Any]:
     async with service:
         text = (ROOT / "examples" / "thanks.qsl").read_text()
         service.gateway.submit(Load(text=text, name="thanks.qsl"))
-        t0 = service.clock._t0  # the monotonic time of tick 0 (same clock as the client's)
+        t0 = service.clock.t0  # the monotonic time of tick 0 (same clock as the client's)
         out: Any = mp.get_context("spawn").Queue()
         args = (service.addresses.commands, service.addresses.streams, t0, rate, trials, out)
         proc = mp.get_context("spawn").Process(target=client, args=args)

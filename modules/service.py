@@ -124,4 +124,7 @@ class Service:
     async def __aexit__(
         self, et: type[BaseException] | None, ev: BaseException | None, tb: TracebackType | None
     ) -> None:
-        await self.engine.__aexit__(et, ev, tb)
+        try:
+            await self.engine.__aexit__(et, ev, tb)
+        finally:
+            self.clock.close()  # its timer fd (lateness can still be read)

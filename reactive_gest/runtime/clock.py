@@ -64,6 +64,9 @@ class Clock(Protocol):
 
     def lateness(self) -> Lateness: ...
 
+    def close(self) -> None:
+        """Release what the clock holds (a timer fd); it cannot wait afterwards."""
+
 
 def _check_rate(rate_hz: float) -> float:
     if not MIN_RATE_HZ <= rate_hz <= MAX_RATE_HZ:
