@@ -265,14 +265,17 @@ class ModuleRunner:
     async def _virtual_tick(self, tick: ctl.Tick) -> None:
         self.ep.tick = tick.index
         self.module.tick = Tick(tick.index, self._rate)
-        batch = sorted(self._inbox.pop(tick.index - 1, []), key=lambda i: (i.src, i.seq))
-        for inc in batch:
-            await self._call("on_message", self.module.on_message(inc.topic, inc.message))
+        batch = self._inbox.pop(tick.index - 1, None)
+        if batch:
+            batch.sort(key=_stamp_order)
+            for inc in batch:
+                await self._call("on_message", self.module.on_message(inc.topic, inc.message))
         await self._run_tick(tick.index)
 
     async def _run_tick(self, index: int) -> None:
         self.ep.tick = index
-        self.module.tick = Tick(index, self._rate)
+        if self.module.tick.index != index:
+            self.module.tick = Tick(index, self._rate)
         if self.module.receives_ticks:
             await self._call("on_tick", self.module.on_tick(self.module.tick))
         self._done = index
@@ -281,7 +284,13 @@ class ModuleRunner:
     def _end_tick(self, index: int) -> None:
         folded = self._folded
         if index >= 0 and folded is not None and self._driven:
-            folded.update(self.ep.take_counts())
+            if self.ep.counts:
+                folded.update(self.ep.take_counts())
             return
         end = ctl.TickEnd(src=self.module.name, index=index, counts=self.ep.take_counts())
         self.ep.publish(topics.TICK_END, end, count=False)
+
+
+def _stamp_order(inc: Incoming) -> tuple[str, int]:
+    """The barrier's order of one tick's messages: by publisher, then sequence number."""
+    return (inc.src, inc.seq)
