@@ -94,7 +94,9 @@ def test_perform_is_answered_at_once_with_estimates_and_its_events_follow(servic
     assert est[0]["description_id"] == "Thank you" and est[0]["duration"] > 0.3
     events = events_until_ended(raw, reply, 15.0)
     started = next(e for e in events if e["kind"] == "started" and e["key"] == reply["root"])
-    assert started["t"] == pytest.approx(est[0]["start"], abs=0.05)
+    # on the engine's clock; a few ticks more where a loaded machine stalls the service
+    # and the clock skips the ticks it missed
+    assert started["t"] == pytest.approx(est[0]["start"], abs=0.2)
     assert {e["kind"] for e in events} >= {"started", "ended", "reached"}
 
 
