@@ -89,14 +89,15 @@ class KinematicTree:
             idx = [i for i in range(len(self.links)) if depth[i] == d]
             links = [self.links[i] for i in idx]
             k = np.array([_skew(link.axis) for link in links])
+            fixed = np.array([link.rotation for link in links])
             levels.append(
                 (
                     np.array(idx),
                     np.array([link.parent for link in links]),
-                    np.array([link.rotation for link in links]),
+                    fixed,
                     np.array([link.translation for link in links]),
-                    k,
-                    k @ k,
+                    fixed @ k,  # the joint's turn folded into the fixed rotation:
+                    fixed @ (k @ k),  # fixed @ (I + s K + (1 - c) K^2), no product per pose
                     np.array([link.q_index if link.q_index >= 0 else fixed_q for link in links]),
                 )
             )
@@ -113,10 +114,10 @@ class KinematicTree:
         pos = np.empty((n, len(self.links), 3))
         rot[:, 0] = np.eye(3)
         pos[:, 0] = 0.0
-        for idx, parents, fixed, trans, k, k2, q_idx in self._stacked:
+        for idx, parents, fixed, trans, fk, fk2, q_idx in self._stacked:
             angles = qx[:, q_idx][:, :, None, None]
-            turn = np.eye(3) + np.sin(angles) * k + (1.0 - np.cos(angles)) * k2
+            local = fixed + np.sin(angles) * fk + (1.0 - np.cos(angles)) * fk2
             r_parent = rot[:, parents]
             pos[:, idx] = pos[:, parents] + np.einsum("nlij,lj->nli", r_parent, trans)
-            rot[:, idx] = r_parent @ (fixed @ turn)
+            rot[:, idx] = r_parent @ local
         return rot, pos
