@@ -46,6 +46,7 @@ async def _run(engine: Engine) -> int:
         return 1
     finally:
         undo()
+        engine.clock.close()
     print("stopped", flush=True)
     return 0
 
