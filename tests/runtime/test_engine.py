@@ -98,6 +98,27 @@ def test_a_failing_module_stops_the_engine_with_its_name_and_reason() -> None:
     assert "on_tick: ValueError: broken joint at tick 3" in str(info.value)
 
 
+class _FailingFrom(Failing):
+    """Raises at the first tick from ``at`` on (the real clock may skip tick ``at``)."""
+
+    async def on_tick(self, tick: Tick) -> None:
+        if tick.index >= self.at:
+            raise ValueError("broken joint")
+
+
+def test_a_failing_module_stops_a_real_time_engine_too_where_a_driver_steps_it() -> None:
+    async def main() -> None:
+        clock = RealTimeClock(200.0)
+        async with Engine([Counter("a"), _FailingFrom("faulty", at=3), Log()], clock) as e:
+            assert e.coordinator.driver is not None
+            await e.run(10)
+
+    with pytest.raises(ModuleFailed) as info:
+        asyncio.run(main())
+    assert info.value.module == "faulty"
+    assert "on_tick: ValueError: broken joint" in str(info.value)
+
+
 def test_a_module_flooding_one_tick_is_stopped_with_a_clear_error() -> None:
     async def main() -> None:
         async with Engine([Counter("flood", burst=1500)], VirtualClock(100.0)) as e:
