@@ -6,8 +6,8 @@ arm's posture a tick late, and the coupling would then depend on the rate); the 
 need nothing from the arm and run in a task per hand. Each task steps on the clock and
 publishes `reached` / `unreachable` events as they come, and its chain state at its first
 tick and then whenever the angles change. A chain that has settled (idle, and its last
-step changed nothing) is not stepped until new targets come: its loops' clocks advance,
-which is all a step would do, so a resting hand or arm costs next to nothing.
+step ended at rest: `control/settle.py`) is not stepped until new targets come, only its
+loops' clocks advance, so a resting hand or arm costs next to nothing.
 """
 
 from __future__ import annotations
