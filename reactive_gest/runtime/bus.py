@@ -49,7 +49,11 @@ class Incoming:
 
 
 class Endpoint:
-    """Connect to a broker as ``name``; `publish` is synchronous, `receive` awaits."""
+    """Connect to a broker as ``name``; `publish` is synchronous, `receive` awaits.
+
+    ``publisher`` is a socket to publish on instead of a PUB of one's own: the XPUB of a
+    broker on the same thread (`LoopBroker.publisher`), so that a message from one of the
+    engine's modules reaches its subscribers in one hop, not two."""
 
     def __init__(
         self,
@@ -59,20 +63,28 @@ class Endpoint:
         *,
         hwm: int = DEFAULT_HWM,
         security: SocketSecurity | None = None,
+        publisher: zmq.Socket[bytes] | None = None,
     ) -> None:
         self.name = check_topic(name)
-        self._pub = context.socket(zmq.PUB)
         self._sub = context.socket(zmq.SUB)
-        for s, opt in ((self._pub, zmq.SNDHWM), (self._sub, zmq.RCVHWM)):
-            s.setsockopt(zmq.LINGER, 0)
-            s.setsockopt(opt, hwm)
+        self._sub.setsockopt(zmq.LINGER, 0)
+        self._sub.setsockopt(zmq.RCVHWM, hwm)
         self._sub.setsockopt(zmq.MAXMSGSIZE, codec.MAX_MESSAGE_BYTES)
+        self._pub: zmq.asyncio.Socket | None = None
+        if publisher is None:
+            self._pub = context.socket(zmq.PUB)
+            self._pub.setsockopt(zmq.LINGER, 0)
+            self._pub.setsockopt(zmq.SNDHWM, hwm)
         if security is not None:
-            security.client(self._pub)
+            if self._pub is not None:
+                security.client(self._pub)
             security.client(self._sub)
-        self._pub_sync: zmq.Socket[bytes] = zmq.Socket.shadow(self._pub.underlying)
+        self._pub_sync: zmq.Socket[bytes] = (
+            publisher if self._pub is None else zmq.Socket.shadow(self._pub.underlying)
+        )
         self._sub_sync: zmq.Socket[bytes] = zmq.Socket.shadow(self._sub.underlying)
-        self._pub.connect(address.publish)
+        if self._pub is not None:
+            self._pub.connect(address.publish)
         self._sub.connect(address.subscribe)
         self.seq = 0
         self.tick = -1
@@ -179,5 +191,6 @@ class Endpoint:
         out.append(Incoming(topic, message, src, seq, tick))
 
     def close(self) -> None:
-        self._pub.close(linger=0)
+        if self._pub is not None:
+            self._pub.close(linger=0)
         self._sub.close(linger=0)

@@ -192,8 +192,12 @@ class Engine:
 
     def _endpoint(self, name: str) -> Endpoint:
         assert self._ctx is not None and self._broker is not None
-        local = self._broker.local if isinstance(self._broker, LoopBroker) else self._broker.address
-        ep = Endpoint(self._ctx, local, name, hwm=self._hwm, security=self._security)
+        if isinstance(self._broker, LoopBroker):
+            b = self._broker
+            ep = Endpoint(self._ctx, b.local, name, hwm=self._hwm, publisher=b.publisher)
+        else:
+            a = self._broker.address
+            ep = Endpoint(self._ctx, a, name, hwm=self._hwm, security=self._security)
         self._endpoints.append(ep)
         return ep
 

@@ -75,6 +75,14 @@ class LoopBroker:
             _forward(self._in, self._out)  # messages
             _forward(self._out, self._in)  # subscriptions, upstream
 
+    @property
+    def publisher(self) -> zmq.Socket[bytes]:
+        """The XPUB, for the engine's own modules to publish on (`Endpoint`'s ``publisher``):
+        on this thread a message sent there goes straight to its subscribers, here and in
+        other processes, instead of through the XSUB and a forward. Sent whole (a message's
+        frames in one synchronous call), it cannot interleave with a forwarded one."""
+        return self._out
+
     def pump(self) -> None:
         """Forward what is queued now, from the calling task (the virtual clock's fast
         path): on one thread, inproc delivery is then complete when this returns."""
