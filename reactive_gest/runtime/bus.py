@@ -70,21 +70,19 @@ class Endpoint:
         self._sub.setsockopt(zmq.LINGER, 0)
         self._sub.setsockopt(zmq.RCVHWM, hwm)
         self._sub.setsockopt(zmq.MAXMSGSIZE, codec.MAX_MESSAGE_BYTES)
+        if security is not None:
+            security.client(self._sub)
         self._pub: zmq.asyncio.Socket | None = None
         if publisher is None:
             self._pub = context.socket(zmq.PUB)
             self._pub.setsockopt(zmq.LINGER, 0)
             self._pub.setsockopt(zmq.SNDHWM, hwm)
-        if security is not None:
-            if self._pub is not None:
+            if security is not None:
                 security.client(self._pub)
-            security.client(self._sub)
-        self._pub_sync: zmq.Socket[bytes] = (
-            publisher if self._pub is None else zmq.Socket.shadow(self._pub.underlying)
-        )
-        self._sub_sync: zmq.Socket[bytes] = zmq.Socket.shadow(self._sub.underlying)
-        if self._pub is not None:
             self._pub.connect(address.publish)
+            publisher = zmq.Socket.shadow(self._pub.underlying)
+        self._pub_sync: zmq.Socket[bytes] = publisher
+        self._sub_sync: zmq.Socket[bytes] = zmq.Socket.shadow(self._sub.underlying)
         self._sub.connect(address.subscribe)
         self.seq = 0
         self.tick = -1
