@@ -93,24 +93,26 @@ class Coordinator:
             tick = ctl.Tick(index=index, t=index / self.clock.rate_hz, counts=dict(self._counts))
             self._counts.clear()
             driver = self.driver if self.driver is not None and self.driver.active else None
-            if driver is None or not self.virtual:  # a driver hands the tick over itself
+            # a driver hands the tick to its runners; the bus carries it to the others
+            remote = driver is None or not self.members <= driver.names
+            if remote:
                 self.ep.publish(topics.CLOCK, tick, count=False)
             self.ep.tick = index
             self.next_index = index + 1
             if driver is not None:
-                await self._drive(driver, tick)
+                await self._drive(driver, tick, remote)
             if self.virtual:
                 await self._collect(index)
             else:
                 await self._drain()
 
-    async def _drive(self, driver: LocalDriver, tick: ctl.Tick) -> None:
+    async def _drive(self, driver: LocalDriver, tick: ctl.Tick, remote: bool) -> None:
         """Let ``driver`` run ``tick`` on the local members and take their ends of tick."""
         if self.virtual and tick.index % YIELD_EVERY == 0:
             await asyncio.sleep(0)  # the loop stays responsive (taps, signals)
-        done = await driver.tick(tick)
+        done = await driver.tick(tick, pump=remote)
         self._counts.update(driver.take_counts())
-        if self.virtual and not done:  # handed back part way: the rest need the bus's tick
+        if not done and not remote:  # handed back part way: the rest need the bus's tick
             self.ep.publish(topics.CLOCK, tick, count=False)
         now = time.monotonic()
         for name in driver.stepped & self.members:
@@ -156,6 +158,8 @@ class Coordinator:
         """Wait for every member's end of tick ``index``, adding up their counts."""
         self._ended = self._stepped & self.members
         self._stepped = set()
+        if self._ended >= self.members and index % YIELD_EVERY:
+            return  # every member was stepped here: joins and news wait a few ticks
         for inc in self.ep.take_queued():
             self._watch(inc, index)
         while self._ended < self.members:

@@ -11,10 +11,14 @@ a fixed order: the runner takes what its socket holds and runs the tick.
   hands over), so the results are bit-for-bit those of the general path. The ends of
   tick are folded into the driver's counts. Neither the ticks nor their ends then cross
   the bus: they are the runtime's own messages and every member is local.
-- Real clock: the runner takes what has arrived and runs the tick at once; the broker is
-  pumped after each runner, so targets the RTC sends reach the SMS tasks, and their
-  states the pose module, in the same tick. The ticks still go out on the bus for the
-  modules in other processes.
+- Real clock: the runner takes what has arrived and runs the tick at once, so targets the
+  RTC sends reach the SMS tasks, and their states the pose module, in the same tick (the
+  engine's modules publish straight on the broker's XPUB: `LoopBroker.publisher`).
+
+With members in other processes the ticks also go out on the bus, and the broker is
+pumped after each runner so that their messages come in as they would on the general
+path; with none, neither (nothing comes in through the broker's XSUB then but the
+subscriptions of watchers, which the broker's own task forwards between ticks).
 
 Every data message still goes through the real sockets and the broker, framed and
 stamped as on the general path. A runner asked to stop hands every runner back to its
@@ -45,6 +49,8 @@ class LocalDriver:
         self.counts: Counter[str] = Counter()
         #: The members that have run the tick under way (all of them, unless one stopped).
         self.stepped: set[str] = set()
+        #: The members this driver steps (the others need the bus's ticks).
+        self.names = frozenset(r.module.name for r in self.runners)
         for runner in self.runners:
             runner.park(self.release, self.counts)
 
@@ -52,18 +58,22 @@ class LocalDriver:
     def active(self) -> bool:
         return not self.release.is_set()
 
-    async def tick(self, tick: ctl.Tick) -> bool:
-        """Run ``tick`` on every runner; False if it handed them back part way."""
-        self._pump()
+    async def tick(self, tick: ctl.Tick, *, pump: bool = True) -> bool:
+        """Run ``tick`` on every runner; False if it handed them back part way. ``pump``
+        (members in other processes) forwards what the broker holds around each step."""
+        broker = self.broker if pump else None
+        if broker is not None:
+            broker.pump()
         self.stepped.clear()
         for runner in self.runners:
             if not await runner.drive(tick):
                 self.hand_back()
                 return False
             self.stepped.add(runner.module.name)
-            if not self.virtual:
-                self._pump()
-        self._pump()
+            if broker is not None and not self.virtual:
+                broker.pump()
+        if broker is not None:
+            broker.pump()
         return True
 
     def take_counts(self) -> dict[str, int]:
@@ -75,7 +85,3 @@ class LocalDriver:
     def hand_back(self) -> None:
         """Let every runner run its own loop again (for stopping, or a stopping module)."""
         self.release.set()
-
-    def _pump(self) -> None:
-        if self.broker is not None:
-            self.broker.pump()

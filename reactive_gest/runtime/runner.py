@@ -26,6 +26,9 @@ from .wiring import wire
 
 JOIN_INTERVAL = 0.05
 MAX_PER_TICK = 1000
+#: Under the virtual clock's fast path, a runner that expects no message still looks at
+#: its socket this often (in ticks), for a request to stop.
+CONTROL_EVERY = 8
 
 
 class ModuleRunner:
@@ -59,6 +62,7 @@ class ModuleRunner:
         self._folded: Counter[str] | None = None
         self._failed = False
         self._done = -1
+        self._stop_sent = False
 
     async def run(self) -> None:
         """The whole life; raises `ModuleFailed`, `JoinFailed` or `Stalled`."""
@@ -135,6 +139,7 @@ class ModuleRunner:
     def request_stop(self) -> None:
         """Stop after the current hook (from a signal handler, say): ``on_stop``, then leave."""
         self.ep.publish(topics.control(self.module.name), ctl.Stop(reason="requested"), count=False)
+        self._stop_sent = True  # a driven tick looks at its socket at once, not in a while
 
     async def _until_start(self) -> bool:
         """Wait for the engine's start; False if told to stop first."""
@@ -194,7 +199,8 @@ class ModuleRunner:
             self._pending.append(tick)
             while True:
                 batch, self._backlog = self._backlog, []
-                batch += self.ep.take_queued()
+                if self._socket_has_news(tick):
+                    batch += self.ep.take_queued()
                 for inc in batch:
                     await self._take(inc)
                 if self._stopping:
@@ -212,6 +218,15 @@ class ModuleRunner:
         except BaseException:
             self._failed = True
             raise
+
+    def _socket_has_news(self, tick: ctl.Tick) -> bool:
+        """Whether a driven tick must look at the socket: always under the real clock;
+        under the virtual one when the tick's counts say messages it needs are still out
+        there, and every `CONTROL_EVERY` ticks for a stop sent from elsewhere (each look
+        costs a system call or two in libzmq, for nothing most ticks)."""
+        if not self._virtual or self._stop_sent or tick.index % CONTROL_EVERY == 0:
+            return True
+        return len(self._inbox.get(tick.index - 1, ())) < self._expected(tick)
 
     @property
     def _driven(self) -> bool:
