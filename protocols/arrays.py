@@ -44,15 +44,16 @@ def spec_of(array: Any) -> dict[str, Any]:
 
 def array_of(obj: Any) -> FloatArray:
     """The array a header spec describes, viewed on the payload in `slot`."""
-    if not isinstance(obj, dict) or len(obj) != 2 or obj.keys() != SPEC_KEYS:
+    if type(obj) is not dict or len(obj) != 2 or obj.keys() != SPEC_KEYS:
         raise ValueError('an array is described by a map with keys "dtype" and "shape"')
     dtype, shape = obj["dtype"], obj["shape"]
     if dtype != DTYPE:
         raise ValueError(f"array dtype {dtype!r} is not supported (protocol 1 sends {DTYPE!r})")
-    if not isinstance(shape, list) or not 1 <= len(shape) <= MAX_NDIM:
+    if type(shape) is not list or not 1 <= len(shape) <= MAX_NDIM:
         raise ValueError(f"array shape must be a list of 1 to {MAX_NDIM} sizes")
-    if not all(type(n) is int and n >= 0 for n in shape):
-        raise ValueError("array sizes must be whole numbers >= 0")
+    if len(shape) != 1 or type(shape[0]) is not int or shape[0] < 0:  # vectors: most arrays
+        if not all(type(n) is int and n >= 0 for n in shape):
+            raise ValueError("array sizes must be whole numbers >= 0")
     if slot.used:
         raise ValueError("a message carries at most one array")
     payload = memoryview(slot.payload if slot.payload is not None else b"")

@@ -55,6 +55,9 @@ def _decoder(types: Any) -> msgspec.msgpack.Decoder[Any]:
     return msgspec.msgpack.Decoder(types, dec_hook=_dec_hook)
 
 
+_ANY_DECODER = _decoder(AnyMessage)
+
+
 def encode(msg: Message) -> tuple[bytes, Buffer]:
     """The header bytes and the payload (the array's bytes, or empty) of ``msg``."""
     arrays.slot.payload, arrays.slot.used = None, False
@@ -63,9 +66,7 @@ def encode(msg: Message) -> tuple[bytes, Buffer]:
         payload = arrays.slot.payload
     finally:
         arrays.slot.payload, arrays.slot.used = None, False
-    body: Buffer = (
-        b"" if payload is None or not payload.size else payload.reshape(-1).data.cast("B")
-    )
+    body: Buffer = b"" if payload is None or not payload.size else payload.data.cast("B")
     if len(header) + len(body) > MAX_MESSAGE_BYTES:
         raise ProtocolError(
             "oversized",
@@ -91,7 +92,8 @@ def decode(header: Buffer, payload: Buffer = b"", types: Any = AnyMessage) -> An
         )
     arrays.slot.payload, arrays.slot.used = payload, False
     try:
-        msg = _decoder(types).decode(header)
+        decoder = _ANY_DECODER if types is AnyMessage else _decoder(types)
+        msg = decoder.decode(header)
         used = arrays.slot.used
     except msgspec.ValidationError as exc:
         raise _diagnose(header, types, exc) from None

@@ -25,6 +25,8 @@ TICK_END = "_rt.tick-end"
 JOIN = "_rt.join"
 
 MAX_TOPIC_BYTES = 128
+MAX_REMEMBERED = 4096
+_valid: set[str] = set()
 _TOPIC = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_\-]*(\.[A-Za-z0-9_][A-Za-z0-9_\-]*)*$")
 
 
@@ -33,13 +35,20 @@ class TopicError(ValueError):
 
 
 def check_topic(topic: str) -> str:
-    """Return ``topic`` if it is a valid name, else raise `TopicError` saying why."""
+    """Return ``topic`` if it is a valid name, else raise `TopicError` saying why.
+
+    Names found valid are remembered (up to `MAX_REMEMBERED`): the modules build the same
+    few topics every tick."""
+    if topic in _valid:
+        return topic
     if len(topic.encode()) > MAX_TOPIC_BYTES:
         raise TopicError(f"topic {topic[:40]!r}... is longer than {MAX_TOPIC_BYTES} bytes")
     if not _TOPIC.match(topic):
         raise TopicError(
             f"topic {topic!r} is not dot-separated words of letters, digits, '_' and '-'"
         )
+    if len(_valid) < MAX_REMEMBERED:
+        _valid.add(topic)
     return topic
 
 

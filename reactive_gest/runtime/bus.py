@@ -11,8 +11,7 @@ from __future__ import annotations
 
 import time
 from collections import Counter
-from dataclasses import dataclass
-from typing import Any, cast
+from typing import Any, NamedTuple, cast
 
 import msgspec
 import zmq
@@ -35,11 +34,16 @@ _LAST = int(zmq.NOBLOCK)
 _EVENTS, _POLLIN = int(zmq.EVENTS), int(zmq.POLLIN)
 _STAMP_ENC = msgspec.msgpack.Encoder()
 _STAMP_DEC = msgspec.msgpack.Decoder(tuple[str, int, int])
+#: libzmq's send as pyzmq's backend has it, without the wrapper that handles draft
+#: socket options (routing ids, groups) this bus never uses.
+_send = zmq.backend.Socket.send
 
 
-@dataclass(frozen=True, slots=True)
-class Incoming:
-    """A received message with its stamp (``src`` is empty for unstamped messages)."""
+class Incoming(NamedTuple):
+    """A received message with its stamp (``src`` is empty for unstamped messages).
+
+    A named tuple: built for every message received, at a fifth of a frozen dataclass's
+    cost."""
 
     topic: str
     message: Any
@@ -103,12 +107,15 @@ class Endpoint:
         does not count."""
         header, payload = codec.encode(message)
         stamp = _STAMP_ENC.encode((self.name, self.seq, self.tick))
-        send = self._pub_sync.send
+        sock = self._pub_sync
         try:  # frame by frame with plain int flags: a third of send_multipart's cost
-            send(self._topic_bytes(topic), _MORE)
-            send(header, _MORE)
-            send(payload, _MORE, copy=len(payload) < ZERO_COPY_BYTES)
-            send(stamp, _LAST)
+            _send(sock, self._topic_bytes(topic), _MORE)
+            _send(sock, header, _MORE)
+            if len(payload) < ZERO_COPY_BYTES:
+                _send(sock, payload, _MORE)
+            else:
+                _send(sock, payload, _MORE, False)
+            _send(sock, stamp, _LAST)
         except zmq.Again:
             self.dropped += 1
             return False

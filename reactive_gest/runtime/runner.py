@@ -63,6 +63,7 @@ class ModuleRunner:
         self._failed = False
         self._done = -1
         self._stop_sent = False
+        self._expected_of: tuple[ctl.Tick | None, int] = (None, 0)
 
     async def run(self) -> None:
         """The whole life; raises `ModuleFailed`, `JoinFailed` or `Stalled`."""
@@ -266,7 +267,13 @@ class ModuleRunner:
             self.ep.last_error = f"unstamped message on {inc.topic!r} under the virtual clock"
 
     def _expected(self, tick: ctl.Tick) -> int:
-        return sum(n for t, n in tick.counts.items() if self._wanted(t))
+        """How many of tick ``tick.index - 1``'s messages are ours (once per tick)."""
+        cached, n = self._expected_of
+        if cached is not tick:
+            wanted = self._wanted
+            n = sum(n for t, n in tick.counts.items() if wanted(t))
+            self._expected_of = (tick, n)
+        return n
 
     def _ready(self, tick: ctl.Tick) -> bool:
         have, want = len(self._inbox.get(tick.index - 1, [])), self._expected(tick)

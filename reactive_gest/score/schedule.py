@@ -10,6 +10,7 @@ leaf still holds pre-empts it: the older one ends there.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Literal
 
@@ -71,6 +72,10 @@ class Scheduler:
     _changes: int = field(init=False, default=0)
     _waiting_at: int = field(init=False, default=-1)
     _waiting_list: list[tuple[int, str, Part]] = field(init=False, default_factory=list)
+    #: After a pass that started nothing, no trigger can fire before `_quiet_until` unless
+    #: a part starts or ends (`_changes` moves on from `_quiet_at`): most ticks, nothing.
+    _quiet_at: int = field(init=False, default=-1)
+    _quiet_until: float = field(init=False, default=-math.inf)
 
     def __post_init__(self) -> None:
         self.parts = self.score.by_key()
@@ -87,6 +92,8 @@ class Scheduler:
         Passes over the parts in score order until none starts, as if looking at every
         part, but only at those that may start (`_waiting`); after a start, the pass goes
         on from the part that started, over the parts that may start now."""
+        if self._quiet_at == self._changes and t < self._quiet_until:
+            return []
         out: list[Action] = []
         progress = True
         while progress:
@@ -106,7 +113,32 @@ class Scheduler:
                         if self._changes != seen:
                             again = True
                             break
+        self._quiet_at, self._quiet_until = self._changes, self._next_fire()
         return out
+
+    def _next_fire(self) -> float:
+        """The earliest time a trigger of a part that may start can fire, the parts'
+        states as they are (the bound `_fired` tests against; -inf: any time)."""
+        soonest = math.inf
+        for _, _, part in self._waiting():
+            trigger = part.start
+            if isinstance(trigger, AfterEnd):
+                at = math.inf if self.state[trigger.ref].ended is None else -math.inf
+            elif isinstance(trigger, AfterStart | AtProgress):
+                started = self.state[trigger.ref].started
+                if started is None:
+                    at = math.inf
+                elif isinstance(trigger, AfterStart):
+                    at = started + trigger.delay - 1e-9
+                else:
+                    duration = self.parts[trigger.ref].estimate.duration
+                    at = started + trigger.fraction * duration - 1e-9
+            elif isinstance(trigger, AtTime):
+                at = self.t0 + trigger.seconds - 1e-9
+            else:
+                return -math.inf
+            soonest = min(soonest, at)
+        return soonest
 
     def _waiting(self) -> list[tuple[int, str, Part]]:
         """The parts not started whose parent runs, in score order (kept until a change)."""
