@@ -51,9 +51,9 @@ def array_of(obj: Any) -> FloatArray:
         raise ValueError(f"array dtype {dtype!r} is not supported (protocol 1 sends {DTYPE!r})")
     if type(shape) is not list or not 1 <= len(shape) <= MAX_NDIM:
         raise ValueError(f"array shape must be a list of 1 to {MAX_NDIM} sizes")
-    if len(shape) != 1 or type(shape[0]) is not int or shape[0] < 0:  # vectors: most arrays
-        if not all(type(n) is int and n >= 0 for n in shape):
-            raise ValueError("array sizes must be whole numbers >= 0")
+    vector = len(shape) == 1 and type(shape[0]) is int and shape[0] >= 0  # most arrays
+    if not vector and not all(type(n) is int and n >= 0 for n in shape):
+        raise ValueError("array sizes must be whole numbers >= 0")
     if slot.used:
         raise ValueError("a message carries at most one array")
     payload = memoryview(slot.payload if slot.payload is not None else b"")
