@@ -198,3 +198,64 @@ class FloatFilter:
             v.append(vn)
             a.append(an)
         self.q, self.v, self.a = q, v, a
+
+
+class TrackStep:
+    """One step of a joint-space loop that tracks its goal, as a single product.
+
+    The tracking command u = gain ((goal - q) - lead v), L's exact update and the mimic
+    coupling x @ P are all linear in the state and the goal, so the step is y = F [x; goal]
+    with y the coupled next state (3 n) and then u (n). At 20 to 40 joints numpy's per-call
+    cost is most of the time: one product replaces a dozen small operations. It only holds
+    while neither the bound on the command nor a joint limit acts; `step` then gives None
+    and the caller takes the general step (filter, clamp, coupling), whose result it is.
+    """
+
+    __slots__ = ("_dt", "_f", "_gain", "_hi", "_lead", "_lo", "_n", "_omega", "_p", "_top")
+
+    def __init__(
+        self,
+        omega: float,
+        lead: float,
+        gain: float,
+        top: float,
+        couple: Array,
+        limits: tuple[list[float], list[float]],
+    ) -> None:
+        """`couple`: the (n, n) coupling P; `limits`: the joints' bounds as floats, the
+        mimic joints' infinite (their state is set from their source's, never clamped)."""
+        self._omega, self._lead, self._gain, self._top = omega, lead, gain, top
+        self._p = couple
+        self._n = couple.shape[0]
+        self._lo, self._hi = limits
+        self._dt = -1.0
+        self._f: Array = np.zeros((4 * self._n, 4 * self._n))
+
+    def _for(self, dt: float) -> None:
+        c = coefficients(self._omega, dt)
+        m = np.array(((1.0, c.q_w, c.q_a), (0.0, c.w_w, c.w_a), (0.0, c.a_w, c.a_a)))
+        b = np.array(((dt - c.q_w,), (1.0 - c.w_w,), (-c.a_w,)))
+        eye = np.eye(self._n)
+        g = self._gain
+        command = np.hstack((-g * eye, -g * self._lead * eye, 0.0 * eye, g * eye))
+        state = np.hstack((np.kron(m, eye), np.zeros((3 * self._n, self._n))))
+        state += np.kron(b, eye) @ command
+        self._f = np.vstack((np.kron(np.eye(3), self._p.T) @ state, command))
+        self._dt = dt
+
+    def step(self, x: Array, goal: Array, dt: float) -> Array | None:
+        """The coupled next state (3, n) from state x (3, n) pulled to `goal` (n), or None
+        if the command's bound or a joint limit would act."""
+        if dt != self._dt:
+            self._for(dt)
+        n = self._n
+        y = self._f @ np.concatenate((x.reshape(3 * n), goal))
+        rows = y.tolist()
+        u = rows[3 * n :]
+        if max(u) > self._top or min(u) < -self._top:
+            return None
+        q = rows[:n]
+        if not (all(map(operator.le, self._lo, q)) and all(map(operator.le, q, self._hi))):
+            return None
+        out: Array = y[: 3 * n].reshape(3, n)
+        return out

@@ -22,7 +22,7 @@ import numpy.typing as npt
 from .bell import Bell, Movement
 from .chain import HandChain
 from .errors import ControlError
-from .filter import JointFilter
+from .filter import JointFilter, TrackStep
 from .params import HandParams
 from .sequence import Leg, Sequencer
 from .settle import came_to_rest
@@ -60,8 +60,13 @@ class HandSms:
         for m in chain.mimic:
             self._couple_matrix[:, m.joint] = 0.0
             self._couple_matrix[m.source, m.joint] = m.multiplier
-        self._bell = Bell(self._p.loop.bell)
-        self._seq = Sequencer(self._bell, self._p.loop.sequence)
+        loop = self._p.loop
+        limits = free_limits(chain.lower, chain.upper, self._driven)
+        self._tracker = TrackStep(
+            loop.omega, loop.lead, loop.track_gain, loop.max_speed, self._couple_matrix, limits
+        )
+        self._bell = Bell(loop.bell)
+        self._seq = Sequencer(self._bell, loop.sequence)
         self._serial = -1
         self._fingers: list[Movement] = []
         self._t = 0.0
@@ -117,8 +122,30 @@ class HandSms:
     def step(self, dt: float) -> list[SmsEvent]:
         """Advance every finger by dt; report what happened at the state it started from."""
         before = self._filter.x.tolist() if self._seq.done else None
-        events, qd = self._command()
+        events, leg = self._leg()
+        if leg.movement is not None or not self._track(leg.goal, dt):
+            self._step_general(leg, dt)
+        self._still = before is not None and came_to_rest(before, self._filter.x.tolist())
+        self._t += dt
+        return events
+
+    # -- internals ------------------------------------------------------------------
+    def _track(self, goal: Array, dt: float) -> bool:
+        """The step towards a coarticulated blend in one product (`TrackStep`); False, the
+        state untouched, when a bound or a limit acts there."""
+        x = self._tracker.step(self._filter.x, goal, dt)
+        if x is None:
+            return False
+        self._filter.x = x
+        if self._has_off:
+            self._couple_offsets()
+        return True
+
+    def _step_general(self, leg: Leg, dt: float) -> None:
+        """Command, filter, limits and coupling, one operation each."""
         loop = self._p.loop
+        x = self._filter.x
+        qd = self._velocity(leg, (leg.goal - x[0]) - loop.lead * x[1])
         # the mimic joints' commands do not matter: each joint's filter is its own, and
         # `_couple` overwrites the mimic joints' whole state after the step
         np.maximum(qd, -loop.max_speed, out=qd)
@@ -127,16 +154,6 @@ class HandSms:
         f.step(qd, dt)
         f.clamp(self._chain.lower, self._chain.upper)
         self._couple()
-        self._still = before is not None and came_to_rest(before, self._filter.x.tolist())
-        self._t += dt
-        return events
-
-    # -- internals ------------------------------------------------------------------
-    def _command(self) -> tuple[list[SmsEvent], Array]:
-        """The events at the current state and the joint-velocity command (not yet bounded)."""
-        events, leg = self._leg()
-        x = self._filter.x
-        return events, self._velocity(leg, (leg.goal - x[0]) - self._p.loop.lead * x[1])
 
     def _leg(self) -> tuple[list[SmsEvent], Leg]:
         events = self._seq.update(self._t, self._dist)
@@ -179,6 +196,14 @@ class HandSms:
         return far
 
 
+def free_limits(lower: Array, upper: Array, driven: Array) -> tuple[list[float], list[float]]:
+    """The joint limits as floats, infinite for the mimic joints: their state is set from
+    their source's after the step, whatever a clamp did to it."""
+    lo = np.where(driven, lower, -np.inf).tolist()
+    hi = np.where(driven, upper, np.inf).tolist()
+    return lo, hi
+
+
 class HandPair:
     """Both hands stepped as one (3, 40) filter state: the same arithmetic as two `step`s
     (each hand's own sequence and command), with the filter, the bound on the command, the
@@ -202,6 +227,11 @@ class HandPair:
         self._couple[20:, 20:] = right._couple_matrix
         self._offsets = left._has_off or right._has_off
         self._views: tuple[Array, Array] | None = None
+        limits = [free_limits(h._chain.lower, h._chain.upper, h._driven) for h in self._hands]
+        self._tracker = TrackStep(
+            loop.omega, loop.lead, loop.track_gain, loop.max_speed, self._couple,
+            (limits[0][0] + limits[1][0], limits[0][1] + limits[1][1]),
+        )  # fmt: skip
 
     def step(self, dt: float) -> tuple[list[SmsEvent], list[SmsEvent]]:
         """Advance both hands by dt; each hand's events, as its own `step` gives them."""
@@ -213,19 +243,15 @@ class HandPair:
         views = self._views
         if views is None or left._filter.x is not views[0] or right._filter.x is not views[1]:
             f.x = np.concatenate((left._filter.x, right._filter.x), axis=1)  # stepped alone
-        x = f.x
-        ep = (np.concatenate((leg_left.goal, leg_right.goal)) - x[0]) - self._lead * x[1]
+        goal = np.concatenate((leg_left.goal, leg_right.goal))
+        tracked = None
         if leg_left.movement is None and leg_right.movement is None:
-            qd = self._gain * ep  # both track their coarticulated blends
+            tracked = self._tracker.step(f.x, goal, dt)  # both track their blends
+        if tracked is None:
+            self._step_general(goal, leg_left, leg_right, dt)
         else:
-            qd = np.concatenate(
-                (left._velocity(leg_left, ep[:20]), right._velocity(leg_right, ep[20:]))
-            )
-        np.maximum(qd, -self._top, out=qd)
-        np.minimum(qd, self._top, out=qd)
-        f.step(qd, dt)
-        f.clamp(self._lower, self._upper)
-        x = f.x = f.x @ self._couple
+            f.x = tracked
+        x = f.x
         self._views = left._filter.x, right._filter.x = x[:, :20], x[:, 20:]
         if self._offsets:  # in place, on the shared state
             left._couple_offsets()
@@ -234,3 +260,21 @@ class HandPair:
             hand._still = rows is not None and came_to_rest(rows, hand._filter.x.tolist())
             hand._t += dt
         return events_left, events_right
+
+    def _step_general(self, goal: Array, leg_left: Leg, leg_right: Leg, dt: float) -> None:
+        """Each hand's command, then the filter, limits and coupling once on both."""
+        left, right = self._hands
+        f = self._filter
+        x = f.x
+        ep = (goal - x[0]) - self._lead * x[1]
+        if leg_left.movement is None and leg_right.movement is None:
+            qd = self._gain * ep
+        else:
+            qd = np.concatenate(
+                (left._velocity(leg_left, ep[:20]), right._velocity(leg_right, ep[20:]))
+            )
+        np.maximum(qd, -self._top, out=qd)
+        np.minimum(qd, self._top, out=qd)
+        f.step(qd, dt)
+        f.clamp(self._lower, self._upper)
+        f.x = f.x @ self._couple

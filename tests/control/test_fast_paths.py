@@ -1,7 +1,7 @@
 """The loops' fast paths give the same numbers as the plain ones they stand in for.
 
-`AvatarSms` steps both hands as one filter state (`HandPair`), the arm and wrist filters
-run on floats (`FloatFilter`), and the wrist reads the hand frame by permutation when the
+`AvatarSms` steps both hands as one filter state (`HandPair`), a hand tracking its blend
+steps in one product (`TrackStep`), the arm and wrist filters run on floats (`FloatFilter`), and the wrist reads the hand frame by permutation when the
 hand axes are one: each is checked against the form it replaces, on random inputs.
 """
 
@@ -57,6 +57,24 @@ def test_a_hand_pair_moves_both_hands_as_their_own_steps_do(
         for a, b in zip(paired, single, strict=True):
             assert np.allclose(a.q, b.q, rtol=0.0, atol=1e-12)
             assert (a.idle, a.settled) == (b.idle, b.settled)
+
+
+@settings(max_examples=12, deadline=None)
+@given(_ANGLES)
+def test_a_hand_tracking_its_blend_in_one_product_moves_as_the_general_step(
+    angles: list[float],
+) -> None:
+    """Same angles (to rounding) and events as the command, filter, clamp and coupling run
+    one by one, limits and bounds included (the product then hands over to them)."""
+    fast, plain = _hands()[1], _hands()[1]
+    plain._track = lambda goal, dt: False  # type: ignore[method-assign]
+    _give((fast, plain), angles, angles, True)
+    for _ in range(140):
+        assert [(e.kind, e.index) for e in fast.step(0.01)] == [
+            (e.kind, e.index) for e in plain.step(0.01)
+        ]
+        assert np.allclose(fast.q, plain.q, rtol=0.0, atol=1e-12)
+        assert (fast.idle, fast.settled) == (plain.idle, plain.settled)
 
 
 @settings(max_examples=40, deadline=None)
