@@ -229,8 +229,8 @@ class Sequencer:
         if total < 1e-12:  # far past the last time: the last target alone
             last: Array = self._goals[min(i, len(self._acc) - 1)]
             return last if fade == 0.0 else last - self._offset * fade
-        out: Array = np.dot(lam, self._near_points)
-        out *= 1.0 / total
+        scale = 1.0 / total  # normalised here: a product on the array costs more than 9
+        out: Array = np.dot([v * scale for v in lam], self._near_points)
         if fade != 0.0:
             out -= self._offset * fade
         return out
