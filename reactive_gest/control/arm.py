@@ -214,7 +214,7 @@ class ArmSms:
         cmd, dp = arm_command(inputs, leg.movement, self._bell, p, self._lo4_list, self._hi4_list)
         if leg.movement is not None and dp > leg.movement.distance:
             self._seq.stretch(dp)
-        f.step_clamped(cmd, dt, self._lo4_list, self._hi4_list)
+        f.step_clamped(cmd, dt, self._lo4_list, self._hi4_list, p.loop.max_speed)
         self._still = before is not None and came_to_rest(before, f.state)
         self._t += dt
         return events

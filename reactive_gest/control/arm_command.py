@@ -40,7 +40,8 @@ class ArmInputs:
 def arm_command(
     s: ArmInputs, movement: Movement | None, bell: Bell, p: ArmParams, lo: Vec, hi: Vec
 ) -> tuple[Vec, float]:
-    """Joint velocity command (4) and the predicted distance the bell read (or 0)."""
+    """Joint velocity command (4, not yet bounded by `max_speed`: the filter does it) and
+    the predicted distance the bell read (or 0)."""
     loop = p.loop
     j0, j1, j2 = s.j
     v0, v1, v2, v3 = s.v
@@ -112,11 +113,10 @@ def arm_command(
         p.singular_damping,
         p.manipulability,
     )
-    top = loop.max_speed
     qd = [
         u0 + ka0 * w0 + kb0 * w1 + kd0 * w2,
         u1 + ka1 * w0 + kb1 * w1 + kd1 * w2,
         u2 + ka2 * w0 + kb2 * w1 + kd2 * w2,
         u3 + ka3 * w0 + kb3 * w1 + kd3 * w2,
     ]
-    return [min(max(value, -top), top) for value in qd], dp
+    return qd, dp
