@@ -81,6 +81,7 @@ class Sequencer:
         self._bell = bell
         self._p = params
         self._goals: Array = np.zeros((0, 1))
+        self._rows: list[Array] = []
         self._acc: list[float] = []
         self._times: list[float] = []
         self._windows: list[float] = []
@@ -132,6 +133,7 @@ class Sequencer:
             n = len(accuracies)
             raise ControlError(f"a sequence holds at most {MAX_TARGETS} targets, got {n}")
         self._goals = np.asarray(goals, dtype=np.float64).reshape(len(accuracies), len(start))
+        self._rows = list(self._goals)  # a list's item is cheaper to take than an array's row
         self._acc = list(accuracies)
         self._co = coarticulated and len(accuracies) > 0
         self._index = 0
@@ -184,7 +186,7 @@ class Sequencer:
             return
         i = self._index
         planned = self.plan_distance or distance
-        goal = self._goals[i]
+        goal = self._rows[i]
         speed = self.plan_speed(goal) if self.plan_speed is not None else 0.0
         self._movement = self._bell.plan(planned(goal), self._acc[i], speed)
 
@@ -195,7 +197,7 @@ class Sequencer:
             return Leg(self._hold, self._index, mode, self._serial)
         i = self._index
         if not self._co:
-            return Leg(self._goals[i], i, self._movement, self._serial)
+            return Leg(self._rows[i], i, self._movement, self._serial)
         s = t - self._t0
         # the pull starts where the chain is: the blend's offset at s = 0 fades out with
         # the start point's own weight, so the target of the loop does not jump (past 4.56
@@ -229,8 +231,9 @@ class Sequencer:
         if total < 1e-12:  # far past the last time: the last target alone
             last: Array = self._goals[min(i, len(self._acc) - 1)]
             return last if fade == 0.0 else last - self._offset * fade
-        scale = 1.0 / total  # normalised here: a product on the array costs more than 9
-        out: Array = np.dot([v * scale for v in lam], self._near_points)
+        scale = 1.0 / total  # normalised here: a product on the array costs more than 9,
+        # and the method `dot` less than the function
+        out: Array = np.array([v * scale for v in lam]).dot(self._near_points)
         if fade != 0.0:
             out -= self._offset * fade
         return out
@@ -253,7 +256,7 @@ class Sequencer:
         events: list[SmsEvent] = []
         while self._index < len(self._acc):  # not done
             i = self._index
-            d = distance(self._goals[i])
+            d = distance(self._rows[i])
             # a coarticulated via point is behind once the next target outweighs it
             passed = self._co and i + 1 < len(self._acc) and t - self._t0 > self._half[i]
             if d <= self._acc[i] or passed:
