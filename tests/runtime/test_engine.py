@@ -8,6 +8,8 @@ import numpy as np
 import pytest
 from runtime_helpers import Counter, Doubler, Failing, Log, LogEntry
 
+from reactive_gest.protocols import control as ctl
+from reactive_gest.protocols import topics
 from reactive_gest.protocols.messages import ChainState
 from reactive_gest.runtime import (
     Engine,
@@ -17,6 +19,7 @@ from reactive_gest.runtime import (
     Tick,
     VirtualClock,
 )
+from reactive_gest.runtime.runner import CONTROL_EVERY
 
 
 def scenario(ticks: int = 30, jitter: float = 0.0, fast_path: bool = True) -> list[LogEntry]:
@@ -220,6 +223,24 @@ def test_stop_soon_ends_a_long_real_time_run_cleanly() -> None:
 
     ticks = asyncio.run(main())
     assert 5 <= ticks < 10**9 and log.stopped
+
+
+@pytest.mark.parametrize("fast_path", [True, False])
+def test_a_stop_sent_to_a_module_from_elsewhere_is_heard_within_a_few_ticks(
+    fast_path: bool,
+) -> None:
+    """The fast path reads a quiet module's socket only every CONTROL_EVERY ticks: a stop
+    another endpoint sends it still takes effect within that many."""
+    modules: list[Module] = [Counter("a"), Counter("b"), Log()]
+
+    async def main() -> list[str]:
+        async with Engine(modules, VirtualClock(100.0), fast_path=fast_path) as engine:
+            await engine.run(3)
+            engine.publish(topics.control("b"), ctl.Stop(reason="told"))
+            await engine.run(CONTROL_EVERY + 1)
+            return [e.kind + " " + e.module for e in engine.coordinator.events]
+
+    assert asyncio.run(main()) == ["module-stopped b"]
 
 
 @pytest.mark.parametrize("fast_path", [True, False])
