@@ -37,6 +37,8 @@ _STAMP_DEC = msgspec.msgpack.Decoder(tuple[str, int, int])
 #: libzmq's send as pyzmq's backend has it, without the wrapper that handles draft
 #: socket options (routing ids, groups) this bus never uses.
 _send = zmq.backend.Socket.send
+#: And its getsockopt, which returns a plain int (the wrapper makes `EVENTS` an enum).
+_get = zmq.backend.Socket.get
 
 
 class Incoming(NamedTuple):
@@ -159,14 +161,34 @@ class Endpoint:
         self._drain(out)
         return out
 
+    def take(self, n: int) -> list[Incoming]:
+        """At most the next ``n`` messages, fewer if the socket runs out, without waiting.
+
+        For a reader that knows that many are there (the virtual clock's counts): it
+        skips the look at the socket's events before each message, a system call or two
+        in libzmq; a receive that finds nothing costs about as much, once."""
+        out: list[Incoming] = []
+        recv = self._sub_sync.recv
+        for _ in range(min(n, MAX_DRAIN)):
+            try:
+                frame = recv(_LAST, copy=False)
+            except zmq.Again:
+                break
+            frames = [frame.bytes]
+            while frame.more:
+                frame = recv(_LAST, copy=False)
+                frames.append(frame.bytes)
+            self._accept(frames, out)
+        return out
+
     def _drain(self, out: list[Incoming]) -> None:
         """Frame by frame: one look at the socket's events per message, and each frame's
         `more` flag read from the frame, not asked of the socket (every socket option
         read costs a lookup in pyzmq's enum; together half the cost of
         ``recv_multipart(NOBLOCK)`` in a loop)."""
-        get, recv = self._sub_sync.get, self._sub_sync.recv
+        sock, recv = self._sub_sync, self._sub_sync.recv
         for _ in range(MAX_DRAIN):
-            if not cast(int, get(_EVENTS)) & _POLLIN:
+            if not cast(int, _get(sock, _EVENTS)) & _POLLIN:
                 return
             frame = recv(_LAST, copy=False)
             frames = [frame.bytes]

@@ -103,9 +103,9 @@ def _forward(src: zmq.Socket[bytes], dst: zmq.Socket[bytes]) -> int:
     """Move what is queued (at most a batch, so that the loop stays responsive); how many.
 
     Frame by frame with int flags and options, and no raised `zmq.Again` at the end."""
-    get, recv, send = src.get, src.recv, dst.send
+    get, recv, send = zmq.backend.Socket.get, src.recv, dst.send
     for n in range(MAX_BATCH):
-        if not cast(int, get(_EVENTS)) & _POLLIN:
+        if not cast(int, get(src, _EVENTS)) & _POLLIN:
             return n
         more = True
         while more:

@@ -200,8 +200,7 @@ class ModuleRunner:
             self._pending.append(tick)
             while True:
                 batch, self._backlog = self._backlog, []
-                if self._socket_has_news(tick):
-                    batch += self.ep.take_queued()
+                batch += self._take_socket(tick)
                 for inc in batch:
                     await self._take(inc)
                 if self._stopping:
@@ -220,14 +219,16 @@ class ModuleRunner:
             self._failed = True
             raise
 
-    def _socket_has_news(self, tick: ctl.Tick) -> bool:
-        """Whether a driven tick must look at the socket: always under the real clock;
-        under the virtual one when the tick's counts say messages it needs are still out
-        there, and every `CONTROL_EVERY` ticks for a stop sent from elsewhere (each look
-        costs a system call or two in libzmq, for nothing most ticks)."""
+    def _take_socket(self, tick: ctl.Tick) -> list[Incoming]:
+        """What a driven tick takes from the socket: all it holds under the real clock, and
+        every `CONTROL_EVERY` ticks for a stop sent from elsewhere; otherwise, under the
+        virtual clock, only the messages the tick's counts say are still missing (each
+        look at a socket costs a system call or two in libzmq, for nothing most ticks).
+        Whatever else is there is taken at a later look, in the same order."""
         if not self._virtual or self._stop_sent or tick.index % CONTROL_EVERY == 0:
-            return True
-        return len(self._inbox.get(tick.index - 1, ())) < self._expected(tick)
+            return self.ep.take_queued()
+        missing = self._expected(tick) - len(self._inbox.get(tick.index - 1, ()))
+        return self.ep.take(missing) if missing > 0 else []
 
     @property
     def _driven(self) -> bool:
@@ -270,8 +271,13 @@ class ModuleRunner:
         """How many of tick ``tick.index - 1``'s messages are ours (once per tick)."""
         cached, n = self._expected_of
         if cached is not tick:
-            wanted = self._wanted
-            n = sum(n for t, n in tick.counts.items() if wanted(t))
+            known, n = self._wanted_cache, 0
+            for topic, count in tick.counts.items():
+                wanted = known.get(topic)
+                if wanted is None:
+                    wanted = self._wanted(topic)
+                if wanted:
+                    n += count
             self._expected_of = (tick, n)
         return n
 
