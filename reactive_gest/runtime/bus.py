@@ -93,6 +93,8 @@ class Endpoint:
         self.seq = 0
         self.tick = -1
         self.counts: Counter[str] = Counter()
+        #: The sum of `counts` (read at every publish, kept rather than summed).
+        self.counted = 0
         self.dropped = 0
         self.rejected = 0
         self.last_error = ""
@@ -124,6 +126,7 @@ class Endpoint:
         self.seq += 1
         if count:
             self.counts[topic] += 1
+            self.counted += 1
         return True
 
     def _topic_bytes(self, topic: str) -> bytes:
@@ -136,6 +139,7 @@ class Endpoint:
         """The per-topic counts published since the last call (for a tick's end)."""
         out = dict(self.counts)
         self.counts.clear()
+        self.counted = 0
         return out
 
     async def receive(self, timeout: float | None = None) -> list[Incoming]:

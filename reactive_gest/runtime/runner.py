@@ -95,7 +95,7 @@ class ModuleRunner:
     def _publish(self, topic: str, message: Any) -> bool:
         if topic.startswith(topics.CONTROL_PREFIX):
             raise ValueError(f"topic {topic!r} is reserved for the runtime")
-        if self._virtual and sum(self.ep.counts.values()) >= self._max_per_tick:
+        if self._virtual and self.ep.counted >= self._max_per_tick:
             raise RuntimeError(f"more than {self._max_per_tick} messages in one tick")
         return self.ep.publish(topic, message)
 
