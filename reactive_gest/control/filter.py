@@ -201,17 +201,20 @@ class FloatFilter:
 
 
 class TrackStep:
-    """One step of a joint-space loop that tracks its goal, as a single product.
+    """One step of a joint-space loop that tracks its goal, in two small products.
 
-    The tracking command u = gain ((goal - q) - lead v), L's exact update and the mimic
-    coupling x @ P are all linear in the state and the goal, so the step is y = F [x; goal]
-    with y the coupled next state (3 n) and then u (n). At 20 to 40 joints numpy's per-call
-    cost is most of the time: one product replaces a dozen small operations. It only holds
-    while neither the bound on the command nor a joint limit acts; `step` then gives None
-    and the caller takes the general step (filter, clamp, coupling), whose result it is.
+    The tracking command u = gain ((goal - q) - lead v) and L's exact update are linear in
+    each joint's state and goal with the same coefficients for every joint, so the next
+    state and u are y = K [q; v; a; goal], K a 4x4 matrix acting on (4, n) columns; the
+    mimic coupling is then the product by P (n, n). At 20 to 40 joints numpy's per-call
+    cost is most of the time: two products replace a dozen small operations (and the one
+    (4 n, 4 n) product they could be folded into reads a matrix too big for the cache).
+    It only holds while neither the bound on the command nor a joint limit acts; `step`
+    then gives None and the caller takes the general step (filter, clamp, coupling), whose
+    result it is.
     """
 
-    __slots__ = ("_dt", "_f", "_gain", "_hi", "_lead", "_lo", "_n", "_omega", "_p", "_top")
+    __slots__ = ("_dt", "_gain", "_hi", "_k", "_lead", "_lo", "_omega", "_p", "_top", "_z")
 
     def __init__(
         self,
@@ -226,21 +229,19 @@ class TrackStep:
         mimic joints' infinite (their state is set from their source's, never clamped)."""
         self._omega, self._lead, self._gain, self._top = omega, lead, gain, top
         self._p = couple
-        self._n = couple.shape[0]
         self._lo, self._hi = limits
         self._dt = -1.0
-        self._f: Array = np.zeros((4 * self._n, 4 * self._n))
+        self._k: Array = np.zeros((4, 4))
+        self._z: Array = np.zeros((4, couple.shape[0]))  # [x; goal], filled at each step
 
     def _for(self, dt: float) -> None:
         c = coefficients(self._omega, dt)
         m = np.array(((1.0, c.q_w, c.q_a), (0.0, c.w_w, c.w_a), (0.0, c.a_w, c.a_a)))
         b = np.array(((dt - c.q_w,), (1.0 - c.w_w,), (-c.a_w,)))
-        eye = np.eye(self._n)
         g = self._gain
-        command = np.hstack((-g * eye, -g * self._lead * eye, 0.0 * eye, g * eye))
-        state = np.hstack((np.kron(m, eye), np.zeros((3 * self._n, self._n))))
-        state += np.kron(b, eye) @ command
-        self._f = np.vstack((np.kron(np.eye(3), self._p.T) @ state, command))
+        command = np.array(((-g, -g * self._lead, 0.0, g),))
+        state = np.hstack((m, np.zeros((3, 1)))) + b @ command
+        self._k = np.vstack((state, command))
         self._dt = dt
 
     def step(self, x: Array, goal: Array, dt: float) -> Array | None:
@@ -248,14 +249,17 @@ class TrackStep:
         if the command's bound or a joint limit would act."""
         if dt != self._dt:
             self._for(dt)
-        n = self._n
-        y = self._f @ np.concatenate((x.reshape(3 * n), goal))
-        rows = y.tolist()
-        u = rows[3 * n :]
+        z = self._z
+        z[:3] = x
+        z[3] = goal
+        y = self._k.dot(z)  # the method: less per-call cost than the operator
+        u = y[3].tolist()
         if max(u) > self._top or min(u) < -self._top:
             return None
-        q = rows[:n]
+        # the driven joints' angles are the same before and after the coupling, and the
+        # mimic joints' bounds are infinite: the uncoupled angles tell
+        q = y[0].tolist()
         if not (all(map(operator.le, self._lo, q)) and all(map(operator.le, q, self._hi))):
             return None
-        out: Array = y[: 3 * n].reshape(3, n)
+        out: Array = y[:3].dot(self._p)
         return out
