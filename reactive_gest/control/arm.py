@@ -203,7 +203,7 @@ class ArmSms:
         inputs = ArmInputs(
             x,
             goal,
-            self._proxy_list(goal) if leg.movement is not None else goal,
+            self._proxy(goal) if leg.movement is not None else goal,
             jp,
             f.q,
             f.v,
@@ -230,9 +230,9 @@ class ArmSms:
         out: Array = j4 @ np.array(self._filter.v)
         return out
 
-    def _dist(self, goal: Array) -> float:
+    def _dist(self, goal: list[float]) -> float:
         x0, x1, x2 = self._x_list
-        g0, g1, g2 = goal.tolist()
+        g0, g1, g2 = goal
         return math.sqrt((x0 - g0) ** 2 + (x1 - g1) ** 2 + (x2 - g2) ** 2)
 
     def _carry_from(self, goal: Array) -> None:
@@ -258,21 +258,25 @@ class ArmSms:
         n0, n1, n2, n3 = self._posture_list
         return [r0 + w * (n0 - r0), r1 + w * (n1 - r1), r2 + w * (n2 - r2), r3 + w * (n3 - r3)]
 
-    def _speed_towards(self, goal: Array) -> float:
+    def _speed_towards(self, goal: list[float]) -> float:
         """The palm's current speed along the direction to `goal` (m/s)."""
-        to = goal - self._x()
-        n = float(np.sqrt(to @ to))
+        x0, x1, x2 = self._x_list
+        t0, t1, t2 = goal[0] - x0, goal[1] - x1, goal[2] - x2
+        n = math.sqrt(t0 * t0 + t1 * t1 + t2 * t2)
         if n < 1e-12:
             return 0.0
-        v = self._palm_velocity()
-        return float(v @ to) / n
+        v0, v1, v2, v3 = self._filter.v
+        j0, j1, j2 = (row[0] * v0 + row[1] * v1 + row[2] * v2 + row[3] * v3 for row in self._jp)
+        return (j0 * t0 + j1 * t1 + j2 * t2) / n
 
-    def _plan_dist(self, goal: Array) -> float:
-        d = self._x() - self._proxy(goal)
-        return float(np.sqrt(d @ d))
+    def _plan_dist(self, goal: list[float]) -> float:
+        """The distance to the goal's reachable proxy, which the movement is planned over."""
+        x0, x1, x2 = self._x_list
+        r0, r1, r2 = self._proxy(goal)
+        return math.sqrt((x0 - r0) ** 2 + (x1 - r1) ** 2 + (x2 - r2) ** 2)
 
-    def _proxy_list(self, g: list[float]) -> list[float]:
-        """`_proxy` in plain floats."""
+    def _proxy(self, g: list[float]) -> list[float]:
+        """The goal, or the point of the reach sphere towards it if it lies beyond."""
         if self._reach is None:
             return g
         sx, sy, sz = self._shoulder_list
@@ -282,14 +286,3 @@ class ArmSms:
             return g
         k = self._reach / n
         return [sx + k * rx, sy + k * ry, sz + k * rz]
-
-    def _proxy(self, goal: Array) -> Array:
-        """The goal, or the point of the reach sphere towards it if it lies beyond."""
-        if self._reach is None:
-            return goal
-        r = goal - self._shoulder
-        n = float(np.sqrt(r @ r))
-        if n <= self._reach:
-            return goal
-        out: Array = self._shoulder + r * (self._reach / n)
-        return out

@@ -191,9 +191,9 @@ class HandSms:
     def _couple_offsets(self) -> None:
         self._filter.x[0, self._dst] += self._off
 
-    def _dist(self, goal: Array) -> float:
-        far: float = max(np.abs(goal - self._filter.x[0]).tolist())
-        return far
+    def _dist(self, goal: list[float]) -> float:
+        q: list[float] = self._filter.x[0].tolist()
+        return max([abs(g - x) for g, x in zip(goal, q, strict=True)])
 
 
 def free_limits(lower: Array, upper: Array, driven: Array) -> tuple[list[float], list[float]]:

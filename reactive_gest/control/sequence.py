@@ -1,7 +1,8 @@
 """Taking a sequence of targets in order: which goal the loop pulls to, and the events.
 
 Shared by every SMS; the chain supplies goals as vectors (a position, a joint vector or
-a pair of directions) and the distance from its state to any goal.
+a pair of directions) and the distance from its state to any goal (given the goal as
+plain floats: the chains' own checks work on floats).
 
 Without coarticulation each target is one bell-shaped movement (see `bell`), planned from
 wherever the chain is when the target is taken; the next one is taken when the chain
@@ -31,7 +32,7 @@ from .errors import ControlError
 from .targets import MAX_TARGETS, SmsEvent
 
 Array = npt.NDArray[np.float64]
-Distance = Callable[[Array], float]
+Distance = Callable[[list[float]], float]
 #: Neighbours on each side summed in the coarticulated blend.
 _REACH = 4
 
@@ -82,6 +83,7 @@ class Sequencer:
         self._p = params
         self._goals: Array = np.zeros((0, 1))
         self._rows: list[Array] = []
+        self._floats: list[list[float]] = []  # the goals as floats, for the distances
         self._acc: list[float] = []
         self._times: list[float] = []
         self._windows: list[float] = []
@@ -134,6 +136,7 @@ class Sequencer:
             raise ControlError(f"a sequence holds at most {MAX_TARGETS} targets, got {n}")
         self._goals = np.asarray(goals, dtype=np.float64).reshape(len(accuracies), len(start))
         self._rows = list(self._goals)  # a list's item is cheaper to take than an array's row
+        self._floats = self._goals.tolist()
         self._acc = list(accuracies)
         self._co = coarticulated and len(accuracies) > 0
         self._index = 0
@@ -182,11 +185,12 @@ class Sequencer:
                 self._movement = Movement(1.0, 1.0, 1.0)
             else:  # hold: the last target's speed law, now ending at the hold point
                 acc = self._acc[-1]
-                self._movement = self._bell.plan(max(distance(self._hold), 2.0 * acc), acc)
+                d = distance(self._hold.tolist())
+                self._movement = self._bell.plan(max(d, 2.0 * acc), acc)
             return
         i = self._index
         planned = self.plan_distance or distance
-        goal = self._rows[i]
+        goal = self._floats[i]
         speed = self.plan_speed(goal) if self.plan_speed is not None else 0.0
         self._movement = self._bell.plan(planned(goal), self._acc[i], speed)
 
@@ -256,7 +260,7 @@ class Sequencer:
         events: list[SmsEvent] = []
         while self._index < len(self._acc):  # not done
             i = self._index
-            d = distance(self._rows[i])
+            d = distance(self._floats[i])
             # a coarticulated via point is behind once the next target outweighs it
             passed = self._co and i + 1 < len(self._acc) and t - self._t0 > self._half[i]
             if d <= self._acc[i] or passed:

@@ -239,8 +239,7 @@ class WristSms:
         meta = _unit(goal[3:6] - (goal[3:6] @ palm) * palm)
         return target_rotation(palm, meta, self._axes)
 
-    def _dist(self, goal: Array) -> float:
-        g: list[float] = goal.tolist()
+    def _dist(self, g: list[float]) -> float:
         if not g[9] > 0.5:
             q = self._filter.q
             far: float = max(abs(g[6] - q[0]), abs(g[7] - q[1]), abs(g[8] - q[2]))
