@@ -20,7 +20,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .arm import ArmSms
-from .chain import ArmLike, HandChain, Mimic, arm_kinematics_floats
+from .chain import ArmLike, HandChain, Mimic, kinematics_floats_of
 from .errors import ControlError
 from .hand import HandPair, HandSms
 from .params import ArmParams, HandParams, WristParams
@@ -112,7 +112,12 @@ class AvatarSms:
             s: HandSms(hand_chain(avatar, s), p.hand, q[self._hand_idx[s]]) for s in SIDES
         }
         self._hand_pair = HandPair(self.hands["left"], self.hands["right"])
-        self._names = {s: (f"{s}-arm", f"{s}-wrist", f"{s}-hand") for s in SIDES}
+        #: per side, what a step works through: looked up once, not at every step
+        self._loops = [
+            (self.arms[s], self.wrists[s], kinematics_floats_of(self._chains[s]),
+             (f"{s}-arm", f"{s}-wrist", f"{s}-hand"))
+            for s in SIDES
+        ]  # fmt: skip
         self._t = 0.0
 
     @property
@@ -153,25 +158,22 @@ class AvatarSms:
     def step(self, dt: float) -> list[tuple[str, SmsEvent]]:
         """Advance every loop by dt; the events of this step, tagged with their chain."""
         out: list[tuple[str, SmsEvent]] = []
-        hand_events = dict(zip(SIDES, self._hand_pair.step(dt), strict=True))
-        for s in SIDES:
-            arm, wrist = self.arms[s], self.wrists[s]
+        hand_events = self._hand_pair.step(dt)  # (left, right), as SIDES
+        for (arm, wrist, kinematics, names), hand in zip(self._loops, hand_events, strict=True):
             arm.set_wrist_floats(wrist.q_floats)
             q = arm.q_floats
-            x, rotation, jp, jw = arm_kinematics_floats(self._chains[s], q)
+            x, rotation, jp, jw = kinematics(q)
             wrist.set_arm_floats(q)
-            names = self._names[s]
             events = arm.step_floats(dt, x, jp)
             if events:
                 out.extend((names[0], e) for e in events)
             events = wrist.step_floats(dt, rotation, jw)
             if events:
                 out.extend((names[1], e) for e in events)
-            events = hand_events[s]
-            if events:
-                out.extend((names[2], e) for e in events)
-        for s in SIDES:
-            self.arms[s].set_wrist_floats(self.wrists[s].q_floats)
+            if hand:
+                out.extend((names[2], e) for e in hand)
+        for arm, wrist, _, _ in self._loops:
+            arm.set_wrist_floats(wrist.q_floats)
         self._t += dt
         return out
 

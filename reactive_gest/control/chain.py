@@ -6,7 +6,7 @@ from the avatar's joint table (see `hand_chain`).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -58,14 +58,26 @@ def arm_kinematics(chain: ArmLike, q: Array) -> tuple[PoseLike, Array, Array]:
     return chain.fk(q), jp, jw
 
 
+KinematicsFloats = Callable[[list[float]], tuple[Floats, Rows, Rows, Rows]]
+
+
 def arm_kinematics_floats(chain: ArmLike, q: list[float]) -> tuple[Floats, Rows, Rows, Rows]:
     """`arm_kinematics` in plain floats: palm centre, the hand frame's rows and the rows of
     both Jacobians, directly when the chain offers `kinematics_floats` (what the loops'
     arithmetic works on: no arrays built only to be taken apart again)."""
-    floats = getattr(chain, "kinematics_floats", None)
+    return kinematics_floats_of(chain)(q)
+
+
+def kinematics_floats_of(chain: ArmLike) -> KinematicsFloats:
+    """The function `arm_kinematics_floats` calls for this chain (looked up once by a
+    caller that steps the chain often)."""
+    floats: KinematicsFloats | None = getattr(chain, "kinematics_floats", None)
     if floats is not None:
-        x, rot, jp, jw = floats(q)
-        return x, rot, jp, jw
+        return floats
+    return lambda q: _kinematics_from_arrays(chain, q)
+
+
+def _kinematics_from_arrays(chain: ArmLike, q: list[float]) -> tuple[Floats, Rows, Rows, Rows]:
     pose, jp_a, jw_a = arm_kinematics(chain, np.array(q, dtype=np.float64))
     position = np.asarray(pose.position, dtype=np.float64).tolist()
     rotation = np.asarray(pose.rotation, dtype=np.float64).tolist()
