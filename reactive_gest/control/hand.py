@@ -14,6 +14,7 @@ A configuration target is reached when every angle is within `accuracy` of its g
 
 from __future__ import annotations
 
+import operator
 from collections.abc import Sequence
 
 import numpy as np
@@ -193,7 +194,8 @@ class HandSms:
 
     def _dist(self, goal: list[float]) -> float:
         q: list[float] = self._filter.x[0].tolist()
-        return max([abs(g - x) for g, x in zip(goal, q, strict=True)])
+        far: float = max(map(abs, map(operator.sub, goal, q)))
+        return far
 
 
 def free_limits(lower: Array, upper: Array, driven: Array) -> tuple[list[float], list[float]]:
