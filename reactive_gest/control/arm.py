@@ -194,16 +194,15 @@ class ArmSms:
         f = self._filter
         before = f.state if self._seq.done else None
         events = self._seq.update(self._t, self._dist, x)
-        leg = self._seq.leg(self._t)
+        goal, movement = self._seq.leg_point(self._t)
         p = self._p
         age = self._t - self._carry_t
         fade = math.exp(-age / p.carry_time) if age < 6.0 * p.carry_time else 0.0
-        goal: list[float] = leg.goal.tolist()
         done = self._seq.done
         inputs = ArmInputs(
             x,
             goal,
-            self._proxy(goal) if leg.movement is not None else goal,
+            self._proxy(goal) if movement is not None else goal,
             jp,
             f.q,
             f.v,
@@ -211,8 +210,8 @@ class ArmSms:
             [c * fade for c in self._carry] if fade > 0.0 else None,
             done,
         )
-        cmd, dp = arm_command(inputs, leg.movement, self._bell, p, self._lo4_list, self._hi4_list)
-        if leg.movement is not None and dp > leg.movement.distance:
+        cmd, dp = arm_command(inputs, movement, self._bell, p, self._lo4_list, self._hi4_list)
+        if movement is not None and dp > movement.distance:
             self._seq.stretch(dp)
         f.step_clamped(cmd, dt, self._lo4_list, self._hi4_list, p.loop.max_speed)
         self._still = before is not None and came_to_rest(before, f.state)

@@ -97,12 +97,15 @@ class Sequencer:
         self._best = math.inf
         self._t_best = 0.0
         self._hold: Array = np.zeros(1)
+        self._hold_floats: list[float] = [0.0]
         self._offset: Array = np.zeros(1)
+        self._offset_floats: list[float] = [0.0]
         #: the distance a movement is planned over, if not the distance to the goal
         self.plan_distance: Distance | None = None
         #: how fast the chain already moves towards a goal (units of the goal per second)
         self.plan_speed: Distance | None = None
         self._points: Array = np.zeros((1, 1))
+        self._point_floats: list[list[float]] = []
         self._ptimes: Array = np.zeros(1)
         self._pwin: Array = np.ones(1)
         self._pairs: list[tuple[float, float]] = []  # (t_j, tau_j) of the table's rows
@@ -110,6 +113,7 @@ class Sequencer:
         self._near_k = -1  # the rows the blend sums, for the current time: [lo, hi)
         self._near_pairs: list[tuple[float, float]] = []
         self._near_points: Array = np.zeros((0, 1))
+        self._near_floats: list[list[float]] = []
 
     @property
     def index(self) -> int:
@@ -143,15 +147,18 @@ class Sequencer:
         self._t0 = t
         self._start = np.array(start, dtype=np.float64)
         self._hold = self._start if not accuracies else self._goals[-1]
+        self._hold_floats = self._hold.tolist()
         self._times, self._windows = self._schedule(windows)
         # tables for the blend: the start point (t = 0, the first window) then the targets
         self._points = np.vstack((self._start[None, :], self._goals))
+        self._point_floats = self._points.tolist()
         self._ptimes = np.array([0.0, *self._times])
         self._pwin = np.array([self._windows[0] if self._windows else 1.0, *self._windows])
         self._pairs = list(zip(self._ptimes.tolist(), self._pwin.tolist(), strict=True))
         self._half = [0.5 * (a + b) for a, b in zip(self._times, self._times[1:], strict=False)]
         self._near_k = -1
         self._offset = self._blend(0.0, 0) - self._start if self._co else self._start * 0.0
+        self._offset_floats = self._offset.tolist()
         self._begin(distance, t)
 
     def _schedule(self, windows: list[float]) -> tuple[list[float], list[float]]:
@@ -203,12 +210,40 @@ class Sequencer:
         if not self._co:
             return Leg(self._rows[i], i, self._movement, self._serial)
         s = t - self._t0
-        # the pull starts where the chain is: the blend's offset at s = 0 fades out with
-        # the start point's own weight, so the target of the loop does not jump (past 4.56
-        # windows the weight is below 1e-9, taken as 0)
+        return Leg(self._blend(s, i, self._fade(s)), i, None, self._serial)
+
+    def leg_point(self, t: float) -> tuple[list[float], Movement | None]:
+        """`leg`'s goal and movement for a chain whose goals are points (3 floats: the
+        arm's palm), summed in plain floats: cheaper than numpy's calls at that size, and
+        what the arm's loop works on. The lists are the sequencer's own: do not change
+        them."""
+        i = self._index
+        if i >= len(self._acc):
+            return self._hold_floats, None if self._co else self._movement
+        if not self._co:
+            return self._floats[i], self._movement
+        s = t - self._t0
+        return self._blend_point(s, i, self._fade(s)), None
+
+    def _fade(self, s: float) -> float:
+        """The part of the start offset left at time s of the sequence: the pull starts
+        where the chain is, the blend's offset at s = 0 fading out with the start point's
+        own weight, so the target of the loop does not jump (past 4.56 windows the weight
+        is below 1e-9, taken as 0)."""
         w0 = self._windows[0]
         fade = math.exp(-((s / w0) ** 2)) if s < 4.56 * w0 else 0.0
-        return Leg(self._blend(s, i, fade if fade > 1e-9 else 0.0), i, None, self._serial)
+        return fade if fade > 1e-9 else 0.0
+
+    def _near(self, s: float) -> None:
+        """Take the rows of the tables the blend sums at time s (they change once per
+        target)."""
+        k = bisect.bisect_left(self._times, s) + 1  # rows of the tables: start first
+        if k != self._near_k:
+            lo = k - _REACH if k > _REACH else 0
+            self._near_pairs = self._pairs[lo : k + _REACH]
+            self._near_points = self._points[lo : k + _REACH]
+            self._near_floats = self._point_floats[lo : k + _REACH]
+            self._near_k = k
 
     def _blend(self, s: float, i: int, fade: float = 0.0) -> Array:
         """Eq. (2)'s weighted sum over the targets whose times are near s, less `fade`
@@ -220,12 +255,7 @@ class Sequencer:
         overlap (a sum over three indices would jump when the current index moves on).
         The weights in plain floats, the sum as one product (numpy's per-call cost rules).
         """
-        k = bisect.bisect_left(self._times, s) + 1  # rows of the tables: start first
-        if k != self._near_k:  # moved on: the rows summed change once per target
-            lo = k - _REACH if k > _REACH else 0
-            self._near_pairs = self._pairs[lo : k + _REACH]
-            self._near_points = self._points[lo : k + _REACH]
-            self._near_k = k
+        self._near(s)
         exp = math.exp
         lam = []
         for tj, wj in self._near_pairs:
@@ -241,6 +271,25 @@ class Sequencer:
         if fade != 0.0:
             out -= self._offset * fade
         return out
+
+    def _blend_point(self, s: float, i: int, fade: float) -> list[float]:
+        """`_blend` for 3-float goals, the weights and the sums in one pass."""
+        self._near(s)
+        exp = math.exp
+        total = a0 = a1 = a2 = 0.0
+        for (tj, wj), (p0, p1, p2) in zip(self._near_pairs, self._near_floats, strict=True):
+            x = (s - tj) / wj
+            w = exp(-x * x)
+            total += w
+            a0, a1, a2 = a0 + w * p0, a1 + w * p1, a2 + w * p2
+        if total < 1e-12:
+            g0, g1, g2 = self._floats[min(i, len(self._acc) - 1)]
+        else:
+            g0, g1, g2 = a0 / total, a1 / total, a2 / total
+        if fade == 0.0:
+            return [g0, g1, g2]
+        o0, o1, o2 = self._offset_floats
+        return [g0 - o0 * fade, g1 - o1 * fade, g2 - o2 * fade]
 
     def stretch(self, distance: float) -> None:
         """The chain has been carried further than the movement's start distance (momentum
@@ -269,6 +318,7 @@ class Sequencer:
                 events.append(SmsEvent("unreachable", i, t, d))
                 if here is not None and i + 1 == len(self._acc):
                     self._hold = np.array(here, dtype=np.float64)
+                    self._hold_floats = self._hold.tolist()
                     self._co = False
             else:
                 return events
