@@ -74,9 +74,9 @@ def _rising_phase(phi: float) -> float:
     if phi >= 1.875:
         return 0.5
     lo, hi = 0.0, 0.5
-    for _ in range(30):
+    for _ in range(30):  # `min_jerk_speed` written in (mid is in [0, 0.5]: no clamp)
         mid = 0.5 * (lo + hi)
-        if min_jerk_speed(mid) < phi:
+        if 30.0 * mid * mid * (1.0 - mid) * (1.0 - mid) < phi:
             lo = mid
         else:
             hi = mid
