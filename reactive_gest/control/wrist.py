@@ -245,13 +245,15 @@ class WristSms:
             far: float = max(abs(g[6] - q[0]), abs(g[7] - q[1]), abs(g[8] - q[2]))
             return far
         (h00, h01, _), (h10, h11, _), (h20, h21, _) = self._hand
-        n1 = math.sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]) or 1.0
-        n2 = math.sqrt(g[3] * g[3] + g[4] * g[4] + g[5] * g[5]) or 1.0
-        # the hand's palm and metacarpus against the goal's
-        c1 = h00 * g[0] + h10 * g[1] + h20 * g[2]
-        c2 = h01 * g[3] + h11 * g[4] + h21 * g[5]
-        cos: float = max(-1.0, min(1.0, min(c1 / n1, c2 / n2)))
-        return math.acos(cos)
+        p0, p1, p2, m0, m1, m2 = g[0:6]
+        n1 = math.sqrt(p0 * p0 + p1 * p1 + p2 * p2) or 1.0
+        n2 = math.sqrt(m0 * m0 + m1 * m1 + m2 * m2) or 1.0
+        # the hand's palm and metacarpus against the goal's; the smaller cosine, within
+        # [-1, 1] (conditionals: cheaper than min and max here)
+        c1 = (h00 * p0 + h10 * p1 + h20 * p2) / n1
+        c2 = (h01 * m0 + h11 * m1 + h21 * m2) / n2
+        cos = c1 if c1 < c2 else c2
+        return math.acos(-1.0 if cos < -1.0 else (1.0 if cos > 1.0 else cos))
 
     def _goal_now(self) -> Array:
         r = np.array(self._rot, dtype=np.float64) @ self._axes

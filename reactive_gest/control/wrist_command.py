@@ -67,7 +67,12 @@ def permuted_frame(rotation: Rows, picks: tuple[tuple[int, float], ...]) -> Mat:
     """`hand_frame` for axes that are a `signed_permutation`: the same numbers, exactly (the
     products by 1 and 0 it leaves out are exact)."""
     (k0, s0), (k1, s1), (k2, s2) = picks
-    return [[s0 * row[k0], s1 * row[k1], s2 * row[k2]] for row in rotation]
+    r0, r1, r2 = rotation  # the rows written out: a comprehension costs a call
+    return [
+        [s0 * r0[k0], s1 * r0[k1], s2 * r0[k2]],
+        [s0 * r1[k0], s1 * r1[k1], s2 * r1[k2]],
+        [s0 * r2[k0], s1 * r2[k1], s2 * r2[k2]],
+    ]
 
 
 def frame_error(goal: Floats, hand: Rows) -> Vec | None:
