@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 import operator
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -244,14 +245,19 @@ class TrackStep:
         self._k = np.vstack((state, command))
         self._dt = dt
 
-    def step(self, x: Array, goal: Array, dt: float) -> Array | None:
-        """The coupled next state (3, n) from state x (3, n) pulled to `goal` (n), or None
+    def step(self, x: Array, goals: Sequence[Array], dt: float) -> Array | None:
+        """The coupled next state (3, n) from state x (3, n) pulled to the goal (n) whose
+        consecutive parts are `goals` (a pair of hands: no joined vector built), or None
         if the command's bound or a joint limit would act."""
         if dt != self._dt:
             self._for(dt)
         z = self._z
         z[:3] = x
-        z[3] = goal
+        at = 0
+        for goal in goals:
+            end = at + len(goal)
+            z[3, at:end] = goal
+            at = end
         y = self._k.dot(z)  # the method: less per-call cost than the operator
         u = y[3].tolist()
         if max(u) > self._top or min(u) < -self._top:

@@ -134,7 +134,7 @@ class HandSms:
     def _track(self, goal: Array, dt: float) -> bool:
         """The step towards a coarticulated blend in one product (`TrackStep`); False, the
         state untouched, when a bound or a limit acts there."""
-        x = self._tracker.step(self._filter.x, goal, dt)
+        x = self._tracker.step(self._filter.x, (goal,), dt)
         if x is None:
             return False
         self._filter.x = x
@@ -245,11 +245,11 @@ class HandPair:
         views = self._views
         if views is None or left._filter.x is not views[0] or right._filter.x is not views[1]:
             f.x = np.concatenate((left._filter.x, right._filter.x), axis=1)  # stepped alone
-        goal = np.concatenate((leg_left.goal, leg_right.goal))
         tracked = None
         if leg_left.movement is None and leg_right.movement is None:
-            tracked = self._tracker.step(f.x, goal, dt)  # both track their blends
+            tracked = self._tracker.step(f.x, (leg_left.goal, leg_right.goal), dt)
         if tracked is None:
+            goal = np.concatenate((leg_left.goal, leg_right.goal))
             self._step_general(goal, leg_left, leg_right, dt)
         else:
             f.x = tracked
