@@ -78,11 +78,13 @@ def permuted_frame(rotation: Rows, picks: tuple[tuple[int, float], ...]) -> Mat:
 def frame_error(goal: Floats, hand: Rows) -> Vec | None:
     """Axis * angle (world) taking the hand frame to the goal's, from the goal's first two
     directions and `hand_frame`; None near half a turn (use the array form)."""
-    p = _unit(goal[0], goal[1], goal[2])
-    d = goal[3] * p[0] + goal[4] * p[1] + goal[5] * p[2]
-    m = _unit(goal[3] - d * p[0], goal[4] - d * p[1], goal[5] - d * p[2])
-    p0, p1, p2 = p
-    m0, m1, m2 = m
+    p0, p1, p2, g3, g4, g5 = goal[0:6]  # `_unit` written in, as every step runs this
+    n = math.sqrt(p0 * p0 + p1 * p1 + p2 * p2) or 1.0
+    p0, p1, p2 = p0 / n, p1 / n, p2 / n
+    d = g3 * p0 + g4 * p1 + g5 * p2
+    m0, m1, m2 = g3 - d * p0, g4 - d * p1, g5 - d * p2
+    n = math.sqrt(m0 * m0 + m1 * m1 + m2 * m2) or 1.0
+    m0, m1, m2 = m0 / n, m1 / n, m2 / n
     c0, c1, c2 = p1 * m2 - p2 * m1, p2 * m0 - p0 * m2, p0 * m1 - p1 * m0
     (h00, h01, h02), (h10, h11, h12), (h20, h21, h22) = hand
     # r = target @ current^T = (world axes of the goal) @ hand^T
