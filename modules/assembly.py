@@ -54,19 +54,29 @@ def rest_tracks(avatar: Avatar) -> dict[Chain, Track]:
 
 @dataclass
 class EmbeddedModules:
-    """The modules of one avatar, with handles on the RTC and the recorder."""
+    """The modules of one avatar, with handles on the RTC and the recorder.
+
+    In `all`, the pose module comes first: where the order counts (a driven tick under
+    the real clock, docs/runtime.md), tick k's pose frame then holds the states the SMS
+    tasks computed for t_k during tick k - 1, as under the virtual clock, and goes out
+    right after the tick's deadline, before the control loops run."""
 
     rtc: RtcModule
     recorder: RecorderModule
-    all: list[Module]
+    pose: PoseModule
+    sms: list[Module]
+
+    @property
+    def all(self) -> list[Module]:
+        return [self.pose, self.rtc, *self.sms, self.recorder]
 
 
 def embedded_modules(avatar: Avatar) -> EmbeddedModules:
-    rtc = RtcModule(rest_tracks(avatar))
-    recorder = RecorderModule(avatar)
     sms: list[Module] = [ArmModule(avatar, "left"), ArmModule(avatar, "right")]
     sms += [HandModule(avatar, "left"), HandModule(avatar, "right")]
-    return EmbeddedModules(rtc, recorder, [rtc, *sms, PoseModule(avatar), recorder])
+    return EmbeddedModules(
+        RtcModule(rest_tracks(avatar)), RecorderModule(avatar), PoseModule(avatar), sms
+    )
 
 
 async def simulate(

@@ -102,11 +102,11 @@ class Service:
         self.gateway.roster = lambda: self.engine.coordinator.members
         mods = embedded_modules(avatar)
         self.rtc = mods.rtc
-        local = [m for m in mods.all if m is not mods.recorder]
+        # the pose frame first (see EmbeddedModules), then commands, so that what the
+        # gateway takes in reaches the RTC and the control loops in the same tick
+        local = [mods.pose, self.gateway, mods.rtc, *mods.sms]
         self.clock = clock or RealTimeClock(100.0)
-        self.engine = Engine(
-            [*local, self.gateway, *extra], self.clock, broker=broker, security=self.security
-        )
+        self.engine = Engine([*local, *extra], self.clock, broker=broker, security=self.security)
         self.addresses = Addresses("", "", "")
 
     async def __aenter__(self) -> Service:
