@@ -114,6 +114,15 @@ class Sequencer:
         self._near_pairs: list[tuple[float, float]] = []
         self._near_points: Array = np.zeros((0, 1))
         self._near_floats: list[list[float]] = []
+        self._fade_until = 0.0  # past this time of the sequence the start offset is gone
+        # the current target's numbers `update` reads at every step (set by `_begin`)
+        self._goal_now: list[float] = []
+        self._acc_now = 0.0
+        self._pass_after = math.inf
+        self._margin = 0.0
+        self._stall_from = 0.0
+        self._planned = 0.0
+        self._give_up = 0.0
 
     @property
     def index(self) -> int:
@@ -157,6 +166,7 @@ class Sequencer:
         self._pairs = list(zip(self._ptimes.tolist(), self._pwin.tolist(), strict=True))
         self._half = [0.5 * (a + b) for a, b in zip(self._times, self._times[1:], strict=False)]
         self._near_k = -1
+        self._fade_until = 4.56 * self._windows[0] if self._windows else 0.0
         self._offset = self._blend(0.0, 0) - self._start if self._co else self._start * 0.0
         self._offset_floats = self._offset.tolist()
         self._begin(distance, t)
@@ -200,6 +210,21 @@ class Sequencer:
         goal = self._floats[i]
         speed = self.plan_speed(goal) if self.plan_speed is not None else 0.0
         self._movement = self._bell.plan(planned(goal), self._acc[i], speed)
+        self._take_checks(i, self._movement.duration)
+
+    def _take_checks(self, i: int, planned: float) -> None:
+        """What `update` compares target i's distance and time with, worked out once per
+        target rather than at every step (the same numbers)."""
+        p = self._p
+        self._goal_now = self._floats[i]
+        self._acc_now = self._acc[i]
+        co = self._co
+        self._pass_after = self._half[i] if co and i + 1 < len(self._acc) else math.inf
+        self._margin = p.stall_fraction * self._acc[i]
+        start = self._leg_start
+        self._stall_from = max(start, self._t0 + self._times[i]) if co else start
+        self._planned = planned
+        self._give_up = p.timeout_factor * planned + p.stall_time
 
     def leg(self, t: float) -> Leg:
         """The goal the loop pulls to at time t."""
@@ -210,7 +235,8 @@ class Sequencer:
         if not self._co:
             return Leg(self._rows[i], i, self._movement, self._serial)
         s = t - self._t0
-        return Leg(self._blend(s, i, self._fade(s)), i, None, self._serial)
+        fade = self._fade(s) if s < self._fade_until else 0.0
+        return Leg(self._blend(s, i, fade), i, None, self._serial)
 
     def leg_point(self, t: float) -> tuple[list[float], Movement | None]:
         """`leg`'s goal and movement for a chain whose goals are points (3 floats: the
@@ -223,15 +249,14 @@ class Sequencer:
         if not self._co:
             return self._floats[i], self._movement
         s = t - self._t0
-        return self._blend_point(s, i, self._fade(s)), None
+        return self._blend_point(s, i, self._fade(s) if s < self._fade_until else 0.0), None
 
     def _fade(self, s: float) -> float:
-        """The part of the start offset left at time s of the sequence: the pull starts
-        where the chain is, the blend's offset at s = 0 fading out with the start point's
-        own weight, so the target of the loop does not jump (past 4.56 windows the weight
-        is below 1e-9, taken as 0)."""
-        w0 = self._windows[0]
-        fade = math.exp(-((s / w0) ** 2)) if s < 4.56 * w0 else 0.0
+        """The part of the start offset left at time s < `_fade_until` of the sequence: the
+        pull starts where the chain is, the blend's offset at s = 0 fading out with the
+        start point's own weight, so the target of the loop does not jump (past 4.56
+        windows, `_fade_until`, the weight is below 1e-9: the callers take it as 0 there)."""
+        fade = math.exp(-((s / self._windows[0]) ** 2))
         return fade if fade > 1e-9 else 0.0
 
     def _near(self, s: float) -> None:
@@ -309,12 +334,11 @@ class Sequencer:
         events: list[SmsEvent] = []
         while self._index < len(self._acc):  # not done
             i = self._index
-            d = distance(self._floats[i])
+            d = distance(self._goal_now)
             # a coarticulated via point is behind once the next target outweighs it
-            passed = self._co and i + 1 < len(self._acc) and t - self._t0 > self._half[i]
-            if d <= self._acc[i] or passed:
+            if d <= self._acc_now or t - self._t0 > self._pass_after:
                 events.append(SmsEvent("reached", i, t, d))
-            elif self._stalled(t, d, i):
+            elif self._stalled(t, d):
                 events.append(SmsEvent("unreachable", i, t, d))
                 if here is not None and i + 1 == len(self._acc):
                     self._hold = np.array(here, dtype=np.float64)
@@ -326,16 +350,10 @@ class Sequencer:
             self._begin(distance, t)
         return events
 
-    def _stalled(self, t: float, d: float, i: int) -> bool:
-        if d < self._best - self._p.stall_fraction * self._acc[i]:
+    def _stalled(self, t: float, d: float) -> bool:
+        if d < self._best - self._margin:
             self._best, self._t_best = d, t
-        m = self._movement
-        planned = m.duration if m is not None else 0.0
-        start = self._leg_start
-        if self._co:
-            start = max(start, self._t0 + self._times[i])
-        elapsed = t - start
-        if elapsed < planned:
+        elapsed = t - self._stall_from
+        if elapsed < self._planned:
             return False
-        stalled = t - self._t_best > self._p.stall_time
-        return stalled or elapsed > self._p.timeout_factor * planned + self._p.stall_time
+        return t - self._t_best > self._p.stall_time or elapsed > self._give_up
