@@ -8,6 +8,7 @@ discretisation error at any rate; only the command's sampling changes with dt.
 
 from __future__ import annotations
 
+import itertools
 import math
 import operator
 from collections.abc import Sequence
@@ -215,7 +216,10 @@ class TrackStep:
     result it is.
     """
 
-    __slots__ = ("_dt", "_gain", "_hi", "_k", "_lead", "_lo", "_omega", "_p", "_top", "_z")
+    __slots__ = (
+        "_dt", "_gain", "_hi", "_k", "_lead", "_lo", "_omega", "_p", "_top", "_z", "goal_parts",
+        "goal_row",
+    )  # fmt: skip
 
     def __init__(
         self,
@@ -225,15 +229,27 @@ class TrackStep:
         top: float,
         couple: Array,
         limits: tuple[list[float], list[float]],
+        parts: Sequence[int] = (),
     ) -> None:
         """`couple`: the (n, n) coupling P; `limits`: the joints' bounds as floats, the
-        mimic joints' infinite (their state is set from their source's, never clamped)."""
+        mimic joints' infinite (their state is set from their source's, never clamped);
+        `parts`: the sizes of the consecutive parts of the goal (default: one part)."""
         self._omega, self._lead, self._gain, self._top = omega, lead, gain, top
         self._p = couple
         self._lo, self._hi = limits
         self._dt = -1.0
         self._k: Array = np.zeros((4, 4))
-        self._z: Array = np.zeros((4, couple.shape[0]))  # [x; goal], filled at each step
+        n = couple.shape[0]
+        self._z: Array = np.zeros((4, n))  # [x; goal], filled at each step
+        bounds = np.cumsum([0, *(parts or (n,))]).tolist()
+        if bounds[-1] != n:
+            raise ControlError(f"a tracking step's goal parts must sum to {n} joints")
+        #: the goal row of the product's input, and views of it, one per part: a goal
+        #: computed into its part is not copied
+        self.goal_row: Array = self._z[3]
+        self.goal_parts: tuple[Array, ...] = tuple(
+            self.goal_row[a:b] for a, b in itertools.pairwise(bounds)
+        )
 
     def _for(self, dt: float) -> None:
         c = coefficients(self._omega, dt)
@@ -247,17 +263,16 @@ class TrackStep:
 
     def step(self, x: Array, goals: Sequence[Array], dt: float) -> Array | None:
         """The coupled next state (3, n) from state x (3, n) pulled to the goal (n) whose
-        consecutive parts are `goals` (a pair of hands: no joined vector built), or None
-        if the command's bound or a joint limit would act."""
+        consecutive parts are `goals` (a pair of hands: no joined vector built; a part
+        that is its `goal_parts` view is already in place), or None if the command's
+        bound or a joint limit would act."""
         if dt != self._dt:
             self._for(dt)
         z = self._z
         z[:3] = x
-        at = 0
-        for goal in goals:
-            end = at + len(goal)
-            z[3, at:end] = goal
-            at = end
+        for goal, part in zip(goals, self.goal_parts, strict=True):
+            if goal is not part:
+                part[:] = goal
         y = self._k.dot(z)  # the method: less per-call cost than the operator
         u = y[3].tolist()
         if max(u) > self._top or min(u) < -self._top:

@@ -25,7 +25,7 @@ from .chain import HandChain
 from .errors import ControlError
 from .filter import JointFilter, TrackStep
 from .params import HandParams
-from .sequence import Leg, Sequencer
+from .sequence import BlendPair, Leg, Sequencer
 from .settle import came_to_rest
 from .targets import ConfigurationTarget, SmsEvent
 
@@ -123,7 +123,7 @@ class HandSms:
     def step(self, dt: float) -> list[SmsEvent]:
         """Advance every finger by dt; report what happened at the state it started from."""
         before = self._filter.x.tolist() if self._seq.done else None
-        events, leg = self._leg()
+        events, leg = self._leg(self._tracker.goal_parts[0])
         if leg.movement is not None or not self._track(leg.goal, dt):
             self._step_general(leg, dt)
         self._still = before is not None and came_to_rest(before, self._filter.x.tolist())
@@ -156,9 +156,11 @@ class HandSms:
         f.clamp(self._chain.lower, self._chain.upper)
         self._couple()
 
-    def _leg(self) -> tuple[list[SmsEvent], Leg]:
+    def _leg(self, out: Array) -> tuple[list[SmsEvent], Leg]:
+        """This step's events and leg; a blend is written into `out` (the tracking step's
+        goal buffer)."""
         events = self._seq.update(self._t, self._dist)
-        return events, self._seq.leg(self._t)
+        return events, self._seq.leg(self._t, out)
 
     def _velocity(self, leg: Leg, ep: Array) -> Array:
         """The command for the predicted error `ep` (goal - q - lead v)."""
@@ -232,15 +234,20 @@ class HandPair:
         limits = [free_limits(h._chain.lower, h._chain.upper, h._driven) for h in self._hands]
         self._tracker = TrackStep(
             loop.omega, loop.lead, loop.track_gain, loop.max_speed, self._couple,
-            (limits[0][0] + limits[1][0], limits[0][1] + limits[1][1]),
+            (limits[0][0] + limits[1][0], limits[0][1] + limits[1][1]), (20, 20),
         )  # fmt: skip
+        left_part, right_part = self._tracker.goal_parts
+        self._blends = BlendPair(
+            left._seq, right._seq, self._tracker.goal_row, (left_part, right_part)
+        )
 
     def step(self, dt: float) -> tuple[list[SmsEvent], list[SmsEvent]]:
         """Advance both hands by dt; each hand's events, as its own `step` gives them."""
         left, right = self._hands
         before = [h._filter.x.tolist() if h._seq.done else None for h in self._hands]
-        events_left, leg_left = left._leg()
-        events_right, leg_right = right._leg()
+        events_left = left._seq.update(left._t, left._dist)
+        events_right = right._seq.update(right._t, right._dist)
+        leg_left, leg_right = self._blends.legs(left._t, right._t)
         f = self._filter
         views = self._views
         if views is None or left._filter.x is not views[0] or right._filter.x is not views[1]:

@@ -226,8 +226,9 @@ class Sequencer:
         self._planned = planned
         self._give_up = p.timeout_factor * planned + p.stall_time
 
-    def leg(self, t: float) -> Leg:
-        """The goal the loop pulls to at time t."""
+    def leg(self, t: float, out: Array | None = None) -> Leg:
+        """The goal the loop pulls to at time t; a coarticulated blend is written into
+        `out` when given (a buffer of the caller's next product: no copy into it)."""
         if self._index >= len(self._acc):  # done: hold the last goal, in the same mode
             mode = None if self._co else self._movement
             return Leg(self._hold, self._index, mode, self._serial)
@@ -236,7 +237,7 @@ class Sequencer:
             return Leg(self._rows[i], i, self._movement, self._serial)
         s = t - self._t0
         fade = self._fade(s) if s < self._fade_until else 0.0
-        return Leg(self._blend(s, i, fade), i, None, self._serial)
+        return Leg(self._blend(s, i, fade, out), i, None, self._serial)
 
     def leg_point(self, t: float) -> tuple[list[float], Movement | None]:
         """`leg`'s goal and movement for a chain whose goals are points (3 floats: the
@@ -270,7 +271,7 @@ class Sequencer:
             self._near_floats = self._point_floats[lo : k + _REACH]
             self._near_k = k
 
-    def _blend(self, s: float, i: int, fade: float = 0.0) -> Array:
+    def _blend(self, s: float, i: int, fade: float = 0.0, out: Array | None = None) -> Array:
         """Eq. (2)'s weighted sum over the targets whose times are near s, less `fade`
         times the start offset.
 
@@ -278,8 +279,25 @@ class Sequencer:
         apart; here every target within `_REACH` of s (in its own windows) is summed, which
         is the same for distant targets and keeps the pull continuous when windows
         overlap (a sum over three indices would jump when the current index moves on).
-        The weights in plain floats, the sum as one product (numpy's per-call cost rules).
+        The weights in plain floats, the sum as one product (numpy's per-call cost rules),
+        into `out` if given.
         """
+        lam = self._weights(s)
+        if lam is None:  # far past the last time: the last target alone
+            last: Array = self._goals[min(i, len(self._acc) - 1)]
+            return last if fade == 0.0 else last - self._offset * fade
+        # the method `dot` costs less than the function
+        weights = np.array(lam)
+        goal: Array = (
+            weights.dot(self._near_points) if out is None else weights.dot(self._near_points, out)
+        )
+        if fade != 0.0:
+            goal -= self._offset * fade
+        return goal
+
+    def _weights(self, s: float) -> list[float] | None:
+        """The blend's weights at time s over `near_points`, normalised (as floats: a product
+        on the array costs more than 8 of them); None if they all but vanish."""
         self._near(s)
         exp = math.exp
         lam = []
@@ -287,15 +305,30 @@ class Sequencer:
             x = (s - tj) / wj
             lam.append(exp(-x * x))
         total = sum(lam)
-        if total < 1e-12:  # far past the last time: the last target alone
-            last: Array = self._goals[min(i, len(self._acc) - 1)]
-            return last if fade == 0.0 else last - self._offset * fade
-        scale = 1.0 / total  # normalised here: a product on the array costs more than 9,
-        # and the method `dot` less than the function
-        out: Array = np.array([v * scale for v in lam]).dot(self._near_points)
-        if fade != 0.0:
-            out -= self._offset * fade
-        return out
+        if total < 1e-12:
+            return None
+        scale = 1.0 / total
+        return [v * scale for v in lam]
+
+    def plain_blend(self, t: float) -> list[float] | None:
+        """The weights of `leg`'s goal at time t over the rows of `near_points`, when that
+        goal is just their weighted sum (the coarticulated sequence under way, its start
+        offset faded out); else None. `blended_leg` then gives the leg for the sum."""
+        if self._index >= len(self._acc) or not self._co:
+            return None
+        s = t - self._t0
+        if s < self._fade_until and self._fade(s) != 0.0:
+            return None
+        return self._weights(s)
+
+    @property
+    def near_points(self) -> Array:
+        """The goal rows the last blend weighed (the array changes once per target)."""
+        return self._near_points
+
+    def blended_leg(self, goal: Array) -> Leg:
+        """`leg`'s result for the sum of `plain_blend`, computed by the caller into `goal`."""
+        return Leg(goal, self._index, None, self._serial)
 
     def _blend_point(self, s: float, i: int, fade: float) -> list[float]:
         """`_blend` for 3-float goals, the weights and the sums in one pass."""
@@ -357,3 +390,48 @@ class Sequencer:
         if elapsed < self._planned:
             return False
         return t - self._t_best > self._p.stall_time or elapsed > self._give_up
+
+
+class BlendPair:
+    """Two sequencers' blends summed in one product into `row`, whose consecutive parts
+    `parts` (views of it) are their goals.
+
+    Stacked, each sequencer's near rows in its own columns (zeros in the other's), the two
+    weighted sums are one product by the joined weights: one array and one `dot` per step
+    instead of two of each (numpy's per-call cost rules at this size). The zeros add
+    nothing but may change the order of the sums: the same goals to rounding. Where either
+    goal is not a plain blend, each sequencer's own `leg` writes it into its part."""
+
+    def __init__(self, first: Sequencer, second: Sequencer, row: Array, parts: tuple[Array, Array]):
+        self._seqs = (first, second)
+        self._row = row
+        self._parts = parts
+        split = len(parts[0])
+        self._cols = (slice(0, split), slice(split, len(row)))
+        self._block: Array = np.zeros((4 * _REACH, len(row)))
+        self._rows: list[Array | None] = [None, None]
+
+    def legs(self, t_first: float, t_second: float) -> tuple[Leg, Leg]:
+        """Both sequencers' legs, each at its own time (their `update` already run)."""
+        first, second = self._seqs
+        a = first.plain_blend(t_first)
+        b = second.plain_blend(t_second)
+        if a is None or b is None:
+            left, right = self._parts
+            return first.leg(t_first, left), second.leg(t_second, right)
+        self._fill(0, first.near_points)
+        self._fill(1, second.near_points)
+        pad = 2 * _REACH
+        weights = np.array(a + [0.0] * (pad - len(a)) + b + [0.0] * (pad - len(b)))
+        weights.dot(self._block, self._row)
+        return first.blended_leg(self._parts[0]), second.blended_leg(self._parts[1])
+
+    def _fill(self, k: int, rows: Array) -> None:
+        """Sequencer k's near rows into its block (once per target: they change then)."""
+        if rows is self._rows[k]:
+            return
+        pad = 2 * _REACH
+        block = self._block[k * pad : (k + 1) * pad]
+        block[:] = 0.0
+        block[: len(rows), self._cols[k]] = rows
+        self._rows[k] = rows
