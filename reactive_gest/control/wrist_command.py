@@ -92,19 +92,18 @@ def frame_error(goal: Floats, hand: Rows) -> Vec | None:
         p0 * h00 + m0 * h01 + c0 * h02 + p1 * h10 + m1 * h11 + c1 * h12
         + p2 * h20 + m2 * h21 + c2 * h22 - 1.0
     )  # fmt: skip
-    axis = (
-        p2 * h10 + m2 * h11 + c2 * h12 - (p1 * h20 + m1 * h21 + c1 * h22),
-        p0 * h20 + m0 * h21 + c0 * h22 - (p2 * h00 + m2 * h01 + c2 * h02),
-        p1 * h00 + m1 * h01 + c1 * h02 - (p0 * h10 + m0 * h11 + c0 * h12),
-    )
+    # the axis written out, and scaled term by term: a comprehension costs a call
+    a0 = p2 * h10 + m2 * h11 + c2 * h12 - (p1 * h20 + m1 * h21 + c1 * h22)
+    a1 = p0 * h20 + m0 * h21 + c0 * h22 - (p2 * h00 + m2 * h01 + c2 * h02)
+    a2 = p1 * h00 + m1 * h01 + c1 * h02 - (p0 * h10 + m0 * h11 + c0 * h12)
     cos = max(-1.0, min(1.0, cos))
     angle = math.acos(cos)
     s = math.sin(angle)
     if s > 1e-6:
         k = 0.5 * angle / s
-        return [k * a for a in axis]
+        return [k * a0, k * a1, k * a2]
     if cos > 0.0:
-        return [0.5 * a for a in axis]
+        return [0.5 * a0, 0.5 * a1, 0.5 * a2]
     return None
 
 
