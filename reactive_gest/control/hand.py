@@ -244,7 +244,11 @@ class HandPair:
     def step(self, dt: float) -> tuple[list[SmsEvent], list[SmsEvent]]:
         """Advance both hands by dt; each hand's events, as its own `step` gives them."""
         left, right = self._hands
-        before = [h._filter.x.tolist() if h._seq.done else None for h in self._hands]
+        # written out, not a comprehension (a call per step)
+        before = (
+            left._filter.x.tolist() if left._seq.done else None,
+            right._filter.x.tolist() if right._seq.done else None,
+        )
         events_left = left._seq.update(left._t, left._dist)
         events_right = right._seq.update(right._t, right._dist)
         leg_left, leg_right = self._blends.legs(left._t, right._t)
