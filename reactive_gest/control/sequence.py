@@ -89,6 +89,9 @@ class Sequencer:
         self._windows: list[float] = []
         self._co = False
         self._index = 0
+        #: every target taken (`index` == the number of targets): an attribute kept by
+        #: `_begin`, which runs whenever the index moves, as the loops read it every step
+        self.done = True
         self._t0 = 0.0
         self._start: Array = np.zeros(1)
         self._serial = 0
@@ -128,10 +131,6 @@ class Sequencer:
     def index(self) -> int:
         """The target being taken (== number of targets once all are done)."""
         return self._index
-
-    @property
-    def done(self) -> bool:
-        return self._index >= len(self._acc)
 
     def load(
         self,
@@ -197,6 +196,7 @@ class Sequencer:
         self._leg_start = t
         self._best = math.inf
         self._t_best = t
+        self.done = self._index >= len(self._acc)
         if self.done:
             if self._movement is None or not self._acc:
                 self._movement = Movement(1.0, 1.0, 1.0)
