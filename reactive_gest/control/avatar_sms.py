@@ -168,12 +168,11 @@ class AvatarSms:
             if events:
                 out.extend((names[0], e) for e in events)
             events = wrist.step_floats(dt, rotation, jw)
+            arm.set_wrist_floats(wrist.q_floats)  # the sides are independent: set here
             if events:
                 out.extend((names[1], e) for e in events)
             if hand:
                 out.extend((names[2], e) for e in hand)
-        for arm, wrist, _, _ in self._loops:
-            arm.set_wrist_floats(wrist.q_floats)
         self._t += dt
         return out
 

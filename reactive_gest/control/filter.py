@@ -183,8 +183,9 @@ class FloatFilter:
         qw, qa, ww, wa, aw, aa, bq, bw, ba = self._coef
         q, v, a = [], [], []
         rows = zip(self.q, self.v, self.a, command, lower, upper, strict=True)
+        bottom = -top
         for qk, vk, ak, command_k, lo, hi in rows:
-            u = -top if command_k < -top else (top if command_k > top else command_k)
+            u = bottom if command_k < bottom else (top if command_k > top else command_k)
             qn = qk + qw * vk + qa * ak + bq * u
             vn = ww * vk + wa * ak + bw * u
             an = aw * vk + aa * ak + ba * u
