@@ -89,6 +89,9 @@ class Sequencer:
         self._windows: list[float] = []
         self._co = False
         self._index = 0
+        #: every target taken (`index` == the number of targets): an attribute kept by
+        #: `_begin`, which runs whenever the index moves, as the loops read it every step
+        self.done = True
         self._t0 = 0.0
         self._start: Array = np.zeros(1)
         self._serial = 0
@@ -114,15 +117,20 @@ class Sequencer:
         self._near_pairs: list[tuple[float, float]] = []
         self._near_points: Array = np.zeros((0, 1))
         self._near_floats: list[list[float]] = []
+        self._fade_until = 0.0  # past this time of the sequence the start offset is gone
+        # the current target's numbers `update` reads at every step (set by `_begin`)
+        self._goal_now: list[float] = []
+        self._acc_now = 0.0
+        self._pass_after = math.inf
+        self._margin = 0.0
+        self._stall_from = 0.0
+        self._planned = 0.0
+        self._give_up = 0.0
 
     @property
     def index(self) -> int:
         """The target being taken (== number of targets once all are done)."""
         return self._index
-
-    @property
-    def done(self) -> bool:
-        return self._index >= len(self._acc)
 
     def load(
         self,
@@ -157,6 +165,7 @@ class Sequencer:
         self._pairs = list(zip(self._ptimes.tolist(), self._pwin.tolist(), strict=True))
         self._half = [0.5 * (a + b) for a, b in zip(self._times, self._times[1:], strict=False)]
         self._near_k = -1
+        self._fade_until = 4.56 * self._windows[0] if self._windows else 0.0
         self._offset = self._blend(0.0, 0) - self._start if self._co else self._start * 0.0
         self._offset_floats = self._offset.tolist()
         self._begin(distance, t)
@@ -187,6 +196,7 @@ class Sequencer:
         self._leg_start = t
         self._best = math.inf
         self._t_best = t
+        self.done = self._index >= len(self._acc)
         if self.done:
             if self._movement is None or not self._acc:
                 self._movement = Movement(1.0, 1.0, 1.0)
@@ -200,9 +210,25 @@ class Sequencer:
         goal = self._floats[i]
         speed = self.plan_speed(goal) if self.plan_speed is not None else 0.0
         self._movement = self._bell.plan(planned(goal), self._acc[i], speed)
+        self._take_checks(i, self._movement.duration)
 
-    def leg(self, t: float) -> Leg:
-        """The goal the loop pulls to at time t."""
+    def _take_checks(self, i: int, planned: float) -> None:
+        """What `update` compares target i's distance and time with, worked out once per
+        target rather than at every step (the same numbers)."""
+        p = self._p
+        self._goal_now = self._floats[i]
+        self._acc_now = self._acc[i]
+        co = self._co
+        self._pass_after = self._half[i] if co and i + 1 < len(self._acc) else math.inf
+        self._margin = p.stall_fraction * self._acc[i]
+        start = self._leg_start
+        self._stall_from = max(start, self._t0 + self._times[i]) if co else start
+        self._planned = planned
+        self._give_up = p.timeout_factor * planned + p.stall_time
+
+    def leg(self, t: float, out: Array | None = None) -> Leg:
+        """The goal the loop pulls to at time t; a coarticulated blend is written into
+        `out` when given (a buffer of the caller's next product: no copy into it)."""
         if self._index >= len(self._acc):  # done: hold the last goal, in the same mode
             mode = None if self._co else self._movement
             return Leg(self._hold, self._index, mode, self._serial)
@@ -210,7 +236,8 @@ class Sequencer:
         if not self._co:
             return Leg(self._rows[i], i, self._movement, self._serial)
         s = t - self._t0
-        return Leg(self._blend(s, i, self._fade(s)), i, None, self._serial)
+        fade = self._fade(s) if s < self._fade_until else 0.0
+        return Leg(self._blend(s, i, fade, out), i, None, self._serial)
 
     def leg_point(self, t: float) -> tuple[list[float], Movement | None]:
         """`leg`'s goal and movement for a chain whose goals are points (3 floats: the
@@ -223,15 +250,14 @@ class Sequencer:
         if not self._co:
             return self._floats[i], self._movement
         s = t - self._t0
-        return self._blend_point(s, i, self._fade(s)), None
+        return self._blend_point(s, i, self._fade(s) if s < self._fade_until else 0.0), None
 
     def _fade(self, s: float) -> float:
-        """The part of the start offset left at time s of the sequence: the pull starts
-        where the chain is, the blend's offset at s = 0 fading out with the start point's
-        own weight, so the target of the loop does not jump (past 4.56 windows the weight
-        is below 1e-9, taken as 0)."""
-        w0 = self._windows[0]
-        fade = math.exp(-((s / w0) ** 2)) if s < 4.56 * w0 else 0.0
+        """The part of the start offset left at time s < `_fade_until` of the sequence: the
+        pull starts where the chain is, the blend's offset at s = 0 fading out with the
+        start point's own weight, so the target of the loop does not jump (past 4.56
+        windows, `_fade_until`, the weight is below 1e-9: the callers take it as 0 there)."""
+        fade = math.exp(-((s / self._windows[0]) ** 2))
         return fade if fade > 1e-9 else 0.0
 
     def _near(self, s: float) -> None:
@@ -245,7 +271,7 @@ class Sequencer:
             self._near_floats = self._point_floats[lo : k + _REACH]
             self._near_k = k
 
-    def _blend(self, s: float, i: int, fade: float = 0.0) -> Array:
+    def _blend(self, s: float, i: int, fade: float = 0.0, out: Array | None = None) -> Array:
         """Eq. (2)'s weighted sum over the targets whose times are near s, less `fade`
         times the start offset.
 
@@ -253,8 +279,25 @@ class Sequencer:
         apart; here every target within `_REACH` of s (in its own windows) is summed, which
         is the same for distant targets and keeps the pull continuous when windows
         overlap (a sum over three indices would jump when the current index moves on).
-        The weights in plain floats, the sum as one product (numpy's per-call cost rules).
+        The weights in plain floats, the sum as one product (numpy's per-call cost rules),
+        into `out` if given.
         """
+        lam = self._weights(s)
+        if lam is None:  # far past the last time: the last target alone
+            last: Array = self._goals[min(i, len(self._acc) - 1)]
+            return last if fade == 0.0 else last - self._offset * fade
+        # the method `dot` costs less than the function
+        weights = np.array(lam)
+        goal: Array = (
+            weights.dot(self._near_points) if out is None else weights.dot(self._near_points, out)
+        )
+        if fade != 0.0:
+            goal -= self._offset * fade
+        return goal
+
+    def _weights(self, s: float) -> list[float] | None:
+        """The blend's weights at time s over `near_points`, normalised (as floats: a product
+        on the array costs more than 8 of them); None if they all but vanish."""
         self._near(s)
         exp = math.exp
         lam = []
@@ -262,15 +305,30 @@ class Sequencer:
             x = (s - tj) / wj
             lam.append(exp(-x * x))
         total = sum(lam)
-        if total < 1e-12:  # far past the last time: the last target alone
-            last: Array = self._goals[min(i, len(self._acc) - 1)]
-            return last if fade == 0.0 else last - self._offset * fade
-        scale = 1.0 / total  # normalised here: a product on the array costs more than 9,
-        # and the method `dot` less than the function
-        out: Array = np.array([v * scale for v in lam]).dot(self._near_points)
-        if fade != 0.0:
-            out -= self._offset * fade
-        return out
+        if total < 1e-12:
+            return None
+        scale = 1.0 / total
+        return [v * scale for v in lam]
+
+    def plain_blend(self, t: float) -> list[float] | None:
+        """The weights of `leg`'s goal at time t over the rows of `near_points`, when that
+        goal is just their weighted sum (the coarticulated sequence under way, its start
+        offset faded out); else None. `blended_leg` then gives the leg for the sum."""
+        if self._index >= len(self._acc) or not self._co:
+            return None
+        s = t - self._t0
+        if s < self._fade_until and self._fade(s) != 0.0:
+            return None
+        return self._weights(s)
+
+    @property
+    def near_points(self) -> Array:
+        """The goal rows the last blend weighed (the array changes once per target)."""
+        return self._near_points
+
+    def blended_leg(self, goal: Array) -> Leg:
+        """`leg`'s result for the sum of `plain_blend`, computed by the caller into `goal`."""
+        return Leg(goal, self._index, None, self._serial)
 
     def _blend_point(self, s: float, i: int, fade: float) -> list[float]:
         """`_blend` for 3-float goals, the weights and the sums in one pass."""
@@ -309,12 +367,11 @@ class Sequencer:
         events: list[SmsEvent] = []
         while self._index < len(self._acc):  # not done
             i = self._index
-            d = distance(self._floats[i])
+            d = distance(self._goal_now)
             # a coarticulated via point is behind once the next target outweighs it
-            passed = self._co and i + 1 < len(self._acc) and t - self._t0 > self._half[i]
-            if d <= self._acc[i] or passed:
+            if d <= self._acc_now or t - self._t0 > self._pass_after:
                 events.append(SmsEvent("reached", i, t, d))
-            elif self._stalled(t, d, i):
+            elif self._stalled(t, d):
                 events.append(SmsEvent("unreachable", i, t, d))
                 if here is not None and i + 1 == len(self._acc):
                     self._hold = np.array(here, dtype=np.float64)
@@ -326,16 +383,55 @@ class Sequencer:
             self._begin(distance, t)
         return events
 
-    def _stalled(self, t: float, d: float, i: int) -> bool:
-        if d < self._best - self._p.stall_fraction * self._acc[i]:
+    def _stalled(self, t: float, d: float) -> bool:
+        if d < self._best - self._margin:
             self._best, self._t_best = d, t
-        m = self._movement
-        planned = m.duration if m is not None else 0.0
-        start = self._leg_start
-        if self._co:
-            start = max(start, self._t0 + self._times[i])
-        elapsed = t - start
-        if elapsed < planned:
+        elapsed = t - self._stall_from
+        if elapsed < self._planned:
             return False
-        stalled = t - self._t_best > self._p.stall_time
-        return stalled or elapsed > self._p.timeout_factor * planned + self._p.stall_time
+        return t - self._t_best > self._p.stall_time or elapsed > self._give_up
+
+
+class BlendPair:
+    """Two sequencers' blends summed in one product into `row`, whose consecutive parts
+    `parts` (views of it) are their goals.
+
+    Stacked, each sequencer's near rows in its own columns (zeros in the other's), the two
+    weighted sums are one product by the joined weights: one array and one `dot` per step
+    instead of two of each (numpy's per-call cost rules at this size). The zeros add
+    nothing but may change the order of the sums: the same goals to rounding. Where either
+    goal is not a plain blend, each sequencer's own `leg` writes it into its part."""
+
+    def __init__(self, first: Sequencer, second: Sequencer, row: Array, parts: tuple[Array, Array]):
+        self._seqs = (first, second)
+        self._row = row
+        self._parts = parts
+        split = len(parts[0])
+        self._cols = (slice(0, split), slice(split, len(row)))
+        self._block: Array = np.zeros((4 * _REACH, len(row)))
+        self._rows: list[Array | None] = [None, None]
+
+    def legs(self, t_first: float, t_second: float) -> tuple[Leg, Leg]:
+        """Both sequencers' legs, each at its own time (their `update` already run)."""
+        first, second = self._seqs
+        a = first.plain_blend(t_first)
+        b = second.plain_blend(t_second)
+        if a is None or b is None:
+            left, right = self._parts
+            return first.leg(t_first, left), second.leg(t_second, right)
+        self._fill(0, first.near_points)
+        self._fill(1, second.near_points)
+        pad = 2 * _REACH
+        weights = np.array(a + [0.0] * (pad - len(a)) + b + [0.0] * (pad - len(b)))
+        weights.dot(self._block, self._row)
+        return first.blended_leg(self._parts[0]), second.blended_leg(self._parts[1])
+
+    def _fill(self, k: int, rows: Array) -> None:
+        """Sequencer k's near rows into its block (once per target: they change then)."""
+        if rows is self._rows[k]:
+            return
+        pad = 2 * _REACH
+        block = self._block[k * pad : (k + 1) * pad]
+        block[:] = 0.0
+        block[: len(rows), self._cols[k]] = rows
+        self._rows[k] = rows
