@@ -74,6 +74,10 @@ class LocalDriver:
                 broker.pump()
         if broker is not None:
             broker.pump()
+        if not self.virtual and self.runners:
+            # the first runner leads the next tick (the pose frame): what it will need is
+            # taken in now, off the path from the next deadline to its publication
+            await self.runners[0].take_arrived()
         return True
 
     def take_counts(self) -> dict[str, int]:

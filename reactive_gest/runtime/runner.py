@@ -219,6 +219,13 @@ class ModuleRunner:
             self._failed = True
             raise
 
+    async def take_arrived(self) -> None:
+        """Real clock, between two driven ticks: hand what has arrived to ``on_message``
+        now rather than at the start of the next tick (as it would be then, in order)."""
+        batch, self._backlog = self._backlog, []
+        for inc in batch + self.ep.take_queued():
+            await self._take(inc)
+
     def _take_socket(self, tick: ctl.Tick) -> list[Incoming]:
         """What a driven tick takes from the socket: all it holds under the real clock, and
         every `CONTROL_EVERY` ticks for a stop sent from elsewhere; otherwise, under the
