@@ -118,27 +118,8 @@ class Scheduler:
 
     def _next_fire(self) -> float:
         """The earliest time a trigger of a part that may start can fire, the parts'
-        states as they are (the bound `_fired` tests against; -inf: any time)."""
-        soonest = math.inf
-        for _, _, part in self._waiting():
-            trigger = part.start
-            if isinstance(trigger, AfterEnd):
-                at = math.inf if self.state[trigger.ref].ended is None else -math.inf
-            elif isinstance(trigger, AfterStart | AtProgress):
-                started = self.state[trigger.ref].started
-                if started is None:
-                    at = math.inf
-                elif isinstance(trigger, AfterStart):
-                    at = started + trigger.delay - 1e-9
-                else:
-                    duration = self.parts[trigger.ref].estimate.duration
-                    at = started + trigger.fraction * duration - 1e-9
-            elif isinstance(trigger, AtTime):
-                at = self.t0 + trigger.seconds - 1e-9
-            else:
-                return -math.inf
-            soonest = min(soonest, at)
-        return soonest
+        states as they are."""
+        return min((self._fire_time(part) for _, _, part in self._waiting()), default=math.inf)
 
     def _waiting(self) -> list[tuple[int, str, Part]]:
         """The parts not started whose parent runs, in score order (kept until a change)."""
@@ -174,19 +155,25 @@ class Scheduler:
         return ps.started is not None and ps.ended is None
 
     def _fired(self, part: Part, t: float) -> bool:
+        return t >= self._fire_time(part)
+
+    def _fire_time(self, part: Part) -> float:
+        """From when `part`'s trigger fires, the parts' states as they are (-inf: now;
+        inf: not until a part starts or ends)."""
         trigger = part.start
         if isinstance(trigger, AfterEnd):
-            return self.state[trigger.ref].ended is not None
-        if isinstance(trigger, AfterStart):
+            return -math.inf if self.state[trigger.ref].ended is not None else math.inf
+        if isinstance(trigger, AfterStart | AtProgress):
             started = self.state[trigger.ref].started
-            return started is not None and t >= started + trigger.delay - 1e-9
-        if isinstance(trigger, AtProgress):
-            ref = self.state[trigger.ref]
+            if started is None:
+                return math.inf
+            if isinstance(trigger, AfterStart):
+                return started + trigger.delay - 1e-9
             duration = self.parts[trigger.ref].estimate.duration
-            return ref.started is not None and t >= ref.started + trigger.fraction * duration - 1e-9
+            return started + trigger.fraction * duration - 1e-9
         if isinstance(trigger, AtTime):
-            return t >= self.t0 + trigger.seconds - 1e-9
-        return True
+            return self.t0 + trigger.seconds - 1e-9
+        return -math.inf
 
     def _start(self, part: Part, t: float) -> list[Action]:
         st = self.state[part.key]
