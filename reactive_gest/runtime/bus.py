@@ -172,34 +172,34 @@ class Endpoint:
         skips the look at the socket's events before each message, a system call or two
         in libzmq; a receive that finds nothing costs about as much, once."""
         out: list[Incoming] = []
-        recv = self._sub_sync.recv
         for _ in range(min(n, MAX_DRAIN)):
             try:
-                frame = recv(_LAST, copy=False)
+                frames = self._frames()
             except zmq.Again:
                 break
-            frames = [frame.bytes]
-            while frame.more:
-                frame = recv(_LAST, copy=False)
-                frames.append(frame.bytes)
             self._accept(frames, out)
         return out
 
     def _drain(self, out: list[Incoming]) -> None:
-        """Frame by frame: one look at the socket's events per message, and each frame's
-        `more` flag read from the frame, not asked of the socket (every socket option
-        read costs a lookup in pyzmq's enum; together half the cost of
-        ``recv_multipart(NOBLOCK)`` in a loop)."""
-        sock, recv = self._sub_sync, self._sub_sync.recv
+        """One look at the socket's events per message, then its frames (`_frames`): with
+        each `more` flag read from its frame, half the cost of ``recv_multipart(NOBLOCK)``
+        in a loop (every socket option read through pyzmq's wrapper costs an enum)."""
+        sock = self._sub_sync
         for _ in range(MAX_DRAIN):
             if not cast(int, _get(sock, _EVENTS)) & _POLLIN:
                 return
+            self._accept(self._frames(), out)
+
+    def _frames(self) -> list[bytes]:
+        """The frames of the next message (`zmq.Again` if there is none), each frame's
+        `more` flag read from the frame, not asked of the socket."""
+        recv = self._sub_sync.recv
+        frame = recv(_LAST, copy=False)
+        frames = [frame.bytes]
+        while frame.more:
             frame = recv(_LAST, copy=False)
-            frames = [frame.bytes]
-            while frame.more:
-                frame = recv(_LAST, copy=False)
-                frames.append(frame.bytes)
-            self._accept(frames, out)
+            frames.append(frame.bytes)
+        return frames
 
     def _accept(self, frames: list[bytes], out: list[Incoming]) -> None:
         """Decode one message; a bad one is counted and remembered, never raised."""

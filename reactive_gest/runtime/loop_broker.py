@@ -25,6 +25,8 @@ MAX_BATCH = 512
 _NOBLOCK = int(zmq.NOBLOCK)
 _MORE = int(zmq.NOBLOCK | zmq.SNDMORE)
 _EVENTS, _POLLIN = int(zmq.EVENTS), int(zmq.POLLIN)
+#: getsockopt without pyzmq's wrapper, which turns `EVENTS` into an enum
+_get = zmq.backend.Socket.get
 
 
 class LoopBroker:
@@ -103,9 +105,9 @@ def _forward(src: zmq.Socket[bytes], dst: zmq.Socket[bytes]) -> int:
     """Move what is queued (at most a batch, so that the loop stays responsive); how many.
 
     Frame by frame with int flags and options, and no raised `zmq.Again` at the end."""
-    get, recv, send = zmq.backend.Socket.get, src.recv, dst.send
+    recv, send = src.recv, dst.send
     for n in range(MAX_BATCH):
-        if not cast(int, get(src, _EVENTS)) & _POLLIN:
+        if not cast(int, _get(src, _EVENTS)) & _POLLIN:
             return n
         more = True
         while more:
