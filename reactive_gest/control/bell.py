@@ -23,6 +23,7 @@ a motor channel of C bits per second (Fitts 1954), W the accuracy radius.
 from __future__ import annotations
 
 import math
+from bisect import bisect_right
 from dataclasses import dataclass
 
 import numpy as np
@@ -56,14 +57,10 @@ def phi_of_remaining(u: float) -> float:
         return 0.0
     if u >= 1.0:
         return 0.0
-    # uniform grid in tau, not in u: bisect on the table
-    lo, hi = 0, _N - 1
-    while hi - lo > 1:
-        mid = (lo + hi) >> 1
-        if _U_LIST[mid] <= u:
-            lo = mid
-        else:
-            hi = mid
+    # uniform grid in tau, not in u: bisect on the table (the C bisect: the last entry
+    # <= u, as a loop in Python would find it, at a tenth of its cost)
+    hi = bisect_right(_U_LIST, u)
+    lo = hi - 1
     u0, u1 = _U_LIST[lo], _U_LIST[hi]
     w = (u - u0) / (u1 - u0) if u1 > u0 else 0.0
     return _PHI_LIST[lo] + w * (_PHI_LIST[hi] - _PHI_LIST[lo])
