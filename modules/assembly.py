@@ -33,6 +33,9 @@ from .sms import ArmModule, HandModule
 HOLD_AFTER_REST = 0.2
 #: A performance longer than this (s) is cut short: a Score cannot run forever.
 MAX_SECONDS = 3600.0
+#: Ticks per state and pose message in `simulate` (docs/modules.md, "Blocks"): the same
+#: motion as one message per tick, for an eighth of the messages.
+SIMULATE_BLOCK = 8
 
 
 def rest_tracks(avatar: Avatar) -> dict[Chain, Track]:
@@ -71,29 +74,52 @@ class EmbeddedModules:
         return [self.pose, self.rtc, *self.sms, self.recorder]
 
 
-def embedded_modules(avatar: Avatar) -> EmbeddedModules:
-    sms: list[Module] = [ArmModule(avatar, "left"), ArmModule(avatar, "right")]
-    sms += [HandModule(avatar, "left"), HandModule(avatar, "right")]
+def embedded_modules(avatar: Avatar, *, block: int = 1) -> EmbeddedModules:
+    """The modules; ``block`` ticks per state and pose message under the virtual clock."""
+    sms: list[Module] = [
+        ArmModule(avatar, "left", block=block),
+        ArmModule(avatar, "right", block=block),
+    ]
+    sms += [HandModule(avatar, "left", block=block), HandModule(avatar, "right", block=block)]
     return EmbeddedModules(
-        RtcModule(rest_tracks(avatar)), RecorderModule(avatar), PoseModule(avatar), sms
+        RtcModule(rest_tracks(avatar)),
+        RecorderModule(avatar),
+        PoseModule(avatar, block=block),
+        sms,
     )
 
 
 async def simulate(
-    score: Score, avatar: Avatar, rate: float = 100.0, *, fast_path: bool = True
+    score: Score,
+    avatar: Avatar,
+    rate: float = 100.0,
+    *,
+    fast_path: bool = True,
+    block: int = SIMULATE_BLOCK,
 ) -> Motion:
     """Perform `score` through the full runtime under the virtual clock; the motion.
 
-    ``fast_path=False`` runs the general barrier protocol (same motion, slower)."""
-    mods = embedded_modules(avatar)
+    ``fast_path=False`` runs the general barrier protocol, ``block`` sets the ticks per
+    state and pose message: neither changes the motion, only how fast it comes."""
+    mods = embedded_modules(avatar, block=block)
     mods.rtc.perform(score)
     limit = round((score.duration * 4 + 10.0) * rate)
     limit = min(limit, round(MAX_SECONDS * rate))
     hold = round(HOLD_AFTER_REST * rate)
+    recorder = mods.recorder
     async with Engine(mods.all, VirtualClock(rate), fast_path=fast_path) as engine:
         ticks = 0
         while ticks < limit and not mods.rtc.idle:
             await engine.run(1)
             ticks += 1
         await engine.run(hold + 1)
-    return mods.recorder.motion(format_score(score), rate)
+        # the recording ends where one message per tick would end it: the frames of every
+        # tick run but the last (its frame would come in at the next tick) and the events
+        # heard so far; the last block's frames need up to `block` more ticks to come in
+        frames, events = engine.tick - 1, len(recorder.events)
+        for _ in range(block + 1):
+            if len(recorder.times) >= frames:
+                break
+            await engine.run(1)
+        recorder.keep(frames, events)
+    return recorder.motion(format_score(score), rate)

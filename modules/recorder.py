@@ -1,7 +1,8 @@
 """The recorder: the pose stream and the events, kept for a motion file.
 
-It only listens; `motion()` builds the `Motion` of docs/motion-file.md from what it heard,
-computing every frame's position with the avatar's forward kinematics (batched).
+It only listens, to single frames and blocks of them alike; `motion()` builds the `Motion`
+of docs/motion-file.md from what it heard, computing every frame's position with the
+avatar's forward kinematics (batched).
 """
 
 from __future__ import annotations
@@ -12,7 +13,7 @@ import numpy as np
 
 from ..avatar import Avatar, metacarpus_direction, palm_normal
 from ..protocols import topics
-from ..protocols.messages import Event, PoseFrame
+from ..protocols.messages import Event, PoseBlock, PoseFrame
 from ..runtime.module import Module
 from ..visualizer.motion_file import Motion, MotionEvent
 
@@ -34,6 +35,11 @@ class RecorderModule(Module):
         if isinstance(message, PoseFrame):
             self.times.append(message.t)
             self.poses.append(np.array(message.q, dtype=np.float64))
+        elif isinstance(message, PoseBlock):
+            q = np.array(message.q, dtype=np.float64)
+            if q.ndim == 2 and len(q) == len(message.t):
+                self.times.extend(message.t)
+                self.poses.extend(q)
         elif isinstance(message, Event):
             self.events.append(
                 MotionEvent(
@@ -46,6 +52,10 @@ class RecorderModule(Module):
                     index=message.index,
                 )
             )
+
+    def keep(self, frames: int, events: int) -> None:
+        """Forget all but the first ``frames`` poses and ``events`` events."""
+        del self.times[frames:], self.poses[frames:], self.events[events:]
 
     def motion(self, score_text: str, rate: float, t0: float = 0.0) -> Motion:
         """The motion heard so far, times counted from `t0` (the performance start)."""

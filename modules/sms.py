@@ -5,7 +5,9 @@ kinematics per step, so they live in one task (a wrist task of its own would see
 arm's posture a tick late, and the coupling would then depend on the rate); the fingers
 need nothing from the arm and run in a task per hand. Each task steps on the clock and
 publishes `reached` / `unreachable` events as they come, and its chain state at its first
-tick and then whenever the angles change. A chain that has settled (idle, and its last
+tick and then whenever the angles change: one `ChainState` per tick, or, streaming in
+blocks of `block` ticks under the virtual clock (`simulate`), one `StateBlock` at the end
+of each block that saw a change (docs/modules.md). A chain that has settled (idle, and its last
 step ended at rest: `control/settle.py`) is not stepped until new targets come, only its
 loops' clocks advance, so a resting hand or arm costs next to nothing.
 """
@@ -23,7 +25,7 @@ from ..control.chain import arm_kinematics_floats
 from ..control.hand import HandSms
 from ..control.wrist import WristSms
 from ..protocols import topics
-from ..protocols.messages import ChainState, Event, TargetTrack
+from ..protocols.messages import MAX_BLOCK_TICKS, ChainState, Event, StateBlock, TargetTrack
 from ..runtime.clock import Tick
 from ..runtime.module import Module
 from .feeder import Feeder, TrackEvent
@@ -33,11 +35,24 @@ from .tracks import loop_targets
 class _SmsModule(Module):
     """What the arm and hand tasks share: taking tracks, publishing state and events."""
 
-    def __init__(self, name: str, side: Side) -> None:
+    def __init__(self, name: str, side: Side, chain: str, block: int = 1) -> None:
         super().__init__(name)
+        if not 1 <= block <= MAX_BLOCK_TICKS:
+            raise ValueError(f"a state block holds 1 to {MAX_BLOCK_TICKS} ticks, not {block}")
         self.side = side
         self.seq = 0
+        #: The chain whose state this task publishes (on `state.<chain>`).
+        self.state_chain = chain
+        #: Ticks per state message under the virtual clock (1 under the real clock).
+        self.block = block
         self._last: list[float] | None = None
+        self._rows: list[list[float]] = []
+        self._row_ticks: list[int] = []
+        self._row_t: list[float] = []
+
+    async def on_start(self) -> None:
+        if not self.virtual:
+            self.block = 1  # live subscribers see every tick's state as it happens
 
     def _take(self, message: Any, feeders: dict[str, Feeder]) -> None:
         if not isinstance(message, TargetTrack) or message.chain not in feeders:
@@ -82,21 +97,44 @@ class _SmsModule(Module):
             ),
         )
 
-    def _state(self, chain: str, q: list[float], t: float) -> None:
-        """Publish the chain's angles if they differ from the last ones published."""
+    def _state(self, q: list[float], t: float) -> None:
+        """Publish the chain's angles if they differ from the last ones published (or keep
+        them for the block under way)."""
         if q == self._last:
             return
         self._last = list(q)
-        state = ChainState(chain=chain, t=t, seq=self.seq, q=np.array(q, dtype=np.float64))
-        self.publish(topics.state(chain), state)
+        if self.block > 1:
+            self._rows.append(self._last)
+            self._row_ticks.append(self.tick.index)
+            self._row_t.append(t)
+            return
+        state = ChainState(chain=self.state_chain, t=t, seq=self.seq, q=np.array(q))
+        self.publish(topics.state(self.state_chain), state)
         self.seq += 1
+
+    def _end_block(self) -> None:
+        """At the last tick of a block (ticks k B .. k B + B - 1), the states it kept."""
+        if not self._rows or (self.tick.index + 1) % self.block:
+            return
+        block = StateBlock(
+            chain=self.state_chain,
+            seq=self.seq,
+            ticks=self._row_ticks,
+            t=self._row_t,
+            q=np.array(self._rows),
+        )
+        self.publish(topics.state(self.state_chain), block)
+        self.seq += 1
+        self._rows, self._row_ticks, self._row_t = [], [], []
 
 
 class ArmModule(_SmsModule):
     """`{side}-arm`: the arm's position loop and the wrist's orientation loop."""
 
-    def __init__(self, avatar: Avatar, side: Side, params: AvatarParams | None = None) -> None:
-        super().__init__(f"{side}-arm", side)
+    def __init__(
+        self, avatar: Avatar, side: Side, params: AvatarParams | None = None, *, block: int = 1
+    ) -> None:
+        super().__init__(f"{side}-arm", side, f"{side}-arm", block)
         p = params or AvatarParams()
         self.chain = avatar.arm(side)
         q0 = np.asarray(avatar.rest_q)[list(avatar.arm_indices(side))]
@@ -121,7 +159,13 @@ class ArmModule(_SmsModule):
         if arm.settled and wrist.settled:
             arm.rest(tick.dt)
             wrist.rest(tick.dt)
-            return
+        else:
+            self._step(tick)
+        if self.block > 1:
+            self._end_block()
+
+    def _step(self, tick: Tick) -> None:
+        arm, wrist = self.arm, self.wrist
         arm.set_wrist_floats(wrist.q_floats)
         q = arm.q_floats
         x, rotation, jp, jw = arm_kinematics_floats(self.chain, q)
@@ -133,14 +177,16 @@ class ArmModule(_SmsModule):
         name_arm, name_wrist = f"{self.side}-arm", f"{self.side}-wrist"
         self._publish_events(name_arm, self.feeders[name_arm].events(arm_events), t)
         self._publish_events(name_wrist, self.feeders[name_wrist].events(wrist_events), t)
-        self._state(name_arm, arm.q_floats, t)
+        self._state(arm.q_floats, t)
 
 
 class HandModule(_SmsModule):
     """`{side}-hand`: the five finger loops of one hand (20 angles)."""
 
-    def __init__(self, avatar: Avatar, side: Side, params: AvatarParams | None = None) -> None:
-        super().__init__(f"{side}-hand", side)
+    def __init__(
+        self, avatar: Avatar, side: Side, params: AvatarParams | None = None, *, block: int = 1
+    ) -> None:
+        super().__init__(f"{side}-hand", side, f"{side}-hand", block)
         p = params or AvatarParams()
         chain = hand_chain(avatar, side)
         q0 = np.asarray(avatar.rest_q)[list(avatar.hand_indices(side))]
@@ -156,9 +202,10 @@ class HandModule(_SmsModule):
     async def on_tick(self, tick: Tick) -> None:
         if self.hand.settled:
             self.hand.rest(tick.dt)
-            return
-        events = self.hand.step(tick.dt)
-        t = tick.t + tick.dt
-        name = f"{self.side}-hand"
-        self._publish_events(name, self.feeder.events(events), t)
-        self._state(name, self.hand.q.tolist(), t)
+        else:
+            events = self.hand.step(tick.dt)
+            t = tick.t + tick.dt
+            self._publish_events(self.state_chain, self.feeder.events(events), t)
+            self._state(self.hand.q.tolist(), t)
+        if self.block > 1:
+            self._end_block()

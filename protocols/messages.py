@@ -27,6 +27,8 @@ Mode = Literal["queue", "now", "after"]
 Frame = Literal["relative", "absolute"]
 #: The most targets one track message may hold.
 MAX_TRACK_TARGETS = 10_000
+#: The most ticks one state or pose block may hold.
+MAX_BLOCK_TICKS = 1024
 EventKind = Literal["started", "ended", "reached", "unreachable", "rest", "error", "module-died"]
 TargetKind = Literal["position", "orientation", "configuration"]
 SystemKind = Literal[
@@ -174,6 +176,16 @@ class PoseFrame(Message, frozen=True, kw_only=True, tag="pose"):
     q: FloatArray
 
 
+class PoseBlock(Message, frozen=True, kw_only=True, tag="poses"):
+    """Consecutive pose frames in one message (a virtual-clock engine streaming in blocks,
+    as `simulate` does): row i of ``q`` (K, J) is frame ``seq + i``, at time ``t[i]``."""
+
+    array_field: ClassVar[str | None] = "q"
+    seq: int
+    t: Annotated[list[Seconds], msgspec.Meta(max_length=MAX_BLOCK_TICKS)]
+    q: FloatArray
+
+
 class Target(Message, frozen=True, kw_only=True, tag="target"):
     """A target for one chain: a point (3), an orientation (palm 3 + metacarpus 3) or
     joint angles (n), with the accuracy that says when it is reached."""
@@ -219,6 +231,19 @@ class ChainState(Message, frozen=True, kw_only=True, tag="state"):
     q: FloatArray
 
 
+class StateBlock(Message, frozen=True, kw_only=True, tag="states"):
+    """One chain's states of several ticks in one message (streaming in blocks): row i of
+    ``q`` (K, n) is the state it would have sent alone during tick ``ticks[i]``, with
+    time ``t[i]``."""
+
+    array_field: ClassVar[str | None] = "q"
+    chain: Name
+    seq: int
+    ticks: Annotated[list[int], msgspec.Meta(max_length=MAX_BLOCK_TICKS)]
+    t: Annotated[list[Seconds], msgspec.Meta(max_length=MAX_BLOCK_TICKS)]
+    q: FloatArray
+
+
 class SystemEvent(Message, frozen=True, kw_only=True, tag="system"):
     """The runtime's own news: modules joining, stopping, failing or going silent."""
 
@@ -238,4 +263,14 @@ class Play(Message, frozen=True, kw_only=True, tag="play"):
     score: Annotated[str, msgspec.Meta(max_length=3 << 20)]
 
 
-Stream = Event | PoseFrame | Target | TargetTrack | ChainState | SystemEvent | Play
+Stream = (
+    Event
+    | PoseFrame
+    | PoseBlock
+    | Target
+    | TargetTrack
+    | ChainState
+    | StateBlock
+    | SystemEvent
+    | Play
+)

@@ -21,7 +21,7 @@ from zmq.utils.monitor import recv_monitor_message
 
 from reactive_gest.modules.curve import Curve
 from reactive_gest.protocols import codec, topics
-from reactive_gest.protocols.messages import Event, PoseFrame
+from reactive_gest.protocols.messages import Event, PoseBlock, PoseFrame
 
 from .live_caption import LiveCaption
 from .viewer import LatestPose, ViewPose
@@ -122,7 +122,7 @@ class PoseFeed:
 
     def _hear(self, frames: list[Any]) -> None:
         try:
-            topic, msg = codec.decode_frames(frames[:3], PoseFrame | Event)
+            topic, msg = codec.decode_frames(frames[:3], PoseFrame | PoseBlock | Event)
         except codec.ProtocolError:
             self.refused += 1
             return
@@ -130,28 +130,36 @@ class PoseFeed:
             with self._lock:
                 self.caption.hear(msg)
         elif isinstance(msg, PoseFrame) and topic == topics.POSE:
+            self._show(msg.t, msg.seq, np.asarray(msg.q, dtype=np.float64))
+        elif isinstance(msg, PoseBlock) and topic == topics.POSE:
             q = np.asarray(msg.q, dtype=np.float64)
-            if q.shape != (self.joints,) or not np.all(np.isfinite(q)):
+            if q.ndim != 2 or not len(q) or len(q) != len(msg.t):
                 self.refused += 1
                 return
-            now = time.monotonic()
-            with self._lock:
-                if self._restarted(msg):
-                    self.restarts += 1
-                    self.caption.reset()
-                self._broken = False
-                self._last_seq = msg.seq
-                self.last_heard = now
-                self.received += 1
-            self.slot.offer(ViewPose(t=msg.t, seq=msg.seq, q=q))
+            self._show(msg.t[-1], msg.seq + len(q) - 1, q[-1])  # a viewer shows the newest
 
-    def _restarted(self, msg: PoseFrame) -> bool:
+    def _show(self, t: float, seq: int, q: np.ndarray) -> None:
+        if q.shape != (self.joints,) or not np.all(np.isfinite(q)):
+            self.refused += 1
+            return
+        now = time.monotonic()
+        with self._lock:
+            if self._restarted(seq):
+                self.restarts += 1
+                self.caption.reset()
+            self._broken = False
+            self._last_seq = seq
+            self.last_heard = now
+            self.received += 1
+        self.slot.offer(ViewPose(t=t, seq=seq, q=q))
+
+    def _restarted(self, seq: int) -> bool:
         """Whether ``msg`` comes from a new run of the engine: the connection broke since
         the last pose (the engine went away; a paused one keeps it), or the sequence went
         back (a new run that came back before the break was noticed)."""
         if self._last_seq is None:
             return False
-        return self._broken or msg.seq < self._last_seq
+        return self._broken or seq < self._last_seq
 
     def close(self) -> None:
         self._stop.set()
