@@ -34,8 +34,8 @@ HOLD_AFTER_REST = 0.2
 #: A performance longer than this (s) is cut short: a Score cannot run forever.
 MAX_SECONDS = 3600.0
 #: Ticks per state and pose message in `simulate` (docs/modules.md, "Blocks"): the same
-#: motion as one message per tick, for an eighth of the messages.
-SIMULATE_BLOCK = 8
+#: motion as one message per tick, for a 32nd of the messages.
+SIMULATE_BLOCK = 32
 
 
 def rest_tracks(avatar: Avatar) -> dict[Chain, Track]:
