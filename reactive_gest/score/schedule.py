@@ -72,6 +72,8 @@ class Scheduler:
     _changes: int = field(init=False, default=0)
     _waiting_at: int = field(init=False, default=-1)
     _waiting_list: list[tuple[int, str, Part]] = field(init=False, default_factory=list)
+    #: The parts started and not ended: the parents whose children may start.
+    _running: set[str] = field(init=False, default_factory=set)
     #: After a pass that started nothing, no trigger can fire before `_quiet_until` unless
     #: a part starts or ends (`_changes` moves on from `_quiet_at`): most ticks, nothing.
     _quiet_at: int = field(init=False, default=-1)
@@ -81,6 +83,8 @@ class Scheduler:
         self.parts = self.score.by_key()
         self.parent = {c: p.key for p in self.score.parts for c in p.children}
         self.state = {key: _State() for key in self.parts}
+        self._order = {key: i for i, key in enumerate(self.parts)}
+        self._roots = [key for key in self.parts if key not in self.parent]
 
     @property
     def done(self) -> bool:
@@ -122,13 +126,15 @@ class Scheduler:
         return min((self._fire_time(part) for _, _, part in self._waiting()), default=math.inf)
 
     def _waiting(self) -> list[tuple[int, str, Part]]:
-        """The parts not started whose parent runs, in score order (kept until a change)."""
+        """The parts not started whose parent runs, in score order (kept until a change):
+        the roots and the running parts' children, not every part."""
         if self._waiting_at != self._changes:
-            self._waiting_list = [
-                (i, key, part)
-                for i, (key, part) in enumerate(self.parts.items())
-                if self.state[key].started is None and self._armed(key)
-            ]
+            state, parts = self.state, self.parts
+            keys = [k for k in self._roots if state[k].started is None]
+            for running in self._running:
+                keys += [c for c in parts[running].children if state[c].started is None]
+            order = self._order
+            self._waiting_list = sorted((order[k], k, parts[k]) for k in keys)
             self._waiting_at = self._changes
         return self._waiting_list
 
@@ -178,6 +184,7 @@ class Scheduler:
     def _start(self, part: Part, t: float) -> list[Action]:
         st = self.state[part.key]
         st.started, st.ended, st.run = t, None, 0
+        self._running.add(part.key)
         self._changes += 1
         out: list[Action] = [PartEvent("started", part.key, part.name, part.arm, t)]
         return out + self._begin_run(part, t)
@@ -208,6 +215,7 @@ class Scheduler:
         if st.ended is not None:
             return []
         st.ended = t
+        self._running.discard(part.key)
         self._changes += 1
         out: list[Action] = []
         for child in part.children:  # a part cut short ends what it still runs
@@ -233,4 +241,5 @@ class Scheduler:
         while stack:
             key = stack.pop()
             self.state[key] = _State()
+            self._running.discard(key)
             stack += self.parts[key].children
