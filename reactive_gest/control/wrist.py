@@ -48,6 +48,8 @@ from .wrist_command import (
 
 Array = npt.NDArray[np.float64]
 _SOLVE_ITERATIONS = 30
+#: Solved goal frames kept per wrist (a lexicon's signs come back to the same ones).
+_SOLVED_KEPT = 1024
 
 
 def _unit(v: Array) -> Array:
@@ -95,6 +97,7 @@ class WristSms:
         self._hand = self._frame(self._rot)
         self._seq.load(np.zeros((0, 10)), [], [], False, self._goal_now(), self._dist, 0.0)
         self._still = False
+        self._solved: dict[bytes, Array] = {}
 
     @property
     def q(self) -> Array:
@@ -266,7 +269,19 @@ class WristSms:
         return np.concatenate((palm, meta, joints, [1.0 if target.frame == "absolute" else 0.0]))
 
     def _solve(self, goal: Array) -> Array:
-        """Wrist angles nearest to the frame `goal` at the reference forearm, in limits."""
+        """Wrist angles nearest to the frame `goal` at the reference forearm, in limits.
+
+        A function of the goal alone (the iteration starts from the reference posture
+        every time), so each goal is solved once: a millisecond of work per target."""
+        key = goal.tobytes()
+        known = self._solved.get(key)
+        if known is None:
+            known = self._iterate(goal)
+            if len(self._solved) < _SOLVED_KEPT:
+                self._solved[key] = known
+        return known.copy()
+
+    def _iterate(self, goal: Array) -> Array:
         full = self._full()
         full[POSITION_JOINTS] = self._p.reference_posture
         q = np.zeros(3)

@@ -89,3 +89,18 @@ def test_orientation_targets_are_checked() -> None:
         OrientationTarget((0.0, 0.0, 1.0), (0.0, 1.0, 0.0), "sideways")  # type: ignore[arg-type]
     t = OrientationTarget((0.0, 0.0, 2.0), (0.0, 1.0, 1.0))
     assert np.isclose(np.linalg.norm(t.palm), 1.0) and abs(np.dot(t.palm, t.metacarpus)) < 1e-12
+
+
+def test_a_goal_met_again_later_is_solved_to_the_same_angles_as_the_first_time() -> None:
+    # a goal's wrist angles are solved once and kept: a wrist that has met the goal before
+    # (then moved elsewhere, the arm in another posture) must aim where a fresh one aims
+    target = OrientationTarget((0.0, 0.0, -1.0), (0.0, 1.0, 0.0), "absolute", 0.08)
+    other = OrientationTarget((1.0, 0.0, 0.0), (0.0, 0.0, 1.0), "absolute", 0.08)
+    arm, seasoned = _pair()
+    for t in (target, other):
+        seasoned.set_targets([t], False, arm.q)
+        _run(arm, seasoned, 0.8)
+    _, fresh = _pair()
+    for wrist in (seasoned, fresh):
+        wrist.set_targets([target], False, arm.q)
+    assert np.array_equal(seasoned._seq._goals[:, 6:9], fresh._seq._goals[:, 6:9])
