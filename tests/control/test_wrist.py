@@ -97,7 +97,7 @@ def test_a_goal_met_again_later_is_solved_to_the_same_angles_as_the_first_time()
     target = OrientationTarget((0.0, 0.0, -1.0), (0.0, 1.0, 0.0), "absolute", 0.08)
     other = OrientationTarget((1.0, 0.0, 0.0), (0.0, 0.0, 1.0), "absolute", 0.08)
     arm, seasoned = _pair()
-    for t in (target, other):
+    for t in (other, target, other):
         seasoned.set_targets([t], False, arm.q)
         _run(arm, seasoned, 0.8)
     _, fresh = _pair()
