@@ -61,9 +61,7 @@ class RecorderModule(Module):
         """The motion heard so far, times counted from `t0` (the performance start)."""
         a = self.avatar
         q = np.array(self.poses, dtype=np.float64).reshape(-1, len(a.joint_names))
-        rotations, points = a.frame_poses(q)
-        hands = [a.frame_index(f"{side}_palm") for side in ("left", "right")]
-        r = rotations[:, hands]
+        points, r = a.frame_points(q, ("left_palm", "right_palm"))
         events = tuple(
             MotionEvent(e.t - t0, e.kind, e.id, e.arm, e.key, e.chain, e.index) for e in self.events
         )

@@ -9,6 +9,7 @@ ring, little) and, per finger, abduction, flexion1, flexion2, flexion3 (the mimi
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from functools import cache, cached_property
 from importlib import resources
 from pathlib import Path
@@ -168,6 +169,14 @@ class Avatar(ReadOnly):
         if q.shape[0] > MAX_POSES:
             raise AvatarError(f"{q.shape[0]} poses in one call; at most {MAX_POSES} (split them)")
         return self.tree.poses(q)
+
+    def frame_points(self, q: Arr, rotations_of: Sequence[str] = ()) -> tuple[Arr, Arr]:
+        """World positions (N, P, 3) of every frame and rotations (N, K, 3, 3) of the
+        frames named in ``rotations_of``, for any number N of poses q (N, J)."""
+        q = np.asarray(q, dtype=np.float64)
+        if q.ndim != 2 or q.shape[1] != len(self.joint_names):
+            raise AvatarError(f"q has shape {q.shape}, expected (N, {len(self.joint_names)})")
+        return self.tree.points(q, [self.frame_index(name) for name in rotations_of])
 
     def frame_positions(self, q: Arr) -> Arr:
         """World positions of every frame: (P, 3) for q (J,), (N, P, 3) for q (N, J)."""

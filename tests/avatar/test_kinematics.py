@@ -52,6 +52,25 @@ def test_arm_chain_matches_the_full_tree(avatar: Avatar) -> None:
             assert np.allclose(arm.wrist_position(q[idx]), wrist, atol=1e-12)
 
 
+@pytest.mark.parametrize("n", [1, 255, 257, 600])
+def test_frame_points_are_frame_poses_bit_for_bit_across_its_chunks(avatar: Avatar, n: int) -> None:
+    # the motion file's points come from `frame_points`: chunked, leaf rotations skipped
+    qs = random_q(avatar, np.random.default_rng(n), n)
+    names = ("right_palm", "left_index_tip", "chin", "right_shoulder")
+    rot, pos = avatar.frame_poses(qs)
+    points, rotations = avatar.frame_points(qs, names)
+    assert np.array_equal(points, pos)
+    assert np.array_equal(rotations, rot[:, [avatar.frame_index(f) for f in names]])
+
+
+def test_frame_points_take_more_poses_than_one_frame_poses_call(avatar: Avatar) -> None:
+    qs = np.tile(np.asarray(avatar.rest_q), (10_001, 1))
+    points, rotations = avatar.frame_points(qs, ("left_palm",))
+    assert points.shape == (10_001, len(avatar.frame_names), 3)
+    assert np.array_equal(points[-1], avatar.frame_positions(avatar.rest_q))
+    assert rotations.shape == (10_001, 1, 3, 3)
+
+
 def _skew_inverse(m: np.ndarray) -> np.ndarray:
     return np.array([m[2, 1] - m[1, 2], m[0, 2] - m[2, 0], m[1, 0] - m[0, 1]]) / 2.0
 
