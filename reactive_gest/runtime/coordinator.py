@@ -11,6 +11,7 @@ from __future__ import annotations
 import asyncio
 import time
 from collections import Counter
+from collections.abc import Set
 
 from reactive_gest.protocols import control as ctl
 from reactive_gest.protocols import topics
@@ -52,7 +53,7 @@ class Coordinator:
         self._counts: Counter[str] = Counter()
         self._ended: set[str] = set()
         #: The members a driver stepped through the tick under way.
-        self._stepped: set[str] = set()
+        self._stepped: Set[str] = frozenset()
         self._seen: dict[str, float] = {}
         self._left: set[str] = set()
         self.events: list[SystemEvent] = []
@@ -114,10 +115,11 @@ class Coordinator:
         self._counts.update(driver.take_counts())
         if not done and not remote:  # handed back part way: the rest need the bus's tick
             self.ep.publish(topics.CLOCK, tick, count=False)
-        now = time.monotonic()
-        for name in driver.stepped & self.members:
-            self._seen[name] = now
-        self._stepped = set(driver.stepped)
+        if not self.virtual or tick.index % YIELD_EVERY == 0:  # only liveness reads it
+            now = time.monotonic()
+            for name in driver.stepped & self.members:
+                self._seen[name] = now
+        self._stepped = driver.stepped
 
     async def stop(self, timeout: float = 5.0) -> None:
         """Ask every member to stop and wait until they have left (or ``timeout`` s)."""
@@ -156,8 +158,8 @@ class Coordinator:
 
     async def _collect(self, index: int) -> None:
         """Wait for every member's end of tick ``index``, adding up their counts."""
-        self._ended = self._stepped & self.members
-        self._stepped = set()
+        self._ended = self.members & self._stepped  # a set: `_watch` adds to it
+        self._stepped = frozenset()
         if self._ended >= self.members and index % YIELD_EVERY:
             return  # every member was stepped here: joins and news wait a few ticks
         for inc in self.ep.take_queued():

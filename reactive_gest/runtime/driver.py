@@ -29,7 +29,7 @@ from __future__ import annotations
 
 import asyncio
 from collections import Counter
-from collections.abc import Sequence
+from collections.abc import Sequence, Set
 
 from reactive_gest.protocols import control as ctl
 
@@ -47,10 +47,10 @@ class LocalDriver:
         self.broker, self.virtual = broker, virtual
         self.release = asyncio.Event()
         self.counts: Counter[str] = Counter()
-        #: The members that have run the tick under way (all of them, unless one stopped).
-        self.stepped: set[str] = set()
         #: The members this driver steps (the others need the bus's ticks).
         self.names = frozenset(r.module.name for r in self.runners)
+        #: The members that have run the tick under way (all of them, unless one stopped).
+        self.stepped: Set[str] = self.names
         for runner in self.runners:
             runner.park(self.release, self.counts)
 
@@ -64,14 +64,14 @@ class LocalDriver:
         broker = self.broker if pump else None
         if broker is not None:
             broker.pump()
-        self.stepped.clear()
-        for runner in self.runners:
+        for i, runner in enumerate(self.runners):
             if not await runner.drive(tick):
+                self.stepped = frozenset(r.module.name for r in self.runners[:i])
                 self.hand_back()
                 return False
-            self.stepped.add(runner.module.name)
             if broker is not None and not self.virtual:
                 broker.pump()
+        self.stepped = self.names
         if broker is not None:
             broker.pump()
         if not self.virtual and self.runners:

@@ -104,15 +104,20 @@ class ModuleRunner:
         try:
             await work
         except Exception as exc:
-            detail = f"{hook}: {type(exc).__name__}: {exc}"
-            event = SystemEvent(
-                kind="module-failed",
-                module=self.module.name,
-                t=max(self.module.tick.t, 0.0),
-                detail=detail[:4000],
-            )
-            self.ep.publish(topics.SYSTEM, event, count=False)
-            raise ModuleFailed(self.module.name, detail) from exc
+            raise self._hook_failed(hook, exc) from exc
+
+    def _hook_failed(self, hook: str, exc: Exception) -> ModuleFailed:
+        """Say on ``system`` that ``hook`` failed; the error to raise (the tick's hooks
+        catch it themselves: one coroutine less per call than `_call`)."""
+        detail = f"{hook}: {type(exc).__name__}: {exc}"
+        event = SystemEvent(
+            kind="module-failed",
+            module=self.module.name,
+            t=max(self.module.tick.t, 0.0),
+            detail=detail[:4000],
+        )
+        self.ep.publish(topics.SYSTEM, event, count=False)
+        return ModuleFailed(self.module.name, detail)
 
     async def _join(self) -> ctl.Welcome:
         mine = topics.control(self.module.name)
@@ -197,6 +202,13 @@ class ModuleRunner:
         of the tick before has arrived (awaited if missing), under the real clock with what
         has arrived; False if the module was asked to stop (it then needs its own loop)."""
         try:
+            if (
+                self._virtual
+                and tick.index % CONTROL_EVERY
+                and not (self._pending or self._backlog or self._stop_sent or self._stopping)
+                and await self._driven_tick(tick)
+            ):
+                return True
             self._pending.append(tick)
             while True:
                 batch, self._backlog = self._backlog, []
@@ -218,6 +230,23 @@ class ModuleRunner:
         except BaseException:
             self._failed = True
             raise
+
+    async def _driven_tick(self, tick: ctl.Tick) -> bool:
+        """The usual driven virtual tick (nothing pending, no look for a stop due): take
+        the messages the counts say are missing and run it; False, the tick not run, when
+        they are not all there (or too many, or a stop came): `drive`'s general way."""
+        want = self._expected(tick)
+        inbox = self._inbox.get(tick.index - 1)
+        have = len(inbox) if inbox else 0
+        if have < want:
+            for inc in self.ep.take(want - have):
+                await self._take(inc)
+            inbox = self._inbox.get(tick.index - 1)
+            have = len(inbox) if inbox else 0
+        if have != want or self._stopping:
+            return False
+        await self._virtual_tick(tick)
+        return True
 
     async def take_arrived(self) -> None:
         """Real clock, between two driven ticks: hand what has arrived to ``on_message``
@@ -267,7 +296,10 @@ class ModuleRunner:
         elif not self._wanted(inc.topic):
             return
         elif not self._virtual:
-            await self._call("on_message", self.module.on_message(inc.topic, inc.message))
+            try:
+                await self.module.on_message(inc.topic, inc.message)
+            except Exception as exc:
+                raise self._hook_failed("on_message", exc) from exc
         elif inc.src:
             self._inbox.setdefault(inc.tick, []).append(inc)
         else:
@@ -303,8 +335,12 @@ class ModuleRunner:
         batch = self._inbox.pop(tick.index - 1, None)
         if batch:
             batch.sort(key=_stamp_order)
+            module = self.module
             for inc in batch:
-                await self._call("on_message", self.module.on_message(inc.topic, inc.message))
+                try:
+                    await module.on_message(inc.topic, inc.message)
+                except Exception as exc:
+                    raise self._hook_failed("on_message", exc) from exc
         await self._run_tick(tick.index)
 
     async def _run_tick(self, index: int) -> None:
@@ -312,7 +348,10 @@ class ModuleRunner:
         if self.module.tick.index != index:
             self.module.tick = Tick(index, self._rate)
         if self.module.receives_ticks:
-            await self._call("on_tick", self.module.on_tick(self.module.tick))
+            try:
+                await self.module.on_tick(self.module.tick)
+            except Exception as exc:
+                raise self._hook_failed("on_tick", exc) from exc
         self._done = index
         self._end_tick(index)
 
