@@ -111,7 +111,8 @@ class PoseModule(Module):
                 rows[max(frame - first, 0) :, slots] = q
         self._updates = later
         self.q = rows[-1].copy()
-        times = [Tick(i, tick.rate_hz).t for i in range(first, k + 1)]
+        rate = tick.rate_hz
+        times = [i / rate for i in range(first, k + 1)]  # each frame's `Tick.t`
         pose = self.avatar.apply_mimic(rows)
         self.publish(topics.POSE, PoseBlock(seq=first, t=times, q=pose))
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
-from typing import Literal, Protocol
+from typing import Literal, NamedTuple, Protocol
 
 import numpy as np
 
@@ -20,11 +20,14 @@ MAX_RATE_HZ = 10_000.0
 _WINDOW = 4096
 
 
-@dataclass(frozen=True, slots=True)
-class Tick:
-    """Tick ``index`` at ``t = index / rate_hz`` seconds on the engine's clock."""
+class Tick(NamedTuple):
+    """Tick ``index`` at ``t = index / rate_hz`` seconds on the engine's clock.
 
-    index: int
+    A named tuple: every module is handed a new one each tick, and a frozen dataclass
+    costs several times as much to make. (Its ``index`` is the field, not the tuple's
+    method.)"""
+
+    index: int  # type: ignore[assignment]
     rate_hz: float
 
     @property

@@ -90,7 +90,8 @@ class Coordinator:
             if self.stop_requested:
                 return
             index = await self.clock.wait(self.next_index)
-            self._counts.update(self.ep.take_counts())
+            if self.ep.counts:
+                self._counts.update(self.ep.take_counts())
             tick = ctl.Tick(index=index, t=index / self.clock.rate_hz, counts=dict(self._counts))
             self._counts.clear()
             driver = self.driver if self.driver is not None and self.driver.active else None
@@ -112,7 +113,8 @@ class Coordinator:
         if self.virtual and tick.index % YIELD_EVERY == 0:
             await asyncio.sleep(0)  # the loop stays responsive (taps, signals)
         done = await driver.tick(tick, pump=remote)
-        self._counts.update(driver.take_counts())
+        if driver.counts:
+            self._counts.update(driver.take_counts())
         if not done and not remote:  # handed back part way: the rest need the bus's tick
             self.ep.publish(topics.CLOCK, tick, count=False)
         if not self.virtual or tick.index % YIELD_EVERY == 0:  # only liveness reads it

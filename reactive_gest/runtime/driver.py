@@ -82,6 +82,8 @@ class LocalDriver:
 
     def take_counts(self) -> dict[str, int]:
         """What the stepped runners published per topic since the last call."""
+        if not self.counts:  # most ticks under blocks: nothing published
+            return {}
         out = dict(self.counts)
         self.counts.clear()
         return out

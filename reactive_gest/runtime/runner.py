@@ -256,15 +256,19 @@ class ModuleRunner:
             await self._take(inc)
 
     def _take_socket(self, tick: ctl.Tick) -> list[Incoming]:
-        """What a driven tick takes from the socket: all it holds under the real clock, and
-        every `CONTROL_EVERY` ticks for a stop sent from elsewhere; otherwise, under the
-        virtual clock, only the messages the tick's counts say are still missing (each
-        look at a socket costs a system call or two in libzmq, for nothing most ticks).
-        Whatever else is there is taken at a later look, in the same order."""
-        if not self._virtual or self._stop_sent or tick.index % CONTROL_EVERY == 0:
+        """What a driven tick takes from the socket: all it holds under the real clock;
+        under the virtual clock, the messages the tick's counts say are still missing
+        (each look at a socket costs a system call or two in libzmq, for nothing most
+        ticks), and every `CONTROL_EVERY` ticks (or after a stop of its own) whatever
+        else is there, for a stop sent from elsewhere. Whatever else is there is taken
+        at a later look, in the same order."""
+        if not self._virtual or self._stop_sent:
             return self.ep.take_queued()
         missing = self._expected(tick) - len(self._inbox.get(tick.index - 1, ()))
-        return self.ep.take(missing) if missing > 0 else []
+        out = self.ep.take(missing) if missing > 0 else []
+        if tick.index % CONTROL_EVERY == 0:
+            out += self.ep.take_queued()
+        return out
 
     @property
     def _driven(self) -> bool:
