@@ -90,6 +90,7 @@ class PoseModule(Module):
     async def on_tick(self, tick: Tick) -> None:
         if self.block > 1:
             self._publish_block(tick)
+            self.sleep_until = (tick.index // self.block + 1) * self.block  # the next block
             return
         if self._changed:  # chains publish only when they move: most ticks change little
             self._pose = self.avatar.apply_mimic(self.q)

@@ -27,7 +27,7 @@ from ..control.wrist import WristSms
 from ..protocols import topics
 from ..protocols.messages import MAX_BLOCK_TICKS, ChainState, Event, StateBlock, TargetTrack
 from ..runtime.clock import Tick
-from ..runtime.module import Module
+from ..runtime.module import UNTIL_MESSAGE, Module
 from .feeder import Feeder, TrackEvent
 from .tracks import loop_targets
 
@@ -49,10 +49,38 @@ class _SmsModule(Module):
         self._rows: list[list[float]] = []
         self._row_ticks: list[int] = []
         self._row_t: list[float] = []
+        self._ticked = -1  # the last tick the loops went through
 
     async def on_start(self) -> None:
         if not self.virtual:
             self.block = 1  # live subscribers see every tick's state as it happens
+
+    def _rest(self, dt: float) -> None:
+        """A tick at rest: the loops' clocks move on, nothing else."""
+        raise NotImplementedError
+
+    def _wake(self) -> None:
+        """Under the virtual clock, the ticks the runtime left out while the task slept
+        (`sleep_until`: it was at rest), as the ticks at rest they would have been."""
+        if self.virtual:
+            dt = self.tick.dt
+            for _ in range(self._ticked + 1, self.tick.index):
+                self._rest(dt)
+            self._ticked = max(self._ticked, self.tick.index - 1)
+
+    def _end_tick(self, settled: bool) -> None:
+        """After a tick: its block's end, and how long the task may sleep (at rest, until
+        a track comes, or until the end of the block if it holds states to send)."""
+        self._ticked = self.tick.index
+        if self.block > 1:
+            self._end_block()
+        if not settled:
+            self.sleep_until = 0
+        elif not self._rows:
+            self.sleep_until = UNTIL_MESSAGE
+        else:
+            i = self.tick.index
+            self.sleep_until = i + (self.block - 1 - i % self.block)
 
     def _take(self, message: Any, feeders: dict[str, Feeder]) -> None:
         if not isinstance(message, TargetTrack) or message.chain not in feeders:
@@ -152,17 +180,21 @@ class ArmModule(_SmsModule):
         self.wrist.set_targets(targets, coarticulated, self.arm.q)
 
     async def on_message(self, topic: str, message: Any) -> None:
+        self._wake()
         self._take(message, self.feeders)
 
     async def on_tick(self, tick: Tick) -> None:
+        self._wake()
         arm, wrist = self.arm, self.wrist
         if arm.settled and wrist.settled:
-            arm.rest(tick.dt)
-            wrist.rest(tick.dt)
+            self._rest(tick.dt)
         else:
             self._step(tick)
-        if self.block > 1:
-            self._end_block()
+        self._end_tick(arm.settled and wrist.settled)
+
+    def _rest(self, dt: float) -> None:
+        self.arm.rest(dt)
+        self.wrist.rest(dt)
 
     def _step(self, tick: Tick) -> None:
         arm, wrist = self.arm, self.wrist
@@ -197,9 +229,11 @@ class HandModule(_SmsModule):
         return (topics.target(f"{self.side}-hand"),)
 
     async def on_message(self, topic: str, message: Any) -> None:
+        self._wake()
         self._take(message, {f"{self.side}-hand": self.feeder})
 
     async def on_tick(self, tick: Tick) -> None:
+        self._wake()
         if self.hand.settled:
             self.hand.rest(tick.dt)
         else:
@@ -207,5 +241,7 @@ class HandModule(_SmsModule):
             t = tick.t + tick.dt
             self._publish_events(self.state_chain, self.feeder.events(events), t)
             self._state(self.hand.q.tolist(), t)
-        if self.block > 1:
-            self._end_block()
+        self._end_tick(self.hand.settled)
+
+    def _rest(self, dt: float) -> None:
+        self.hand.rest(dt)

@@ -17,6 +17,8 @@ from reactive_gest.protocols.topics import CONTROL_PREFIX, check_topic
 from .clock import Tick
 
 Publisher = Callable[[str, Any], bool]
+#: A `Module.sleep_until` that only a message ends.
+UNTIL_MESSAGE = 2**62
 
 
 class Module:
@@ -35,6 +37,11 @@ class Module:
         #: Whether the engine's clock is virtual (set by the runtime when the module joins):
         #: a module may then publish only from its hooks.
         self.virtual = True
+        #: Under the virtual clock, the runtime may leave out `on_tick` before tick
+        #: ``sleep_until`` while no message comes for the module (a task at rest, one that
+        #: acts every few ticks): a message or that tick wakes it, and ``self.tick.index``
+        #: then tells how many ticks went by. 0 (the default): every tick.
+        self.sleep_until = 0
         self._publish: Publisher | None = None
 
     def topics(self) -> tuple[str, ...]:

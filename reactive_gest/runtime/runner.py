@@ -245,6 +245,10 @@ class ModuleRunner:
             have = len(inbox) if inbox else 0
         if have != want or self._stopping:
             return False
+        module = self.module
+        if not want and (tick.index < module.sleep_until or not module.receives_ticks):
+            self._done = tick.index  # nothing to hand over, and no tick wanted
+            return True
         await self._virtual_tick(tick)
         return True
 

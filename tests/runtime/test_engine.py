@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import asyncio
+from typing import Any
 
 import numpy as np
 import pytest
@@ -260,3 +261,51 @@ def test_a_module_that_stops_mid_run_leaves_and_the_others_go_on(fast_path: bool
     # b's messages of the first ticks arrive; a's arrive throughout
     assert [t for t, src in ticks if src == "a"] == [0, 1, 2, 3, 4, 5]
     assert max(t for t, src in ticks if src == "b") <= 4
+
+
+class _Sleeper(Module):
+    """Sleeps 5 ticks after each tick it is given; notes the ticks and the messages."""
+
+    subscriptions = ("state.c",)
+
+    def __init__(self) -> None:
+        super().__init__("sleeper")
+        self.ticks: list[int] = []
+        self.heard: list[int] = []
+
+    async def on_message(self, topic: str, message: Any) -> None:
+        self.heard.append(self.tick.index)
+
+    async def on_tick(self, tick: Tick) -> None:
+        self.ticks.append(tick.index)
+        self.sleep_until = tick.index + 5
+
+
+class _Sometimes(Counter):
+    async def on_tick(self, tick: Tick) -> None:
+        if tick.index in (11, 12, 30):
+            await super().on_tick(tick)
+
+
+@pytest.mark.parametrize("fast_path", [True, False])
+def test_a_sleeping_module_is_woken_by_its_tick_or_a_message(fast_path: bool) -> None:
+    sleeper = _Sleeper()
+
+    async def main() -> None:
+        modules = [sleeper, _Sometimes("c")]
+        async with Engine(modules, VirtualClock(100.0), fast_path=fast_path) as engine:
+            await engine.run(40)
+
+    asyncio.run(main())
+    assert sleeper.heard == [0, 12, 13, 31]  # on_start's message, then a tick late each
+    if not fast_path:  # the general barrier ticks everyone, asleep or not
+        assert sleeper.ticks == list(range(40))
+        return
+    # left out: the ticks before each wake-up, but never one a stop look falls on
+    woken = {0, 12, 13, 31} | set(range(0, 40, CONTROL_EVERY))
+    expected, due = [], 0
+    for k in range(40):
+        if k >= due or k in woken:
+            expected.append(k)
+            due = k + 5
+    assert sleeper.ticks == expected
