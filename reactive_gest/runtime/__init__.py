@@ -11,11 +11,12 @@ from .bus import Endpoint, Incoming
 from .clock import Clock, Lateness, RealTimeClock, Tick, VirtualClock
 from .engine import Engine
 from .errors import JoinFailed, ModuleFailed, RuntimeFailure, Stalled
-from .module import Module
+from .module import UNTIL_MESSAGE, Module
 from .process import run_module_process
 from .tap import Tap
 
 __all__ = [
+    "UNTIL_MESSAGE",
     "AddressError",
     "Broker",
     "BrokerAddress",
