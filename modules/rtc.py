@@ -16,6 +16,7 @@ jumps: the SMS loops start every new track from their current state.
 from __future__ import annotations
 
 import json
+import math
 from collections import deque
 from dataclasses import dataclass
 from typing import Any
@@ -23,7 +24,7 @@ from typing import Any
 from ..protocols import topics
 from ..protocols.messages import Event, Interrupt, Play
 from ..runtime.clock import Tick
-from ..runtime.module import Module
+from ..runtime.module import UNTIL_MESSAGE, Module
 from ..score.json_form import ScoreJsonError, score_from_json
 from ..score.model import Chain, Score, Track
 from ..score.schedule import Action, Dispatch, PartEvent, Scheduler
@@ -59,6 +60,7 @@ class RtcModule(Module):
     ) -> None:
         """Queue `score` (``queue``), put it right behind request ``after`` (``after``), or
         cut everything short and play it at once (``now``)."""
+        self.sleep_until = 0
         if mode == "now":
             self._cut(self.tick.t, keep_chains=True)
             self.queue.append((request_id, score))
@@ -70,6 +72,7 @@ class RtcModule(Module):
 
     def interrupt(self) -> None:
         """End everything and go back to rest."""
+        self.sleep_until = 0
         if self.playing is None and not self.queue:
             if not self.at_rest and not self.resting:
                 self._go_to_rest(self.tick.t)
@@ -84,6 +87,21 @@ class RtcModule(Module):
 
     async def on_tick(self, tick: Tick) -> None:
         self._play(tick.t)
+        self._sleep(tick)
+
+    def _sleep(self, tick: Tick) -> None:
+        """Under the virtual clock, leave out the ticks at which nothing can happen: until
+        the Score's next trigger can fire, or a message comes (an event, a command)."""
+        if self.playing is None:
+            self.sleep_until = 0 if self.queue else UNTIL_MESSAGE
+            return
+        quiet = self.playing.scheduler.quiet_until()
+        if quiet == math.inf:
+            self.sleep_until = UNTIL_MESSAGE
+        elif quiet > tick.t:  # a tick early at worst (the product may round either way)
+            self.sleep_until = max(tick.index + 1, math.floor(quiet * tick.rate_hz) - 1)
+        else:
+            self.sleep_until = 0
 
     def _play(self, t: float) -> None:
         if self.playing is None and self.queue:

@@ -120,6 +120,12 @@ class Scheduler:
         self._quiet_at, self._quiet_until = self._changes, self._next_fire()
         return out
 
+    def quiet_until(self) -> float:
+        """A time before which `advance` fires nothing, unless a report (`target_done`)
+        comes first: after a pass that started nothing, when its next trigger can fire
+        (inf: none before a report); otherwise -inf (call `advance` at the next tick)."""
+        return self._quiet_until if self._quiet_at == self._changes else -math.inf
+
     def _next_fire(self) -> float:
         """The earliest time a trigger of a part that may start can fire, the parts'
         states as they are."""

@@ -124,11 +124,16 @@ def test_two_runs_of_the_same_input_give_identical_arrays() -> None:
     assert a.events == b.events
 
 
-def test_the_fast_path_performs_exactly_what_the_general_barrier_performs() -> None:
-    p = prepared(TWO_ARMS)
+@pytest.mark.parametrize(("text", "rate"), [(TWO_ARMS, 100.0), (ABSOLUTE, 37.0), (TWO_ARMS, 240.0)])
+def test_the_fast_path_performs_exactly_what_the_general_barrier_performs(
+    text: str, rate: float
+) -> None:
+    # the fast path leaves out the ticks of sleeping modules (the RTC until its next
+    # timed trigger, chains at rest): the general barrier runs every one
+    p = prepared(text)
     assert p.score is not None
-    fast = asyncio.run(simulate(p.score, p.avatar, 100.0))
-    general = asyncio.run(simulate(p.score, p.avatar, 100.0, fast_path=False))
+    fast = asyncio.run(simulate(p.score, p.avatar, rate))
+    general = asyncio.run(simulate(p.score, p.avatar, rate, fast_path=False))
     assert np.array_equal(fast.t, general.t) and np.array_equal(fast.q, general.q)
     assert fast.events == general.events
 
