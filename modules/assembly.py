@@ -108,10 +108,8 @@ async def simulate(
     hold = round(HOLD_AFTER_REST * rate)
     recorder = mods.recorder
     async with Engine(mods.all, VirtualClock(rate), fast_path=fast_path) as engine:
-        ticks = 0
-        while ticks < limit and not mods.rtc.idle:
-            await engine.run(1)
-            ticks += 1
+        if not mods.rtc.idle:
+            await engine.run(limit, until=lambda: mods.rtc.idle)
         await engine.run(hold + 1)
         # the recording ends where one message per tick would end it: the frames of every
         # tick run but the last (its frame would come in at the next tick) and the events

@@ -11,7 +11,7 @@ from __future__ import annotations
 import asyncio
 import time
 from collections import Counter
-from collections.abc import Set
+from collections.abc import Callable, Set
 
 from reactive_gest.protocols import control as ctl
 from reactive_gest.protocols import topics
@@ -84,15 +84,17 @@ class Coordinator:
         await self._collect(-1)
         self.clock.start()
 
-    async def run(self, ticks: int) -> None:
-        """Advance ``ticks`` ticks (as fast as allowed, or on time under the real clock)."""
-        for _ in range(ticks):
+    async def run(self, ticks: int, until: Callable[[], bool] | None = None) -> int:
+        """Advance ``ticks`` ticks (as fast as allowed, or on time under the real clock),
+        or fewer: up to the first tick after which ``until()`` is true; the ticks run."""
+        rate, virtual = self.clock.rate_hz, self.virtual
+        for done in range(ticks):
             if self.stop_requested:
-                return
+                return done
             index = await self.clock.wait(self.next_index)
             if self.ep.counts:
                 self._counts.update(self.ep.take_counts())
-            tick = ctl.Tick(index=index, t=index / self.clock.rate_hz, counts=dict(self._counts))
+            tick = ctl.Tick(index=index, t=index / rate, counts=dict(self._counts))
             self._counts.clear()
             driver = self.driver if self.driver is not None and self.driver.active else None
             # a driver hands the tick to its runners; the bus carries it to the others
@@ -103,10 +105,15 @@ class Coordinator:
             self.next_index = index + 1
             if driver is not None:
                 await self._drive(driver, tick, remote)
-            if self.virtual:
-                await self._collect(index)
+            if virtual:
+                if not (index % YIELD_EVERY and self._stepped >= self.members):
+                    await self._collect(index)  # else every member was stepped: see there
+                self._stepped = frozenset()
             else:
                 await self._drain()
+            if until is not None and until():
+                return done + 1
+        return ticks
 
     async def _drive(self, driver: LocalDriver, tick: ctl.Tick, remote: bool) -> None:
         """Let ``driver`` run ``tick`` on the local members and take their ends of tick."""
@@ -159,11 +166,11 @@ class Coordinator:
         return accepted
 
     async def _collect(self, index: int) -> None:
-        """Wait for every member's end of tick ``index``, adding up their counts."""
+        """Wait for every member's end of tick ``index``, adding up their counts. (When a
+        driver stepped every member, `run` comes here only every `YIELD_EVERY` ticks:
+        joins and news wait a few ticks.)"""
         self._ended = self.members & self._stepped  # a set: `_watch` adds to it
         self._stepped = frozenset()
-        if self._ended >= self.members and index % YIELD_EVERY:
-            return  # every member was stepped here: joins and news wait a few ticks
         for inc in self.ep.take_queued():
             self._watch(inc, index)
         while self._ended < self.members:

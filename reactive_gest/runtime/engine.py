@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import asyncio
 import uuid
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from types import TracebackType
 from typing import Any
 
@@ -131,11 +131,12 @@ class Engine:
             raise
         return self
 
-    async def run(self, ticks: int) -> None:
-        """Run ``ticks`` more ticks."""
+    async def run(self, ticks: int, until: Callable[[], bool] | None = None) -> int:
+        """Run ``ticks`` more ticks, or stop after the first after which ``until()`` is
+        true (checked after each tick); the ticks run."""
         if ticks < 0:
             raise ValueError(f"cannot run {ticks} ticks")
-        await self.coordinator.run(ticks)
+        return await self.coordinator.run(ticks, until)
 
     def stop_soon(self) -> None:
         """Make `run` return after the tick under way, and every later `run` at once

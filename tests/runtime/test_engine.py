@@ -309,3 +309,16 @@ def test_a_sleeping_module_is_woken_by_its_tick_or_a_message(fast_path: bool) ->
             expected.append(k)
             due = k + 5
     assert sleeper.ticks == expected
+
+
+def test_run_until_stops_after_the_first_tick_its_condition_holds() -> None:
+    log = Log()
+
+    async def main() -> tuple[int, int]:
+        async with Engine([log, Counter("a")], VirtualClock(50.0)) as engine:
+            ran = await engine.run(100, until=lambda: len(log.ticks_seen) >= 7)
+            again = await engine.run(3, until=lambda: False)
+            return ran, again
+
+    assert asyncio.run(main()) == (7, 3)
+    assert log.ticks_seen == list(range(10))
