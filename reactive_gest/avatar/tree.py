@@ -76,6 +76,12 @@ class KinematicTree:
         self.joint_by_name = {j.name: j for j in self.joints}
         self._stacked = self._levels()
         self._pruned: dict[tuple[int, ...], list[_PrunedLevel]] = {}
+        #: (L, J) 0/1: whether joint j is on link l's path from the root (moves it).
+        self._moved_by = np.zeros((len(self.links), len(self.joints)), dtype=np.int64)
+        for i, link in enumerate(self.links[1:], start=1):
+            self._moved_by[i] = self._moved_by[link.parent]
+            if link.q_index >= 0:
+                self._moved_by[i, link.q_index] = 1
 
     def chain(self, link: str) -> list[TreeLink]:
         """The links from the root's first child down to ``link``, in order."""
@@ -132,29 +138,54 @@ class KinematicTree:
 
     def points(self, q: Arr, rotations_of: Sequence[int] = ()) -> tuple[Arr, Arr]:
         """World positions (N, P, 3) of every link, and world rotations (N, K, 3, 3) of the
-        links ``rotations_of``, for q (N, J): what `poses` gives, for any N, at about
-        0.6 of its cost (the poses in chunks; a leaf's rotation only where asked).
+        links ``rotations_of``, for q (N, J): what `poses` gives, bit for bit, for any N
+        and at a fraction of its cost. The poses go in chunks (a chunk's rotations stay in
+        the cache), a leaf's rotation is computed only where asked, and a link that no
+        joint of the N poses moves (its own and its ancestors' angles the same in every
+        pose: the resting arm of a one-handed sign, the head) only once.
         """
         n, links = q.shape[0], len(self.links)
         keep = tuple(rotations_of)
         levels = self._levels_for(keep)
         pos = np.empty((n, links, 3))
         out = np.empty((n, len(keep), 3, 3))
+        if n == 0:
+            return pos, out
+        varies = np.any(q != q[0], axis=0)
+        moves: NDArray[np.bool_] = (self._moved_by @ varies) > 0
+        if moves.all():
+            still_rot = still_pos = None
+        else:  # every link once, at the first pose: the still links' poses for all
+            still_rot, still_pos = np.empty((1, links, 3, 3)), np.empty((1, links, 3))
+            still_rot[:, 0], still_pos[:, 0] = np.eye(3), 0.0
+            self._chunk_points(q[:1], levels, still_rot, still_pos)
+            levels = [_moving(level, moves) for level in levels]
         scratch = np.empty((min(n, POSE_CHUNK), links, 3, 3))
         for start in range(0, n, POSE_CHUNK):
             end = min(start + POSE_CHUNK, n)
             rot, p = scratch[: end - start], pos[start:end]
-            rot[:, 0] = np.eye(3)
-            p[:, 0] = 0.0
-            qx = np.concatenate([q[start:end], np.zeros((end - start, 1))], axis=1)
-            for idx, parents, trans, turned, above, fixed, fk, fk2, q_idx in levels:
-                p[:, idx] = p[:, parents] + np.einsum("nlij,lj->nli", rot[:, parents], trans)
-                if len(turned):
-                    angles = qx[:, q_idx][:, :, None, None]
-                    local = fixed + np.sin(angles) * fk + (1.0 - np.cos(angles)) * fk2
-                    rot[:, turned] = rot[:, above] @ local
+            if still_rot is None or still_pos is None:
+                rot[:, 0] = np.eye(3)
+                p[:, 0] = 0.0
+            else:
+                rot[:] = still_rot
+                p[:] = still_pos
+            self._chunk_points(q[start:end], levels, rot, p)
             out[start:end] = rot[:, keep]
         return pos, out
+
+    @staticmethod
+    def _chunk_points(q: Arr, levels: list[_PrunedLevel], rot: Arr, pos: Arr) -> None:
+        """Fill the links of ``levels`` into ``rot`` (n, L, 3, 3) and ``pos`` (n, L, 3)
+        for q (n, J), their parents' poses already there."""
+        qx = np.concatenate([q, np.zeros((q.shape[0], 1))], axis=1)
+        for idx, parents, trans, turned, above, fixed, fk, fk2, q_idx in levels:
+            if len(idx):
+                pos[:, idx] = pos[:, parents] + np.einsum("nlij,lj->nli", rot[:, parents], trans)
+            if len(turned):
+                angles = qx[:, q_idx][:, :, None, None]
+                local = fixed + np.sin(angles) * fk + (1.0 - np.cos(angles)) * fk2
+                rot[:, turned] = rot[:, above] @ local
 
     def _levels_for(self, keep: tuple[int, ...]) -> list[_PrunedLevel]:
         cached = self._pruned.get(keep)
@@ -179,3 +210,10 @@ class KinematicTree:
             if len(self._pruned) < 16:
                 self._pruned[keep] = cached
         return cached
+
+
+def _moving(level: _PrunedLevel, moves: NDArray[np.bool_]) -> _PrunedLevel:
+    """The part of a level that some pose moves."""
+    idx, parents, trans, turned, above, fixed, fk, fk2, q_idx = level
+    p, r = moves[idx], moves[turned]
+    return (idx[p], parents[p], trans[p], turned[r], above[r], fixed[r], fk[r], fk2[r], q_idx[r])

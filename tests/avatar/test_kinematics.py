@@ -63,6 +63,28 @@ def test_frame_points_are_frame_poses_bit_for_bit_across_its_chunks(avatar: Avat
     assert np.array_equal(rotations, rot[:, [avatar.frame_index(f) for f in names]])
 
 
+@pytest.mark.parametrize("moving", ["none", "right arm", "right hand", "both arms"])
+def test_frame_points_compute_the_links_no_pose_moves_once_to_the_same_numbers(
+    avatar: Avatar, moving: str
+) -> None:
+    # a one-handed sign moves one arm: the other links' poses are the same in every frame
+    rng = np.random.default_rng(7)
+    qs = np.tile(random_q(avatar, rng, 1), (300, 1))
+    columns = {
+        "none": [],
+        "right arm": list(avatar.arm_indices("right")),
+        "right hand": list(avatar.hand_indices("right")),
+        "both arms": list(avatar.arm_indices("right")) + list(avatar.arm_indices("left")),
+    }[moving]
+    qs[:, columns] = random_q(avatar, rng, 300)[:, columns]
+    qs = np.asarray(avatar.apply_mimic(qs))
+    names = ("right_palm", "left_palm", "right_index_tip", "chin")
+    rot, pos = avatar.frame_poses(qs)
+    points, rotations = avatar.frame_points(qs, names)
+    assert np.array_equal(points, pos)
+    assert np.array_equal(rotations, rot[:, [avatar.frame_index(f) for f in names]])
+
+
 def test_frame_points_take_more_poses_than_one_frame_poses_call(avatar: Avatar) -> None:
     qs = np.tile(np.asarray(avatar.rest_q), (10_001, 1))
     points, rotations = avatar.frame_points(qs, ("left_palm",))
