@@ -187,7 +187,7 @@ class HandSms:
         return out
 
     def _couple(self) -> None:
-        self._filter.x = self._filter.x @ self._couple_matrix
+        self._filter.x = self._filter.x.dot(self._couple_matrix)
         if self._has_off:
             self._couple_offsets()
 
@@ -290,4 +290,4 @@ class HandPair:
         np.minimum(qd, self._top, out=qd)
         f.step(qd, dt)
         f.clamp(self._lower, self._upper)
-        f.x = f.x @ self._couple
+        f.x = f.x.dot(self._couple)
