@@ -181,7 +181,7 @@ class HandSms:
         speed = self._bell.speed
         scale = [
             speed(m, d) / d if d > 1e-12 else 0.0
-            for m, d in zip(self._fingers, np.abs(per).max(axis=1).tolist(), strict=True)
+            for m, d in zip(self._fingers, _row_max(np.abs(per)), strict=True)
         ]
         out: Array = (per * np.array(scale)[:, None]).reshape(20)
         return out
@@ -198,6 +198,13 @@ class HandSms:
         q: list[float] = self._filter.x[0].tolist()
         far: float = max(map(abs, map(operator.sub, goal, q)))
         return far
+
+
+def _row_max(a: Array) -> list[float]:
+    """Each row's largest value: the ufunc's own reduction, without the Python wrapper
+    of ``ndarray.max`` (a third of the cost at this size)."""
+    out: list[float] = np.maximum.reduce(a, axis=1).tolist()
+    return out
 
 
 def free_limits(lower: Array, upper: Array, driven: Array) -> tuple[list[float], list[float]]:
