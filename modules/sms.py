@@ -62,11 +62,12 @@ class _SmsModule(Module):
     def _wake(self) -> None:
         """Under the virtual clock, the ticks the runtime left out while the task slept
         (`sleep_until`: it was at rest), as the ticks at rest they would have been."""
-        if self.virtual:
+        index = self.tick.index
+        if index > self._ticked + 1 and self.virtual:
             dt = self.tick.dt
-            for _ in range(self._ticked + 1, self.tick.index):
+            for _ in range(self._ticked + 1, index):
                 self._rest(dt)
-            self._ticked = max(self._ticked, self.tick.index - 1)
+            self._ticked = index - 1
 
     def _end_tick(self, settled: bool) -> None:
         """After a tick: its block's end, and how long the task may sleep (at rest, until
