@@ -25,8 +25,10 @@ from .wiring import wire
 
 ENGINE = "engine"
 #: Under the virtual clock's fast path, the ticks run between two turns of the event loop
-#: (a tick there takes well under a millisecond; a turn costs about a tenth of one).
-YIELD_EVERY = 8
+#: (a tick there takes a fifth of a millisecond, so a turn comes every 6-7 ms; a turn
+#: and the look at the engine's socket cost about 15 us: 8 ticks gave 204 us a tick on
+#: the long phrase, 16 gave 200, 32 gave 193).
+YIELD_EVERY = 32
 
 
 class Coordinator:

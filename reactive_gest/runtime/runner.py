@@ -27,8 +27,9 @@ from .wiring import wire
 JOIN_INTERVAL = 0.05
 MAX_PER_TICK = 1000
 #: Under the virtual clock's fast path, a runner that expects no message still looks at
-#: its socket this often (in ticks), for a request to stop.
-CONTROL_EVERY = 8
+#: its socket this often (in ticks), for a request to stop (and a sleeping module is
+#: woken): with the coordinator's turns of the loop (`YIELD_EVERY`), 32.
+CONTROL_EVERY = 32
 
 
 class ModuleRunner:
