@@ -4,7 +4,10 @@ The phrase strings the paper's four signs (examples/thanks.qsl) until its estima
 the target length, is compiled, and is performed embedded (RTC, four SMS tasks, pose and
 recorder over the inproc bus, virtual clock). In the same run the control loops alone are
 stepped for as many ticks (no bus), so the ratio shows what the bus and the tasks cost.
-Prints the figures and writes benchmarks/results/runtime.json.
+The paper's signs are one-handed (the left arm and hand rest throughout, and cost next
+to nothing): a second phrase of the two-handed Greeting (examples/synchro.qsl), as long,
+shows the cost with both arms and hands at work. Prints the figures and writes
+benchmarks/results/runtime.json.
 """
 
 from __future__ import annotations
@@ -28,15 +31,22 @@ ROOT = Path(__file__).resolve().parents[1]
 SIGNS = ("Thank you", "You", "Listen to", "Me")
 
 
-def phrase(seconds: float, folder: Path) -> Path:
-    """A phrase of the four signs repeated until it lasts about `seconds`."""
-    lexicon = (ROOT / "examples" / "thanks.qsl").read_text()
+def phrase(
+    seconds: float,
+    folder: Path,
+    lexicon: str = "thanks.qsl",
+    signs: tuple[str, ...] = SIGNS,
+    name: str = "long.qsl",
+) -> Path:
+    """A phrase of `signs` (from the example `lexicon`) repeated until it lasts about
+    `seconds`."""
+    text0 = (ROOT / "examples" / lexicon).read_text()
     lines, n = [], 0
     while True:
-        lines.append(f"  {SIGNS[n % len(SIGNS)]}")
+        lines.append(f"  {signs[n % len(signs)]}")
         n += 1
-        text = lexicon + "\nbegin phrase Long\n" + "\n".join(lines) + "\nend phrase\n"
-        path = folder / "long.qsl"
+        text = text0 + "\nbegin phrase Long\n" + "\n".join(lines) + "\nend phrase\n"
+        path = folder / name
         path.write_text(text)
         score = prepare([str(path)]).score
         assert score is not None
@@ -115,6 +125,21 @@ def main() -> None:
     again = asyncio.run(simulate(prepared.score, prepared.avatar, args.rate, fast_path=fast))
     figures["identical_rerun"] = bool(np.array_equal(again.q, motion.q))
     print(f"a second run gives identical joint angles: {figures['identical_rerun']}")
+    both = prepare([str(phrase(args.seconds, folder, "synchro.qsl", ("Greeting",), "both.qsl"))])
+    assert both.score is not None
+    start = time.perf_counter()
+    two = asyncio.run(simulate(both.score, both.avatar, args.rate, fast_path=fast))
+    wall = time.perf_counter() - start
+    figures["two_handed"] = {
+        "performed_s": float(two.t[-1]),
+        "ticks": len(two.t),
+        "real_time_factor": float(two.t[-1]) / wall,
+        "per_tick_us": wall / len(two.t) * 1e6,
+    }
+    print(
+        f"two-handed phrase ({two.t[-1]:.1f} s): {figures['two_handed']['real_time_factor']:.1f}x "
+        f"real time, {figures['two_handed']['per_tick_us']:.0f} us/tick wall"
+    )
     args.out.write_text(json.dumps(figures, indent=2) + "\n")
 
 
