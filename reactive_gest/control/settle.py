@@ -11,6 +11,7 @@ next movement from there.
 
 from __future__ import annotations
 
+import operator
 from collections.abc import Sequence
 
 #: rad per step
@@ -27,9 +28,13 @@ def came_to_rest(before: Rows, after: Rows) -> bool:
     """Whether the step from filter state ``before`` to ``after`` (rows q, v, a) ended at
     rest."""
     q0, q1, v1, a1 = before[0], after[0], after[1], after[2]
-    step, speed, acc = STILL_STEP, STILL_SPEED, STILL_ACCELERATION
+    # |x| <= bound, as C calls (a generator per test cost more than the test); a NaN
+    # fails it, as it fails -bound <= x <= bound
     return (
-        all(-speed <= v <= speed for v in v1)
-        and all(-acc <= a <= acc for a in a1)
-        and all(-step <= x - y <= step for x, y in zip(q1, q0, strict=True))
+        all(map(_SPEED.__ge__, map(abs, v1)))
+        and all(map(_ACCELERATION.__ge__, map(abs, a1)))
+        and all(map(_STEP.__ge__, map(abs, map(operator.sub, q1, q0))))
     )
+
+
+_SPEED, _ACCELERATION, _STEP = STILL_SPEED, STILL_ACCELERATION, STILL_STEP
