@@ -64,7 +64,12 @@ class LocalDriver:
         broker = self.broker if pump else None
         if broker is not None:
             broker.pump()
+        # a tick after one that sent nothing (the virtual clock's usual tick, under blocks)
+        # has nothing for anyone: a module asleep through it is not even called
+        quiet = self.virtual and not tick.counts
         for i, runner in enumerate(self.runners):
+            if quiet and runner.sleeps_through(tick):
+                continue
             if not await runner.drive(tick):
                 self.stepped = frozenset(r.module.name for r in self.runners[:i])
                 self.hand_back()

@@ -232,6 +232,24 @@ class ModuleRunner:
             self._failed = True
             raise
 
+    def sleeps_through(self, tick: ctl.Tick) -> bool:
+        """For a driver, under the virtual clock, at a tick that carries no message for
+        anyone: whether the module sleeps through it (marked run, nothing called)."""
+        if (
+            self._pending
+            or self._backlog
+            or self._inbox
+            or self._stop_sent
+            or self._stopping
+            or tick.index % CONTROL_EVERY == 0
+        ):
+            return False
+        module = self.module
+        if tick.index < module.sleep_until or not module.receives_ticks:
+            self._done = tick.index
+            return True
+        return False
+
     async def _driven_tick(self, tick: ctl.Tick) -> bool:
         """The usual driven virtual tick (nothing pending, no look for a stop due): take
         the messages the counts say are missing and run it; False, the tick not run, when
