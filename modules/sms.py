@@ -21,7 +21,7 @@ import numpy as np
 from ..avatar import Avatar, Side, metacarpus_direction, palm_normal
 from ..control.arm import ArmSms
 from ..control.avatar_sms import AvatarParams, hand_chain
-from ..control.chain import arm_kinematics_floats
+from ..control.chain import kinematics_floats_of
 from ..control.hand import HandSms
 from ..control.wrist import WristSms
 from ..protocols import topics
@@ -169,10 +169,11 @@ class ArmModule(_SmsModule):
         q0 = np.asarray(avatar.rest_q)[list(avatar.arm_indices(side))]
         self.arm = ArmSms(self.chain, p.arm, q0)
         self.wrist = WristSms(self.chain, palm_normal, metacarpus_direction, p.wrist, q0)
-        self.feeders = {
-            f"{side}-arm": Feeder(self.arm.set_targets),
-            f"{side}-wrist": Feeder(self._load_wrist),
-        }
+        self._arm_name, self._wrist_name = f"{side}-arm", f"{side}-wrist"
+        self._arm_feeder = Feeder(self.arm.set_targets)
+        self._wrist_feeder = Feeder(self._load_wrist)
+        self.feeders = {self._arm_name: self._arm_feeder, self._wrist_name: self._wrist_feeder}
+        self._kinematics = kinematics_floats_of(self.chain)  # looked up once, used each step
 
     def topics(self) -> tuple[str, ...]:
         return (topics.target(f"{self.side}-arm"), topics.target(f"{self.side}-wrist"))
@@ -201,15 +202,17 @@ class ArmModule(_SmsModule):
         arm, wrist = self.arm, self.wrist
         arm.set_wrist_floats(wrist.q_floats)
         q = arm.q_floats
-        x, rotation, jp, jw = arm_kinematics_floats(self.chain, q)
+        x, rotation, jp, jw = self._kinematics(q)
         wrist.set_arm_floats(q)
-        arm_events = arm.step_floats(tick.dt, x, jp)
-        wrist_events = wrist.step_floats(tick.dt, rotation, jw)
+        dt = tick.dt
+        arm_events = arm.step_floats(dt, x, jp)
+        wrist_events = wrist.step_floats(dt, rotation, jw)
         arm.set_wrist_floats(wrist.q_floats)
-        t = tick.t + tick.dt
-        name_arm, name_wrist = f"{self.side}-arm", f"{self.side}-wrist"
-        self._publish_events(name_arm, self.feeders[name_arm].events(arm_events), t)
-        self._publish_events(name_wrist, self.feeders[name_wrist].events(wrist_events), t)
+        t = tick.t + dt
+        if arm_events:
+            self._publish_events(self._arm_name, self._arm_feeder.events(arm_events), t)
+        if wrist_events:
+            self._publish_events(self._wrist_name, self._wrist_feeder.events(wrist_events), t)
         self._state(arm.q_floats, t)
 
 
