@@ -176,9 +176,12 @@ def relative_command(
 ) -> Vec:
     """Joint velocities (3) driving the wrist angles to the goal's (joint space)."""
     lead = p.loop.lead
-    ep = [goal[6 + k] - q[k] - lead * v[k] for k in range(3)]
+    q0, q1, q2 = q
+    v0, v1, v2 = v
+    ep0, ep1, ep2 = goal[6] - q0 - lead * v0, goal[7] - q1 - lead * v1, goal[8] - q2 - lead * v2
     if movement is None:
-        return [p.loop.track_gain * x for x in ep]
-    d = max(abs(ep[0]), abs(ep[1]), abs(ep[2]))
-    k = bell.speed(movement, d) / d if d > 1e-12 else 0.0
-    return [k * x for x in ep]
+        k = p.loop.track_gain
+    else:
+        d = max(abs(ep0), abs(ep1), abs(ep2))
+        k = bell.speed(movement, d) / d if d > 1e-12 else 0.0
+    return [k * ep0, k * ep1, k * ep2]
