@@ -31,10 +31,7 @@ def came_to_rest(before: Rows, after: Rows) -> bool:
     # |x| <= bound, as C calls (a generator per test cost more than the test); a NaN
     # fails it, as it fails -bound <= x <= bound
     return (
-        all(map(_SPEED.__ge__, map(abs, v1)))
-        and all(map(_ACCELERATION.__ge__, map(abs, a1)))
-        and all(map(_STEP.__ge__, map(abs, map(operator.sub, q1, q0))))
+        all(map(STILL_SPEED.__ge__, map(abs, v1)))
+        and all(map(STILL_ACCELERATION.__ge__, map(abs, a1)))
+        and all(map(STILL_STEP.__ge__, map(abs, map(operator.sub, q1, q0))))
     )
-
-
-_SPEED, _ACCELERATION, _STEP = STILL_SPEED, STILL_ACCELERATION, STILL_STEP

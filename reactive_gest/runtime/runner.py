@@ -244,11 +244,16 @@ class ModuleRunner:
             or tick.index % CONTROL_EVERY == 0
         ):
             return False
-        module = self.module
-        if tick.index < module.sleep_until or not module.receives_ticks:
+        if self._asleep(tick.index):
             self._done = tick.index
             return True
         return False
+
+    def _asleep(self, index: int) -> bool:
+        """Whether the module wants no `on_tick` at tick ``index`` (`sleep_until`, or it
+        takes no ticks); only a tick with nothing to hand it over may then be left out."""
+        module = self.module
+        return index < module.sleep_until or not module.receives_ticks
 
     async def _driven_tick(self, tick: ctl.Tick) -> bool:
         """The usual driven virtual tick (nothing pending, no look for a stop due): take
@@ -264,8 +269,7 @@ class ModuleRunner:
             have = len(inbox) if inbox else 0
         if have != want or self._stopping:
             return False
-        module = self.module
-        if not want and (tick.index < module.sleep_until or not module.receives_ticks):
+        if not want and self._asleep(tick.index):
             self._done = tick.index  # nothing to hand over, and no tick wanted
             return True
         await self._virtual_tick(tick)
