@@ -2,8 +2,8 @@
 
 A single base address names both, so a module needs one ``--broker`` argument:
 ``inproc://N`` and ``ipc://PATH`` get ``.in`` / ``.out`` suffixes, ``tcp://HOST:PORT``
-uses PORT (publishers) and PORT + 1 (subscribers); ``tcp://HOST:*`` lets the broker
-pick two free ports (its ``address`` then says which). Two explicit endpoints may also be
+uses PORT (publishers) and PORT + 1 (subscribers); ``tcp://HOST:*`` (or port 0) lets the
+broker pick two free ports (its ``address`` then says which). Two explicit endpoints may also be
 given as ``PUBLISH,SUBSCRIBE`` (what `str` of an address gives back).
 """
 
@@ -45,8 +45,9 @@ class BrokerAddress:
                 )
             return cls(f"{base}.in", f"{base}.out")
         m = _TCP.match(base)
-        if m and m["port"] == "*":
-            return cls(base, base)
+        if m and m["port"] in ("*", "0"):
+            anywhere = f"tcp://{m['host']}:*"
+            return cls(anywhere, anywhere)
         if m:
             port = int(m["port"])
             if not 1 <= port <= 65534:

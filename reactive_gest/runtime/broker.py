@@ -11,13 +11,25 @@ from __future__ import annotations
 import contextlib
 import threading
 import uuid
+from typing import Any
 
 import zmq
+
+from reactive_gest.protocols.topics import MAX_TOPIC_BYTES
 
 from .address import BrokerAddress
 from .security import SocketSecurity
 
 DEFAULT_HWM = 10_000
+#: The largest message a subscriber may send: a subscription is one flag byte and a topic.
+#: libzmq keeps subscriptions in a per-byte trie (some 80 bytes a byte, and a long one
+#: overflowed its stack when removed), so a longer message drops that subscriber at once.
+MAX_SUBSCRIPTION_BYTES = 1 + MAX_TOPIC_BYTES
+
+
+def bound_subscriptions(xpub: zmq.Socket[Any]) -> None:
+    """Make ``xpub`` (before it binds) refuse subscriptions longer than any topic."""
+    xpub.setsockopt(zmq.MAXMSGSIZE, MAX_SUBSCRIPTION_BYTES)
 
 
 class Broker:
@@ -43,6 +55,7 @@ class Broker:
         self._xsub.setsockopt(zmq.RCVHWM, hwm)
         self._xsub.setsockopt(zmq.MAXMSGSIZE, max_message_bytes)
         self._xpub.setsockopt(zmq.SNDHWM, hwm)
+        bound_subscriptions(self._xpub)
         if security is not None:
             security.server(self._xsub)
             security.server(self._xpub)

@@ -19,7 +19,7 @@ import zmq
 import zmq.asyncio
 
 from .address import BrokerAddress
-from .broker import DEFAULT_HWM
+from .broker import DEFAULT_HWM, bound_subscriptions
 
 MAX_BATCH = 512
 _NOBLOCK = int(zmq.NOBLOCK)
@@ -48,6 +48,7 @@ class LoopBroker:
         self._xsub.setsockopt(zmq.RCVHWM, hwm)
         self._xsub.setsockopt(zmq.MAXMSGSIZE, max_message_bytes)
         self._xpub.setsockopt(zmq.SNDHWM, hwm)
+        bound_subscriptions(self._xpub)
         try:
             self._xsub.bind(address.publish)
             self._xpub.bind(address.subscribe)
