@@ -8,7 +8,6 @@ in ``authorized/`` completes no handshake and gets nothing.
 
 from __future__ import annotations
 
-import ipaddress
 import shutil
 from dataclasses import dataclass
 from pathlib import Path
@@ -17,6 +16,18 @@ from typing import Any
 import zmq
 import zmq.auth
 from zmq.auth.thread import ThreadAuthenticator
+
+from reactive_gest.runtime.security import PublicBindError, is_loopback
+
+__all__ = [
+    "Curve",
+    "CurveError",
+    "CurveKeys",
+    "PublicBindError",
+    "is_loopback",
+    "load_keys",
+    "make_keys",
+]
 
 
 class CurveError(ValueError):
@@ -105,16 +116,3 @@ class Curve:
         for auth in self._auths.values():
             auth.stop()
         self._auths.clear()
-
-
-def is_loopback(address: str) -> bool:
-    """Whether a ZeroMQ address stays on this machine (ipc, inproc, 127/8, ::1, localhost)."""
-    if not address.startswith("tcp://"):
-        return True
-    host = address[len("tcp://") :].rpartition(":")[0].strip("[]")
-    if host == "localhost":
-        return True
-    try:
-        return ipaddress.ip_address(host).is_loopback
-    except ValueError:
-        return False

@@ -38,6 +38,7 @@ from ..protocols.messages import (
 )
 from ..runtime.clock import Tick
 from ..runtime.module import Module
+from ..runtime.security import PublicBindError, check_bind
 from ..score.model import Score
 from .commands import Commands, Order, Outcome
 from .curve import Curve
@@ -128,7 +129,10 @@ class GatewayModule(Module):
         if self.curve is not None:
             self.curve.server(router)
         try:
-            router.bind(self.bind)
+            router.bind(check_bind(self.bind, self.curve is not None))
+        except PublicBindError:
+            router.close(linger=0)
+            raise
         except zmq.ZMQError as exc:
             router.close(linger=0)
             raise OSError(f"the gateway cannot listen on {self.bind}: {exc}") from None

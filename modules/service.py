@@ -21,8 +21,9 @@ from ..runtime.address import AddressError, BrokerAddress
 from ..runtime.clock import Clock, RealTimeClock
 from ..runtime.engine import Engine
 from ..runtime.module import Module
+from ..runtime.security import check_bind
 from .assembly import embedded_modules
-from .curve import Curve, CurveError, is_loopback
+from .curve import Curve
 from .gateway import GatewayModule
 
 DEFAULT_BIND = "tcp://127.0.0.1:5570"
@@ -66,13 +67,11 @@ def plan(bind: str) -> tuple[str, str]:
 
 
 def security_for(bind: str, curve_keys: str | Path | None) -> Curve | None:
-    """CURVE for this bind: required off loopback, used whenever keys are given."""
+    """CURVE for this bind: required off loopback (every endpoint of a ``A,B`` list),
+    used whenever keys are given."""
     if curve_keys is None:
-        if not is_loopback(bind):
-            raise CurveError(
-                f"{bind} is not a loopback address: give --curve-keys DIR "
-                "(make them with 'reactive-gest keys DIR')"
-            )
+        for endpoint in bind.split(","):
+            check_bind(endpoint.strip(), secured=False)
         return None
     return Curve.from_folder(curve_keys, serving=True)
 

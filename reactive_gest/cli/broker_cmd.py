@@ -55,7 +55,7 @@ def run(args: argparse.Namespace) -> int:
     if not rate_ok(args.rate):
         return 2
     try:
-        security = security_for(args.bind.split(",")[0], args.curve_keys)
+        security = security_for(args.bind, args.curve_keys)
         engine = Engine([], RealTimeClock(args.rate), broker=args.bind, security=security)
     except (AddressError, CurveError, ValueError) as exc:
         print(f"error: {exc}", file=sys.stderr)

@@ -10,7 +10,7 @@ from typing import Any
 
 from ..avatar import Avatar, load_avatar
 from ..modules.assembly import rest_tracks
-from ..modules.curve import Curve, CurveError
+from ..modules.curve import Curve, CurveError, is_loopback
 from ..modules.gateway import GatewayModule
 from ..modules.pose import PoseModule
 from ..modules.recorder import RecorderModule
@@ -60,6 +60,8 @@ def factory(args: argparse.Namespace) -> Callable[[], Module] | str:
         return "the recorder needs --output OUT.npz"
     if name == "gateway" and not args.bind:
         return "the gateway needs --bind ADDR (its command address)"
+    if name == "gateway" and not args.curve_keys and not is_loopback(args.bind):
+        return f"{args.bind} is not a loopback address: give --curve-keys DIR"
 
     def build() -> Module:
         avatar = load_avatar(args.height, args.dominant)

@@ -15,21 +15,22 @@ from typing import Any
 
 import zmq
 
-from reactive_gest.protocols.topics import MAX_TOPIC_BYTES
-
 from .address import BrokerAddress
-from .security import SocketSecurity
+from .security import PublicBindError, SocketSecurity, check_bind
 
 DEFAULT_HWM = 10_000
-#: The largest message a subscriber may send: a subscription is one flag byte and a topic.
-#: libzmq keeps subscriptions in a per-byte trie (some 80 bytes a byte, and a long one
-#: overflowed its stack when removed), so a longer message drops that subscriber at once.
-MAX_SUBSCRIPTION_BYTES = 1 + MAX_TOPIC_BYTES
+#: The largest message a subscriber may send. A subscription is one flag byte and a topic
+#: (at most 129 bytes); the bound also admits the handshake of a peer with a long routing
+#: id (NULL: a READY of at most about 300 bytes; CURVE: an INITIATE of about 600, and only
+#: authorised peers get past it). libzmq keeps subscriptions in a trie of one node per byte
+#: (about 80 bytes of memory a byte, and removing a 100 KB one overflowed its stack), so a
+#: longer message cuts that subscriber off before anything is stored.
+MAX_SUBSCRIBER_MESSAGE = {"null": 512, "curve": 1024}
 
 
-def bound_subscriptions(xpub: zmq.Socket[Any]) -> None:
-    """Make ``xpub`` (before it binds) refuse subscriptions longer than any topic."""
-    xpub.setsockopt(zmq.MAXMSGSIZE, MAX_SUBSCRIPTION_BYTES)
+def bound_subscriptions(xpub: zmq.Socket[Any], secured: bool = False) -> None:
+    """Make ``xpub`` (before it binds) cut off a subscriber that sends a long message."""
+    xpub.setsockopt(zmq.MAXMSGSIZE, MAX_SUBSCRIBER_MESSAGE["curve" if secured else "null"])
 
 
 class Broker:
@@ -55,13 +56,16 @@ class Broker:
         self._xsub.setsockopt(zmq.RCVHWM, hwm)
         self._xsub.setsockopt(zmq.MAXMSGSIZE, max_message_bytes)
         self._xpub.setsockopt(zmq.SNDHWM, hwm)
-        bound_subscriptions(self._xpub)
+        bound_subscriptions(self._xpub, secured=security is not None)
         if security is not None:
             security.server(self._xsub)
             security.server(self._xpub)
         try:
-            self._xsub.bind(address.publish)
-            self._xpub.bind(address.subscribe)
+            self._xsub.bind(check_bind(address.publish, security is not None))
+            self._xpub.bind(check_bind(address.subscribe, security is not None))
+        except PublicBindError:
+            self._close()
+            raise
         except zmq.ZMQError as exc:
             self._close()
             raise OSError(f"broker cannot listen on {address}: {exc}") from None

@@ -20,6 +20,7 @@ import zmq.asyncio
 
 from .address import BrokerAddress
 from .broker import DEFAULT_HWM, bound_subscriptions
+from .security import PublicBindError, check_bind
 
 MAX_BATCH = 512
 _NOBLOCK = int(zmq.NOBLOCK)
@@ -50,8 +51,8 @@ class LoopBroker:
         self._xpub.setsockopt(zmq.SNDHWM, hwm)
         bound_subscriptions(self._xpub)
         try:
-            self._xsub.bind(address.publish)
-            self._xpub.bind(address.subscribe)
+            self._xsub.bind(check_bind(address.publish, secured=False))
+            self._xpub.bind(check_bind(address.subscribe, secured=False))
             self.address = BrokerAddress(
                 self._xsub.getsockopt_string(zmq.LAST_ENDPOINT),
                 self._xpub.getsockopt_string(zmq.LAST_ENDPOINT),
@@ -59,6 +60,9 @@ class LoopBroker:
             if local is not None:
                 self._xsub.bind(local.publish)
                 self._xpub.bind(local.subscribe)
+        except PublicBindError:
+            self._close()
+            raise
         except zmq.ZMQError as exc:
             self._close()
             raise OSError(f"broker cannot listen on {address}: {exc}") from None
