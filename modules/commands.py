@@ -3,6 +3,12 @@
 `Commands.handle` takes one decoded command and gives the reply at once, plus the order
 for the RTC (`Play` or `Interrupt`) that the gateway publishes. Nothing here touches a
 socket, so the wire gateway and the in-process Python API share it.
+
+A command's heavy part (parsing, checking, compiling: `work`) reads only the loaded
+lexicon, so the gateway can run it off the event loop; its light part (`finish`: the
+book, the lexicon swap) runs on the loop. The lexicon is kept parsed and checked: a `load`
+parses only its own text, a perform by id compiles only that description, and a perform
+of QSL text parses only that text.
 """
 
 from __future__ import annotations
@@ -11,7 +17,7 @@ import json
 from dataclasses import dataclass
 
 from ..avatar import Avatar
-from ..compiler.pipeline import Prepared, prepare_text
+from ..compiler.pipeline import Prepared, prepare_loaded
 from ..protocols.messages import (
     Accepted,
     Command,
@@ -29,7 +35,9 @@ from ..protocols.messages import (
     StatusReply,
 )
 from ..qsl.diagnostics import Diagnostic as QslDiagnostic
-from ..qsl.loading import load_texts
+from ..qsl.lexicon import Lexicon
+from ..qsl.loading import Loaded, load_texts
+from ..qsl.parser import ParseResult, parse_source
 from ..qsl.sources import SourceText
 from ..score.json_form import score_to_json
 from ..score.model import Score
@@ -43,12 +51,47 @@ MAX_LEXICON_BYTES = 16 * 1024 * 1024
 MAX_DIAGNOSTICS = 50
 
 Order = Play | Interrupt
+#: The commands whose `work` can take long (a large lexicon, a long phrase).
+Heavy = Perform | EstimateRequest | Load
+PERFORM_SOURCE = "<perform>"
 
 
 @dataclass(frozen=True)
 class Outcome:
     reply: Reply
     order: Order | None = None
+
+
+@dataclass(frozen=True)
+class LoadedLexicon:
+    """A load's result, checked and ready to swap in: the ids it holds, and the parsed
+    lexicon (None where another process keeps it: `modules.compile_worker`)."""
+
+    ids: frozenset[str]
+    loaded: Loaded | None
+
+
+Work = Score | LoadedLexicon | ErrorReply
+
+
+class ParseCache:
+    """Each lexicon text parsed once: a text's tree is reused while its name holds it."""
+
+    def __init__(self) -> None:
+        self._results: dict[str, tuple[str, ParseResult]] = {}
+
+    def __call__(self, text: str, name: str) -> ParseResult:
+        if name == PERFORM_SOURCE:
+            return parse_source(text, name)
+        kept = self._results.get(name)
+        if kept is None or kept[0] != text:
+            kept = (text, parse_source(text, name))
+            self._results[name] = kept
+        return kept[1]
+
+    def keep_only(self, names: set[str]) -> None:
+        for name in set(self._results) - names:
+            del self._results[name]
 
 
 def diagnostics_of(prepared: Prepared, only_errors: bool = False) -> list[Diagnostic]:
@@ -90,21 +133,62 @@ class Commands:
         self.avatar = avatar
         self.book = book or Book()
         self.lexicon: dict[str, str] = {}
+        #: The parsed, checked lexicon (None when it must be read again from the texts:
+        #: another process parsed the last load).
+        self.loaded: Loaded | None = Loaded(Lexicon())
         self.ids: set[str] = set()
         self.dropped = 0
+        self._parse = ParseCache()
 
     def handle(self, command: Command, now: float) -> Outcome:
-        if isinstance(command, Perform):
-            return self._perform(command, now)
-        if isinstance(command, EstimateRequest):
-            return self._estimate(command, now)
+        if isinstance(command, Heavy):
+            early = self.refusal(command)
+            return Outcome(early) if early else self.finish(command, self.work(command), now)
         if isinstance(command, Interrupt):
             self.book.cancel_all(now)
             return Outcome(Accepted(ref=command.ref, request_id=0), Interrupt(ref=command.ref))
-        if isinstance(command, Load):
-            return Outcome(self._load(command))
-        assert isinstance(command, Status)
+        if not isinstance(command, Status):
+            raise TypeError(f"not a command: {type(command).__name__}")
         return Outcome(self.status(command.ref, now, []))
+
+    def refusal(self, command: Heavy) -> ErrorReply | None:
+        """What refuses a command before any work (the book is full, ``after`` is unknown)."""
+        if isinstance(command, Perform):
+            try:
+                self.book.check(command.mode, command.after)
+            except BookError as exc:
+                return _refused(command.ref, exc.reason, str(exc))
+        return None
+
+    def work(self, command: Heavy) -> Work:
+        """The heavy part of a command: it reads the lexicon and changes nothing, so it may
+        run on another thread (one command at a time)."""
+        if isinstance(command, Load):
+            return self._load(command)
+        return self.compile(command.qsl, command.id, command.ref)
+
+    def finish(self, command: Heavy, work: Work, now: float) -> Outcome:
+        """The reply (and order) for a command whose `work` is done."""
+        if isinstance(work, ErrorReply):
+            return Outcome(work)
+        if isinstance(work, LoadedLexicon):
+            assert isinstance(command, Load)
+            return Outcome(self._install(command, work))
+        if isinstance(command, Perform):
+            return self.place(work, command.mode, command.after, now, command.ref)
+        return Outcome(Accepted(ref=command.ref, request_id=0, estimates=estimates_of(work, 0.0)))
+
+    def run(self, command: Heavy) -> Work:
+        """`work`, and a load's lexicon swapped in (a compile worker's whole job)."""
+        work = self.work(command)
+        if isinstance(work, LoadedLexicon) and isinstance(command, Load):
+            self._install(command, work)
+        return work
+
+    def preload(self, texts: dict[str, str]) -> None:
+        """Load texts already checked elsewhere (a restarted compile worker)."""
+        for name, text in texts.items():
+            self.run(Load(text=text, name=name))
 
     def status(self, ref: str, now: float, modules: list[str], streams: str = "") -> StatusReply:
         return StatusReply(
@@ -127,7 +211,14 @@ class Commands:
             return ErrorReply(
                 ref=ref, reason="unknown-id", diagnostics=[Diagnostic(message=message)]
             )
-        prepared = prepare_text(qsl, self.lexicon, self.avatar, play=name)
+        if qsl is None:
+            if self.loaded is None:
+                self.loaded = load_texts(self._sources(), self._parse)
+            prepared = prepare_loaded(self.loaded, [], name, self.avatar)
+        else:
+            sources = [*self._sources(), SourceText(PERFORM_SOURCE, qsl)]
+            loaded = load_texts(sources, self._parse)
+            prepared = prepare_loaded(loaded, [PERFORM_SOURCE], name, self.avatar)
         if prepared.score is None or prepared.errors:
             return ErrorReply(ref=ref, reason="qsl", diagnostics=diagnostics_of(prepared, True))
         if prepared.score.duration > MAX_SECONDS:
@@ -139,15 +230,8 @@ class Commands:
     def _known(self, name: str) -> bool:
         return name in self.ids
 
-    def _perform(self, cmd: Perform, now: float) -> Outcome:
-        try:
-            self.book.check(cmd.mode, cmd.after)
-        except BookError as exc:
-            return Outcome(_refused(cmd.ref, exc.reason, str(exc)))
-        score = self.compile(cmd.qsl, cmd.id, cmd.ref)
-        if isinstance(score, ErrorReply):
-            return Outcome(score)
-        return self.place(score, cmd.mode, cmd.after, now, cmd.ref)
+    def _sources(self) -> list[SourceText]:
+        return [SourceText(n, t) for n, t in self.lexicon.items()]
 
     def place(
         self, score: Score, mode: Mode, after: int | None, now: float, ref: str = ""
@@ -174,13 +258,7 @@ class Commands:
         )
         return Outcome(reply, order)
 
-    def _estimate(self, cmd: EstimateRequest, now: float) -> Outcome:
-        score = self.compile(cmd.qsl, cmd.id, cmd.ref)
-        if isinstance(score, ErrorReply):
-            return Outcome(score)
-        return Outcome(Accepted(ref=cmd.ref, request_id=0, estimates=estimates_of(score, 0.0)))
-
-    def _load(self, cmd: Load) -> Reply:
+    def _load(self, cmd: Load) -> LoadedLexicon | ErrorReply:
         texts = {**self.lexicon, cmd.name: cmd.text}
         if len(texts) > MAX_LEXICON_TEXTS:
             return _refused(
@@ -190,13 +268,19 @@ class Commands:
             return _refused(
                 cmd.ref, "invalid", f"the lexicon holds {MAX_LEXICON_BYTES} bytes at most"
             )
-        loaded = load_texts([SourceText(n, t) for n, t in texts.items()])
+        loaded = load_texts([SourceText(n, t) for n, t in texts.items()], self._parse)
         if loaded.errors:
+            self._parse.keep_only(set(self.lexicon))  # a refused text is not kept
             errors = loaded.errors[:MAX_DIAGNOSTICS]
             shown = [_wire(d, loaded.render(d)) for d in errors]
             return ErrorReply(ref=cmd.ref, reason="qsl", diagnostics=shown)
-        self.lexicon, before = texts, self.ids
-        self.ids = set(loaded.lexicon.entries)
+        return LoadedLexicon(frozenset(loaded.lexicon.entries), loaded)
+
+    def _install(self, cmd: Load, new: LoadedLexicon) -> Reply:
+        self.lexicon = {**self.lexicon, cmd.name: cmd.text}
+        self.loaded = new.loaded
+        before, self.ids = self.ids, set(new.ids)
+        self._parse.keep_only(set(self.lexicon))
         added = sorted(self.ids - before)[:1000]
         return Accepted(ref=cmd.ref, request_id=0, loaded=[i[:256] for i in added])
 

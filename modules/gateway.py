@@ -8,8 +8,15 @@ refuses it) and is not answered. Orders for the RTC go out on the ``command`` to
 under the virtual clock they wait for the next tick (a module publishes only from its
 hooks there), under the real clock they leave at once.
 
-The same object serves the in-process Python API: `submit` takes a command and returns
-the reply; `listeners` get every event and system message as it arrives.
+The same object serves the in-process Python API: `answer` (or `submit`, inline) takes a
+command and returns the reply; `listeners` get every event and system message as it
+arrives.
+
+Under the real clock a command's heavy part (parsing, checking and compiling QSL against
+the lexicon) runs in a worker process (`compile_worker`), one command at a time in arrival
+order, while the clock ticks on; `status` and `interrupt` are answered at once even then. At most
+`MAX_WAITING_WORK` such commands wait; more get ``busy``. Under the virtual clock the work
+runs inline (virtual time does not pass meanwhile, and the run stays deterministic).
 """
 
 from __future__ import annotations
@@ -31,6 +38,7 @@ from ..protocols.messages import (
     Diagnostic,
     ErrorReply,
     Event,
+    Load,
     Mode,
     Reply,
     Status,
@@ -40,12 +48,15 @@ from ..runtime.clock import Tick
 from ..runtime.module import Module
 from ..runtime.security import PublicBindError, check_bind
 from ..score.model import Score
-from .commands import Commands, Order, Outcome
+from .commands import Commands, Heavy, Order, Outcome
+from .compile_worker import CompileWorker, WorkerDied
 from .curve import Curve
 
 Listener = Callable[[Event | SystemEvent], None]
 #: Seconds without a word after which a module is no longer listed by `status`.
 ALIVE_FOR = 2.0
+#: Heavy commands (perform, estimate, load) that may wait for the worker process.
+MAX_WAITING_WORK = 64
 
 
 class GatewayModule(Module):
@@ -78,16 +89,45 @@ class GatewayModule(Module):
         self._ctx: zmq.asyncio.Context | None = None
         self._router: zmq.asyncio.Socket | None = None
         self._task: asyncio.Task[None] | None = None
+        self._worker: CompileWorker | None = None
+        self._work_lock = asyncio.Lock()
+        self._waiting: set[asyncio.Task[None]] = set()
 
     @property
     def now(self) -> float:
         return max(self.tick.t, 0.0)
 
     def submit(self, command: Command) -> Reply:
-        """Answer one command; its order for the RTC leaves now or at the next tick."""
+        """Answer one command here and now (`answer` moves the heavy work off the loop);
+        its order for the RTC leaves now or at the next tick."""
+        if isinstance(command, Load) and self._worker is not None:
+            self._stop_worker()  # it restarts with every text, this one too
         if isinstance(command, Status):
             return self.commands.status(command.ref, self.now, self.alive(), self.streams)
         return self._order(self.commands.handle(command, self.now))
+
+    async def answer(self, command: Command) -> Reply:
+        """`submit`, with a heavy command's work in the worker process under the real
+        clock (in arrival order); the reply once it is done."""
+        if self.virtual or not isinstance(command, Heavy):
+            return self.submit(command)
+        early = self.commands.refusal(command)
+        if early is not None:
+            return early
+        async with self._work_lock:
+            if self._worker is None:
+                avatar = self.commands.avatar
+                self._worker = CompileWorker(avatar.height, avatar.dominant)
+            try:
+                work = await self._worker.work(command, self.commands.lexicon)
+            except WorkerDied as exc:
+                return self._bad(f"internal error: {exc}", command.ref)
+            return self._order(self.commands.finish(command, work, self.now))
+
+    def _stop_worker(self) -> None:
+        if self._worker is not None:
+            self._worker.close()
+            self._worker = None
 
     def _order(self, outcome: Outcome) -> Reply:
         if outcome.order is not None:
@@ -189,17 +229,47 @@ class GatewayModule(Module):
             if len(body) > 1 and len(body[0]) == 0:  # a REQ socket's empty delimiter
                 envelope.append(b"")
                 body = body[1:]
-            reply = self._answer(body)
-            with contextlib.suppress(zmq.ZMQError):
-                await router.send_multipart([*envelope, codec.encode(reply)[0]])
+            command = self._decode(body)
+            if isinstance(command, Heavy) and not self.virtual:
+                self._later(envelope, command)
+            else:
+                await self._send(envelope, self._safely(command))
 
-    def _answer(self, body: list[memoryview]) -> Reply:
+    def _later(self, envelope: list[bytes], command: Heavy) -> None:
+        """Answer a heavy command when the worker is done with it (or ``busy`` at once)."""
+        if len(self._waiting) >= MAX_WAITING_WORK:
+            message = f"{MAX_WAITING_WORK} commands are being compiled: try again later"
+            reply = ErrorReply(ref=command.ref, reason="busy",
+                               diagnostics=[Diagnostic(message=message)])  # fmt: skip
+            self._waiting.add(asyncio.ensure_future(self._send(envelope, reply)))
+        else:
+            self._waiting.add(asyncio.ensure_future(self._answer_later(envelope, command)))
+        for task in [t for t in self._waiting if t.done()]:
+            self._waiting.discard(task)
+
+    async def _answer_later(self, envelope: list[bytes], command: Heavy) -> None:
+        try:
+            reply = await self.answer(command)
+        except Exception as exc:  # a bug must not stop the service: say it, keep going
+            reply = self._bad(f"internal error: {type(exc).__name__}: {exc}", command.ref)
+        await self._send(envelope, reply)
+
+    async def _send(self, envelope: list[bytes], reply: Reply) -> None:
+        assert self._router is not None
+        with contextlib.suppress(zmq.ZMQError):
+            await self._router.send_multipart([*envelope, codec.encode(reply)[0]])
+
+    def _decode(self, body: list[memoryview]) -> Command | ErrorReply:
         if len(body) != 1:
             return self._bad(f"a command is one frame (a msgpack map), got {len(body)}")
         try:
-            command = codec.decode(body[0], b"", Command)
+            return codec.decode(body[0], b"", Command)
         except codec.ProtocolError as exc:
             return self._bad(str(exc), _ref_of(body[0]))
+
+    def _safely(self, command: Command | ErrorReply) -> Reply:
+        if isinstance(command, ErrorReply):
+            return command
         try:
             return self.submit(command)
         except Exception as exc:  # a bug must not stop the service: say it, keep going
@@ -212,10 +282,13 @@ class GatewayModule(Module):
         )
 
     async def on_stop(self) -> None:
-        if self._task is not None:
-            self._task.cancel()
-            with contextlib.suppress(asyncio.CancelledError):
-                await self._task
+        for task in [self._task, *self._waiting]:
+            if task is not None:
+                task.cancel()
+                with contextlib.suppress(asyncio.CancelledError):
+                    await task
+        self._waiting.clear()
+        self._stop_worker()
         if self._router is not None:
             self._router.close(linger=0)
         if self.curve is not None:

@@ -146,13 +146,18 @@ class Engine:
                 if not fut.done():
                     fut.cancel()
 
-    def _submit(self, command: Perform | EstimateRequest | Load | Interrupt | Status) -> Reply:
+    def _check_running(self) -> None:
         if self._task is not None and self._task.done() and self._task.exception() is not None:
             raise RuntimeError("the engine has stopped") from self._task.exception()
-        reply = self._service.gateway.submit(command)
-        if isinstance(reply, ErrorReply):
-            raise CommandError(reply)
-        return reply
+
+    def _submit(self, command: Interrupt | Status) -> Reply:
+        self._check_running()
+        return _accepted(self._service.gateway.submit(command))
+
+    async def _answer(self, command: Perform | EstimateRequest | Load) -> Reply:
+        """The reply, the heavy work done off the event loop under the real clock."""
+        self._check_running()
+        return _accepted(await self._service.gateway.answer(command))
 
     async def perform(
         self, qsl_or_id: str, *, mode: Mode = "queue", after: Handle | int | None = None
@@ -163,7 +168,7 @@ class Engine:
         if after_id is not None and mode == "queue":
             mode = "after"
         text, name = (qsl_or_id, None) if _is_qsl(qsl_or_id) else (None, qsl_or_id)
-        reply = self._submit(Perform(qsl=text, id=name, mode=mode, after=after_id))
+        reply = await self._answer(Perform(qsl=text, id=name, mode=mode, after=after_id))
         assert isinstance(reply, Accepted)
         loop = asyncio.get_running_loop()
         handle = Handle(
@@ -180,13 +185,13 @@ class Engine:
     async def estimate(self, qsl_or_id: str) -> list[Estimate]:
         """Timing only: every description's start (from the performance's start) and length."""
         text, name = (qsl_or_id, None) if _is_qsl(qsl_or_id) else (None, qsl_or_id)
-        reply = self._submit(EstimateRequest(qsl=text, id=name))
+        reply = await self._answer(EstimateRequest(qsl=text, id=name))
         assert isinstance(reply, Accepted)
         return reply.estimates
 
     async def load(self, text: str, name: str = "<load>") -> list[str]:
         """Add lexicon text; the ids it added."""
-        reply = self._submit(Load(text=text, name=name))
+        reply = await self._answer(Load(text=text, name=name))
         assert isinstance(reply, Accepted)
         return reply.loaded
 
@@ -237,3 +242,9 @@ class Engine:
             if not handle.ended.done():
                 handle.ended.set_result(message.t)
             del self._handles[message.request_id]
+
+
+def _accepted(reply: Reply) -> Reply:
+    if isinstance(reply, ErrorReply):
+        raise CommandError(reply)
+    return reply

@@ -12,7 +12,7 @@ from pathlib import Path
 
 from ..avatar import Avatar, Side, load_avatar
 from ..qsl.diagnostics import Diagnostic, error, point_span, render
-from ..qsl.loading import load_files, load_texts
+from ..qsl.loading import Loaded, load_files, load_texts
 from ..qsl.sources import SourceText
 from ..score.loading import read_score_file
 from ..score.model import Score
@@ -73,7 +73,12 @@ def prepare_text(
     if text is not None:
         sources.append(SourceText(name, text))
         files.append(name)
-    loaded = load_texts(sources)
+    return prepare_loaded(load_texts(sources), files, play, avatar)
+
+
+def prepare_loaded(loaded: Loaded, files: list[str], play: str | None, avatar: Avatar) -> Prepared:
+    """The checked Score of an already loaded lexicon: what ``files`` perform, or ``play``
+    (only that description is compiled)."""
     geometry, timing = AvatarGeometry(avatar), SmsTiming()
     compiled = compile_loaded(loaded, files, play, geometry, timing, avatar.dominant)
     return _checked(Prepared(compiled.score, avatar, compiled.diagnostics, dict(loaded.texts)))
