@@ -148,6 +148,10 @@ class RtcModule(Module):
         """A gateway's order; a Score that does not read back is reported, not played."""
         try:
             score = score_from_json(json.loads(message.score))
+        except RecursionError:
+            detail = "the Score's JSON is nested too deep"
+            self._event("error", "", "", self.tick.t, rid=message.request_id, detail=detail)
+            return
         except (ScoreJsonError, ValueError) as exc:
             self._event("error", "", "", self.tick.t, rid=message.request_id, detail=str(exc))
             return

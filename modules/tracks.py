@@ -25,6 +25,7 @@ from ..score.model import (
 LoopTarget = PositionTarget | LoopOrientation | LoopConfiguration
 
 _KIND = {"arm": "position", "wrist": "orientation", "hand": "configuration"}
+_WIDTH = {"position": 3, "orientation": 6, "configuration": 20}
 
 
 def chain_kind(chain: str) -> str:
@@ -43,7 +44,7 @@ def _row(target: Target) -> tuple[float, ...]:
 def track_message(track: Track, key: str, t: float, request_id: int = 0) -> TargetTrack:
     """The wire form of a leaf's track."""
     kind = _KIND[chain_kind(track.chain)]
-    width = {"position": 3, "orientation": 6, "configuration": 20}[kind]
+    width = _WIDTH[kind]
     values = np.array([_row(x) for x in track.targets], dtype=np.float64).reshape(-1, width)
     frames = [x.frame for x in track.targets if isinstance(x, OrientationTarget)]
     return TargetTrack(
@@ -64,11 +65,17 @@ def loop_targets(msg: TargetTrack) -> list[LoopTarget]:
     """The control loops' targets for a track message (their checks apply here)."""
     rows = np.asarray(msg.values, dtype=np.float64)
     n = len(msg.accuracy)
-    if rows.ndim != 2 or rows.shape[0] != n or len(msg.window) != n:
+    takes = _KIND.get(chain_kind(msg.chain))
+    if msg.kind != takes:
+        raise ValueError(f"a {msg.kind} track for {msg.chain}, which takes {takes} targets")
+    width = _WIDTH[msg.kind]
+    if rows.shape != (n, width) or len(msg.window) != n or len(msg.frame) not in (0, n):
         raise ValueError(
-            f"track for {msg.chain}: {rows.shape} values for {n} accuracies, "
-            f"{len(msg.window)} windows"
+            f"track for {msg.chain}: values of shape {rows.shape} for {n} targets of "
+            f"{width} numbers, {len(msg.window)} windows, {len(msg.frame)} frames"
         )
+    if not (np.isfinite(rows).all() and np.isfinite([*msg.accuracy, *msg.window]).all()):
+        raise ValueError(f"track for {msg.chain}: values must be finite numbers")
     out: list[LoopTarget] = []
     for i, row in enumerate(rows):
         acc, win = msg.accuracy[i], msg.window[i]

@@ -32,7 +32,13 @@ MAX_BLOCK_TICKS = 1024
 EventKind = Literal["started", "ended", "reached", "unreachable", "rest", "error", "module-died"]
 TargetKind = Literal["position", "orientation", "configuration"]
 SystemKind = Literal[
-    "module-joined", "module-started", "module-stopped", "module-failed", "module-died", "overrun"
+    "module-joined",
+    "module-started",
+    "module-stopped",
+    "module-failed",
+    "module-died",
+    "overrun",
+    "message-refused",
 ]
 
 

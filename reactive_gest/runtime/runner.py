@@ -107,6 +107,22 @@ class ModuleRunner:
         except Exception as exc:
             raise self._hook_failed(hook, exc) from exc
 
+    def _refused(self, inc: Incoming, exc: Exception) -> None:
+        """Under the real clock a message that its module cannot take is dropped and said
+        on ``system`` (``message-refused``): no message from the bus ends a service. (Under
+        the virtual clock the engine's own modules are the only senders, and a failure
+        there is a bug to stop at.)"""
+        detail = f"on {inc.topic!r} from {inc.src or '?'}: {type(exc).__name__}: {exc}"
+        self.ep.rejected += 1
+        self.ep.last_error = detail
+        event = SystemEvent(
+            kind="message-refused",
+            module=self.module.name,
+            t=max(self.module.tick.t, 0.0),
+            detail=detail[:4000],
+        )
+        self.ep.publish(topics.SYSTEM, event, count=False)
+
     def _hook_failed(self, hook: str, exc: Exception) -> ModuleFailed:
         """Say on ``system`` that ``hook`` failed; the error to raise (the tick's hooks
         catch it themselves: one coroutine less per call than `_call`)."""
@@ -330,7 +346,7 @@ class ModuleRunner:
             try:
                 await self.module.on_message(inc.topic, inc.message)
             except Exception as exc:
-                raise self._hook_failed("on_message", exc) from exc
+                self._refused(inc, exc)
         elif inc.src:
             self._inbox.setdefault(inc.tick, []).append(inc)
         else:
