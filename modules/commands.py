@@ -19,6 +19,7 @@ from dataclasses import dataclass
 from ..avatar import Avatar
 from ..compiler.pipeline import Prepared, prepare_loaded
 from ..protocols.messages import (
+    MAX_SCORE_JSON,
     Accepted,
     Command,
     Diagnostic,
@@ -241,6 +242,13 @@ class Commands:
             self.book.check(mode, after)
         except BookError as exc:
             return Outcome(_refused(ref, exc.reason, str(exc)))
+        text = json.dumps(score_to_json(score), separators=(",", ":"))
+        if len(text) > MAX_SCORE_JSON:  # refused before booking: nothing is left behind
+            message = (
+                f"the compiled performance is {len(text)} characters of Score JSON "
+                f"(limit {MAX_SCORE_JSON}): split it into several performs"
+            )
+            return Outcome(_refused(ref, "invalid", message))
         root = score.part(score.root)
         entry = self.book.place(mode, after, root.key, score.duration, now)
         start = self.book.starts(now)[entry.request_id]
@@ -254,7 +262,7 @@ class Commands:
             request_id=entry.request_id,
             mode=mode,
             after=after,
-            score=json.dumps(score_to_json(score), separators=(",", ":")),
+            score=text,
         )
         return Outcome(reply, order)
 

@@ -31,6 +31,8 @@ MAX_TRACK_TARGETS = 10_000
 MAX_BLOCK_TICKS = 1024
 EventKind = Literal["started", "ended", "reached", "unreachable", "rest", "error", "module-died"]
 TargetKind = Literal["position", "orientation", "configuration"]
+#: The longest Score JSON a `play` order carries (the whole order fits a bus message).
+MAX_SCORE_JSON = 3 << 20
 SystemKind = Literal[
     "module-joined",
     "module-started",
@@ -266,7 +268,7 @@ class Play(Message, frozen=True, kw_only=True, tag="play"):
     request_id: RequestId
     mode: Mode = "queue"
     after: RequestId | None = None
-    score: Annotated[str, msgspec.Meta(max_length=3 << 20)]
+    score: Annotated[str, msgspec.Meta(max_length=MAX_SCORE_JSON)]
 
 
 Stream = (
