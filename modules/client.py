@@ -15,6 +15,7 @@ import zmq
 
 from ..protocols import codec, topics
 from ..protocols.messages import Command, Event, Reply, SystemEvent
+from ..runtime.address import wants_ipv6
 from .curve import Curve
 
 #: The streams a client listens to by default.
@@ -26,6 +27,7 @@ class Client:
 
     def __init__(self, address: str, *, curve: Curve | None = None, timeout: float = 5.0) -> None:
         self._ctx: zmq.Context[zmq.Socket[bytes]] = zmq.Context()
+        self._ctx.setsockopt(zmq.IPV6, wants_ipv6(address))
         self._sock = self._ctx.socket(zmq.DEALER)
         self._sock.setsockopt(zmq.LINGER, 0)
         self._sock.setsockopt(zmq.MAXMSGSIZE, codec.MAX_MESSAGE_BYTES)

@@ -44,6 +44,7 @@ from ..protocols.messages import (
     Status,
     SystemEvent,
 )
+from ..runtime.address import wants_ipv6
 from ..runtime.clock import Tick
 from ..runtime.module import Module
 from ..runtime.security import PublicBindError, check_bind
@@ -160,6 +161,7 @@ class GatewayModule(Module):
         if self.bind is None:
             return
         self._ctx = zmq.asyncio.Context()
+        self._ctx.setsockopt(zmq.IPV6, wants_ipv6(self.bind))
         router = self._ctx.socket(zmq.ROUTER)
         router.setsockopt(zmq.LINGER, 0)
         router.setsockopt(zmq.MAXMSGSIZE, 2 * codec.MAX_MESSAGE_BYTES)

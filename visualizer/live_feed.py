@@ -22,6 +22,7 @@ from zmq.utils.monitor import recv_monitor_message
 from reactive_gest.modules.curve import Curve
 from reactive_gest.protocols import codec, topics
 from reactive_gest.protocols.messages import Event, PoseBlock, PoseFrame
+from reactive_gest.runtime.address import wants_ipv6
 
 from .live_caption import LiveCaption
 from .viewer import LatestPose, ViewPose
@@ -49,6 +50,7 @@ class PoseFeed:
         self._last_seq: int | None = None
         self._broken = False  # the pose connection broke since the last pose
         self._ctx: zmq.Context[zmq.Socket[bytes]] = zmq.Context()
+        self._ctx.setsockopt(zmq.IPV6, wants_ipv6(address))
         try:
             self._poses = self._socket(topics.POSE, POSE_HWM, curve)
             self._events = self._socket(topics.EVENT, EVENT_HWM, curve)

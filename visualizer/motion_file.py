@@ -18,6 +18,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from reactive_gest.files import UnreadableFile, check_regular
+
 Arr = NDArray[np.float64]
 
 #: Bounds on what a file may make us allocate (a day at 1 kHz; a generous avatar).
@@ -197,10 +199,12 @@ def read_motion(path: Path | str) -> Motion:
     """Read and check a motion file; any fault is a MotionFileError naming the file."""
     source = str(path)
     try:
+        check_regular(path, MAX_BYTES)
         with zipfile.ZipFile(path) as archive:
             size = sum(info.file_size for info in archive.infolist())
-        if size > MAX_BYTES:
-            raise _fail(source, f"holds {size} bytes of arrays, more than {MAX_BYTES}")
+            if size > MAX_BYTES:
+                raise _fail(source, f"holds {size} bytes of arrays, more than {MAX_BYTES}")
+            _check_declared(source, archive)
         with np.load(path, allow_pickle=False) as data:
             missing = [k for k in (*_FLOATS, *_NAMES, *_SCALARS) if k not in data.files]
             if missing:
@@ -210,6 +214,8 @@ def read_motion(path: Path | str) -> Motion:
         raise
     except FileNotFoundError:
         raise _fail(source, "no such file") from None
+    except UnreadableFile as exc:
+        raise _fail(source, str(exc)) from None
     except (OSError, ValueError, zipfile.BadZipFile, EOFError) as exc:
         raise _fail(source, f"not a readable .npz motion file ({exc})") from None
     return Motion(
@@ -231,6 +237,28 @@ def read_motion(path: Path | str) -> Motion:
         dominant=_text(source, "dominant", raw["dominant"]),
         source=source,
     )
+
+
+def _check_declared(source: str, archive: zipfile.ZipFile) -> None:
+    """Bound what the arrays' headers declare before numpy allocates it (a small file
+    can declare billions of elements)."""
+    total = 0
+    for info in archive.infolist():
+        name = info.filename.removesuffix(".npy")
+        with archive.open(info) as f:
+            version = np.lib.format.read_magic(f)
+            read = (
+                np.lib.format.read_array_header_1_0
+                if version == (1, 0)
+                else np.lib.format.read_array_header_2_0
+            )
+            shape, _, dtype = read(f)
+        count = math.prod(shape)
+        if shape and shape[0] > MAX_TICKS:
+            raise _fail(source, f"array {name!r} declares {shape[0]} rows, more than {MAX_TICKS}")
+        total += count * dtype.itemsize
+        if total > MAX_BYTES:
+            raise _fail(source, f"its arrays declare more than {MAX_BYTES} bytes")
 
 
 def _float(source: str, name: str, a: NDArray[Any]) -> Arr:
@@ -260,7 +288,9 @@ def _number(source: str, name: str, a: NDArray[Any]) -> float:
 def _events(source: str, text: str) -> tuple[MotionEvent, ...]:
     try:
         items = json.loads(text)
-    except json.JSONDecodeError as exc:
+    except RecursionError:
+        raise _fail(source, "'events' is JSON nested too deep") from None
+    except ValueError as exc:  # not JSON, or an integer of thousands of digits
         raise _fail(source, f"'events' is not JSON: {exc}") from None
     if not isinstance(items, list):
         raise _fail(source, "'events' must be a JSON list")

@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from typing import Any
+
+import msgspec
 
 from ..qsl import ast
 from ..qsl.ast_json import to_json
@@ -32,7 +33,9 @@ def run(args: argparse.Namespace) -> int:
         report(loaded)
         return 1
     if args.json:
-        json.dump(to_json(doc), sys.stdout, indent=2)
+        # msgspec's encoder and formatter: the same text as json.dump(indent=2), at C speed
+        # (the pure-Python indenting encoder took most of the time on a large file)
+        sys.stdout.write(msgspec.json.format(msgspec.json.encode(to_json(doc)), indent=2).decode())
         sys.stdout.write("\n")
     else:
         for desc in doc.descriptions:

@@ -94,6 +94,9 @@ def _read_json(name: str) -> _Read:
         for path, message in exc.problems[:_SHOWN]:
             print(f"{name}: error: {path}: {message}", file=sys.stderr)
         return _Read(None, src.text, len(exc.problems))
+    except ValueError as exc:  # e.g. an integer of thousands of digits
+        print(f"{name}:1:1: error: not readable JSON: {exc}", file=sys.stderr)
+        return _Read(None, src.text, 1)
     return _Read(score, src.text, 0)
 
 

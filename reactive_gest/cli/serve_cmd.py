@@ -12,7 +12,9 @@ from ..avatar import load_avatar
 from ..modules.curve import CurveError
 from ..modules.service import Service
 from ..protocols.messages import ErrorReply, Load
+from ..qsl.diagnostics import render
 from ..qsl.loading import lexicon_files
+from ..qsl.sources import read_source
 from ..runtime.address import AddressError
 from ..runtime.clock import RealTimeClock
 from ..runtime.errors import RuntimeFailure
@@ -57,12 +59,12 @@ def preload(service: Service, folders: list[str]) -> bool:
     for folder in folders:
         paths = lexicon_files(folder) if Path(folder).is_dir() else [Path(folder)]
         for path in paths:
-            try:
-                text = path.read_text(encoding="utf-8")
-            except (OSError, UnicodeDecodeError) as exc:
-                print(f"error: {path}: {exc}", file=sys.stderr)
+            src = read_source(path)  # a regular file, bounded, UTF-8 (else where it is not)
+            if src.text is None:
+                for diagnostic in src.diagnostics:
+                    print(render(diagnostic, None), file=sys.stderr)
                 return False
-            reply = service.gateway.submit(Load(text=text, name=str(path)))
+            reply = service.gateway.submit(Load(text=src.text, name=str(path)))
             if isinstance(reply, ErrorReply):
                 print(show_reply(reply), file=sys.stderr)
                 return False

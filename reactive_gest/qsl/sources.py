@@ -5,10 +5,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..files import UnreadableFile, read_bounded
 from .diagnostics import Diagnostic, error, point_span
 
-#: Larger files are refused before parsing (a lexicon of 10 MB reads in seconds).
-MAX_SOURCE_BYTES = 64 * 1024 * 1024
+#: Larger files are refused before they are read: QSL parses at about 1 MB a second here,
+#: and a command answers within a few seconds (a lexicon is a folder of files).
+MAX_SOURCE_BYTES = 2 * 1024 * 1024
 
 
 @dataclass(frozen=True)
@@ -32,21 +34,19 @@ def decode(data: bytes, name: str) -> SourceText:
         return SourceText(name, None, (error(message, point_span(name, line, column)),))
 
 
-def read_source(path: str | Path) -> SourceText:
-    """Read one file, turning every way of failing into a diagnostic."""
+def read_text_file(path: str | Path, limit: int) -> SourceText:
+    """A file's UTF-8 text, or the diagnostic that says why it could not be read."""
     name = str(path)
-    where = point_span(name, 1, 1)
     try:
-        p = Path(path)
-        if p.is_dir():
-            return SourceText(name, None, (error("is a folder, not a QSL file", where),))
-        size = p.stat().st_size
-        if size > MAX_SOURCE_BYTES:
-            limit = MAX_SOURCE_BYTES // (1024 * 1024)
-            return SourceText(
-                name, None, (error(f"file too large ({size} bytes; limit {limit} MiB)", where),)
-            )
-        data = p.read_bytes()
+        data = read_bounded(path, limit)
+    except UnreadableFile as exc:
+        return SourceText(name, None, (error(str(exc), point_span(name, 1, 1)),))
     except OSError as exc:
-        return SourceText(name, None, (error(f"cannot read the file: {exc.strerror}", where),))
+        message = f"cannot read the file: {exc.strerror or exc}"
+        return SourceText(name, None, (error(message, point_span(name, 1, 1)),))
     return decode(data, name)
+
+
+def read_source(path: str | Path) -> SourceText:
+    """Read one QSL file, turning every way of failing into a diagnostic."""
+    return read_text_file(path, MAX_SOURCE_BYTES)

@@ -16,6 +16,12 @@ _TCP = re.compile(r"^tcp://(?P<host>[^:/]+|\[[0-9a-fA-F:]+\]):(?P<port>\d+|\*)$"
 MAX_IPC_PATH = 100
 
 
+def wants_ipv6(address: str) -> int:
+    """1 when ``address`` names an IPv6 host (``tcp://[::1]:P``): libzmq refuses those
+    unless its IPV6 option is on, and with it on names an IPv4 bind ``::ffff:...``."""
+    return int("[" in address)
+
+
 class AddressError(ValueError):
     """A broker address that cannot be used."""
 

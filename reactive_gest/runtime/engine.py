@@ -18,7 +18,7 @@ from typing import Any
 import zmq
 import zmq.asyncio
 
-from .address import BrokerAddress
+from .address import BrokerAddress, wants_ipv6
 from .broker import DEFAULT_HWM, Broker
 from .bus import Endpoint
 from .clock import Clock
@@ -94,6 +94,8 @@ class Engine:
 
     async def __aenter__(self) -> Engine:
         self._ctx = zmq.asyncio.Context()
+        # only for IPv6 addresses: with it on, libzmq names an IPv4 bind ::ffff:127.0.0.1
+        self._ctx.setsockopt(zmq.IPV6, wants_ipv6(self._base))
         try:
             self._broker = self._make_broker(self._ctx)
             where = str(self._broker.address)

@@ -17,7 +17,7 @@ from collections.abc import Callable
 
 import zmq.asyncio
 
-from .address import BrokerAddress
+from .address import BrokerAddress, wants_ipv6
 from .bus import Endpoint
 from .errors import RuntimeFailure
 from .module import Module
@@ -55,6 +55,7 @@ async def _serve(
     security: SocketSecurity | None = None,
 ) -> int:
     ctx = zmq.asyncio.Context()
+    ctx.setsockopt(zmq.IPV6, wants_ipv6(str(address)))
     endpoint = Endpoint(ctx, address, module.name, security=security)
     runner = ModuleRunner(
         module, endpoint, where=str(address), join_timeout=join_timeout, idle_timeout=idle_timeout

@@ -4,8 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..qsl.diagnostics import error, point_span
-from ..qsl.sources import SourceText, decode
+from ..qsl.sources import SourceText, read_text_file
 from .locate import SpanTable
 from .model import Score
 from .parser import MAX_SCORE_CHARS, ParsedScore, ScoreError, read_score
@@ -16,21 +15,7 @@ MAX_SCORE_BYTES = 4 * MAX_SCORE_CHARS
 
 def read_score_text(path: str | Path) -> SourceText:
     """A file's text, or the diagnostic that says why it could not be read."""
-    name = str(path)
-    where = point_span(name, 1, 1)
-    try:
-        p = Path(path)
-        if p.is_dir():
-            return SourceText(name, None, (error("is a folder, not a .score file", where),))
-        size = p.stat().st_size
-        if size > MAX_SCORE_BYTES:
-            limit = MAX_SCORE_BYTES // (1024 * 1024)
-            message = f"file too large ({size} bytes; limit {limit} MiB)"
-            return SourceText(name, None, (error(message, where),))
-        data = p.read_bytes()
-    except OSError as exc:
-        return SourceText(name, None, (error(f"cannot read the file: {exc.strerror}", where),))
-    return decode(data, name)
+    return read_text_file(path, MAX_SCORE_BYTES)
 
 
 def read_score_file(path: str | Path, validate: bool = True) -> tuple[SourceText, ParsedScore]:

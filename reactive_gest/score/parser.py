@@ -9,6 +9,7 @@ controller can run.
 from __future__ import annotations
 
 import gc
+import re
 from dataclasses import dataclass
 from functools import lru_cache
 from typing import Final, cast
@@ -19,6 +20,7 @@ from lark.lexer import PatternStr
 
 from ..qsl.diagnostics import Diagnostic, QslError, error, point_span
 from .comments import Comments, collect_comments
+from .limits import MAX_PARTS
 from .locate import SpanTable
 from .model import Score
 from .reading import CURRENT, ParseState
@@ -28,6 +30,8 @@ from .validate import validate_score
 
 #: Longer texts are refused before parsing (about 100,000 targets; see docs).
 MAX_SCORE_CHARS: Final = 16 * 1024 * 1024
+#: A part's header line (counted before parsing: the parts bound is checked first).
+_PART_LINE: Final = re.compile(r"^[ \t]*part[ \t]", re.MULTILINE)
 SCORE_SUFFIX: Final = ".score"
 #: Longer lines are refused before parsing (the printer's longest is about 1,100).
 MAX_LINE_CHARS: Final = 100_000
@@ -89,6 +93,10 @@ def read_score(text: str, source: str = "<string>", validate: bool = True) -> Pa
     long_line = _long_line(text, source)
     if long_line is not None:
         return ParsedScore(None, table, (long_line,))
+    parts = _PART_LINE.findall(text, 0, len(text))
+    if len(parts) > MAX_PARTS:  # before lark builds 100,000 trees to say so
+        message = f"the score has {len(parts)} parts, more than {MAX_PARTS}"
+        return ParsedScore(None, table, (error(message, point_span(source, 1, 1)),))
     state = ParseState(source)
     try:
         score = _parse(text, state)

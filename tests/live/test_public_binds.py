@@ -82,3 +82,35 @@ def test_the_broker_itself_refuses_a_public_bind_without_security() -> None:
             Broker(ctx, BrokerAddress.parse("tcp://127.0.0.1:0,tcp://0.0.0.0:0"))
     finally:
         ctx.term()
+
+
+def _has_ipv6_loopback() -> bool:
+    import socket
+
+    try:
+        with socket.socket(socket.AF_INET6) as s:
+            s.bind(("::1", 0))
+        return True
+    except OSError:
+        return False
+
+
+@pytest.mark.skipif(not _has_ipv6_loopback(), reason="no IPv6 loopback on this machine")
+def test_serve_listens_on_the_ipv6_loopback(tmp_path: Path) -> None:
+    with running("serve", "--bind", "tcp://[::1]:0", cwd=tmp_path) as served:
+        to = served.address("commands")
+        assert to.startswith("tcp://[::1]:")
+        served.expect("serving")
+        asked = subprocess.run(command("send", "--to", to, "--status"), cwd=tmp_path,
+                               capture_output=True, text=True, timeout=60)  # fmt: skip
+        assert asked.returncode == 0 and asked.stdout.startswith("t "), asked.stderr
+        assert served.stop() == 0
+
+
+def test_serve_places_a_lexicon_byte_that_is_not_utf8(tmp_path: Path) -> None:
+    bad = tmp_path / "bad.qsl"
+    bad.write_bytes(b"begin gesture X\n  # caf\xe9\nend gesture\n")
+    done = subprocess.run(command("serve", "--bind", "tcp://127.0.0.1:0", "--lexicon", str(bad)),
+                          cwd=tmp_path, capture_output=True, text=True, timeout=60)  # fmt: skip
+    assert done.returncode != 0 and "Traceback" not in done.stderr
+    assert f"{bad}:2:8: error: the file is not UTF-8 text (byte 0xe9)" in done.stderr
