@@ -46,6 +46,7 @@ from ..protocols.messages import (
 )
 from ..runtime.address import wants_ipv6
 from ..runtime.clock import Tick
+from ..runtime.ipc_claim import IpcClaim, PathInUse
 from ..runtime.module import Module
 from ..runtime.security import PublicBindError, check_bind
 from ..score.model import Score
@@ -91,6 +92,7 @@ class GatewayModule(Module):
         self._router: zmq.asyncio.Socket | None = None
         self._task: asyncio.Task[None] | None = None
         self._worker: CompileWorker | None = None
+        self._claim = IpcClaim()
         self._work_lock = asyncio.Lock()
         self._waiting: set[asyncio.Task[None]] = set()
 
@@ -171,12 +173,15 @@ class GatewayModule(Module):
         if self.curve is not None:
             self.curve.server(router)
         try:
-            router.bind(check_bind(self.bind, self.curve is not None))
-        except PublicBindError:
+            check_bind(self.bind, self.curve is not None)
+            self._claim = IpcClaim.take(self.bind)
+            router.bind(self.bind)
+        except (PublicBindError, PathInUse):
             router.close(linger=0)
             raise
         except zmq.ZMQError as exc:
             router.close(linger=0)
+            self._claim.release()
             raise OSError(f"the gateway cannot listen on {self.bind}: {exc}") from None
         self._router = router
         self.address = router.getsockopt_string(zmq.LAST_ENDPOINT)
@@ -293,6 +298,7 @@ class GatewayModule(Module):
         self._stop_worker()
         if self._router is not None:
             self._router.close(linger=0)
+        self._claim.release()
         if self.curve is not None:
             self.curve.close()
         if self._ctx is not None:

@@ -16,6 +16,7 @@ from typing import Any
 import zmq
 
 from .address import BrokerAddress
+from .ipc_claim import IpcClaim, PathInUse
 from .security import PublicBindError, SocketSecurity, check_bind
 
 DEFAULT_HWM = 10_000
@@ -60,10 +61,16 @@ class Broker:
         if security is not None:
             security.server(self._xsub)
             security.server(self._xpub)
+        self._claims: list[IpcClaim] = []
         try:
-            self._xsub.bind(check_bind(address.publish, security is not None))
-            self._xpub.bind(check_bind(address.subscribe, security is not None))
-        except PublicBindError:
+            for socket, endpoint in (
+                (self._xsub, address.publish),
+                (self._xpub, address.subscribe),
+            ):
+                check_bind(endpoint, security is not None)
+                self._claims.append(IpcClaim.take(endpoint))
+                socket.bind(endpoint)
+        except (PublicBindError, PathInUse):
             self._close()
             raise
         except zmq.ZMQError as exc:
@@ -93,3 +100,5 @@ class Broker:
     def _close(self) -> None:
         for s in (self._xsub, self._xpub, self._ctl_in, self._ctl_out):
             s.close(linger=0)
+        for claim in self._claims:
+            claim.release()

@@ -20,6 +20,7 @@ import zmq.asyncio
 
 from .address import BrokerAddress
 from .broker import DEFAULT_HWM, bound_subscriptions
+from .ipc_claim import IpcClaim, PathInUse
 from .security import PublicBindError, check_bind
 
 MAX_BATCH = 512
@@ -50,9 +51,15 @@ class LoopBroker:
         self._xsub.setsockopt(zmq.MAXMSGSIZE, max_message_bytes)
         self._xpub.setsockopt(zmq.SNDHWM, hwm)
         bound_subscriptions(self._xpub)
+        self._claims: list[IpcClaim] = []
         try:
-            self._xsub.bind(check_bind(address.publish, secured=False))
-            self._xpub.bind(check_bind(address.subscribe, secured=False))
+            for socket, endpoint in (
+                (self._xsub, address.publish),
+                (self._xpub, address.subscribe),
+            ):
+                check_bind(endpoint, secured=False)
+                self._claims.append(IpcClaim.take(endpoint))
+                socket.bind(endpoint)
             self.address = BrokerAddress(
                 self._xsub.getsockopt_string(zmq.LAST_ENDPOINT),
                 self._xpub.getsockopt_string(zmq.LAST_ENDPOINT),
@@ -60,7 +67,7 @@ class LoopBroker:
             if local is not None:
                 self._xsub.bind(local.publish)
                 self._xpub.bind(local.subscribe)
-        except PublicBindError:
+        except (PublicBindError, PathInUse):
             self._close()
             raise
         except zmq.ZMQError as exc:
@@ -104,6 +111,8 @@ class LoopBroker:
     def _close(self) -> None:
         self._xsub.close(linger=0)
         self._xpub.close(linger=0)
+        for claim in self._claims:
+            claim.release()
 
 
 def _forward(src: zmq.Socket[bytes], dst: zmq.Socket[bytes]) -> int:
