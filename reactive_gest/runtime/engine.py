@@ -19,6 +19,7 @@ import zmq
 import zmq.asyncio
 
 from .address import BrokerAddress, wants_ipv6
+from .admission import Admission
 from .broker import DEFAULT_HWM, Broker
 from .bus import Endpoint
 from .clock import Clock
@@ -189,9 +190,14 @@ class Engine:
             local = None
             if not self._base.startswith("inproc://"):
                 local = BrokerAddress.parse(f"inproc://bus-{uuid.uuid4().hex}")
-            return LoopBroker(ctx, address, hwm=self._hwm, local=local)
+            admit = Admission(self._local_names(), lambda: self.coordinator.members)
+            return LoopBroker(ctx, address, hwm=self._hwm, local=local, admit=admit)
         sync_ctx: zmq.Context[zmq.Socket[bytes]] = zmq.Context.shadow(ctx.underlying)
         return Broker(sync_ctx, address, hwm=self._hwm, security=self._security)
+
+    def _local_names(self) -> set[str]:
+        """Who speaks from inside this process: the modules, the coordinator, the taps."""
+        return {ENGINE, *(m.name for m in self.modules)}
 
     def _endpoint(self, name: str) -> Endpoint:
         assert self._ctx is not None and self._broker is not None

@@ -7,12 +7,18 @@ Same sockets and rules as `Broker` (XSUB subscribed to everything, filtering at 
 A broker that listens on ipc or tcp for other processes also listens on a private inproc
 address for the engine's own modules (`local`): their messages then never leave the
 loop's thread (over loopback tcp, each message sent costs some 80 us of system calls).
+
+What comes in through its XSUB therefore comes from other processes, and passes
+``admit`` (the engine's rule, `Admission`) before it is forwarded: the runtime's clock and
+control topics come only from the engine itself, no one speaks under a local module's
+name, and only the engine's members (modules that joined) publish data.
 """
 
 from __future__ import annotations
 
 import asyncio
 import contextlib
+from collections.abc import Callable
 from typing import cast
 
 import zmq
@@ -29,6 +35,10 @@ _MORE = int(zmq.NOBLOCK | zmq.SNDMORE)
 _EVENTS, _POLLIN = int(zmq.EVENTS), int(zmq.POLLIN)
 #: getsockopt without pyzmq's wrapper, which turns `EVENTS` into an enum
 _get = zmq.backend.Socket.get
+#: A message from another process: its frames -> whether to forward it.
+Admit = Callable[[list[zmq.Frame]], bool]
+#: Frames a bus message has at most ([topic, header, payload, stamp]).
+MAX_FRAMES = 4
 
 
 class LoopBroker:
@@ -42,6 +52,7 @@ class LoopBroker:
         hwm: int = DEFAULT_HWM,
         max_message_bytes: int = 4 * 1024 * 1024,
         local: BrokerAddress | None = None,
+        admit: Admit | None = None,
     ) -> None:
         self._xsub = context.socket(zmq.XSUB)
         self._xpub = context.socket(zmq.XPUB)
@@ -77,6 +88,8 @@ class LoopBroker:
         self.local = local or self.address
         self._in: zmq.Socket[bytes] = zmq.Socket.shadow(self._xsub.underlying)
         self._out: zmq.Socket[bytes] = zmq.Socket.shadow(self._xpub.underlying)
+        self._admit = admit
+        self.refused = 0
         self._in.send(b"\x01")  # subscribe to everything, upstream
         self._task = asyncio.ensure_future(self._run())
 
@@ -86,7 +99,7 @@ class LoopBroker:
         poller.register(self._xpub, zmq.POLLIN)
         while True:
             await poller.poll()
-            _forward(self._in, self._out)  # messages
+            self._messages()
             _forward(self._out, self._in)  # subscriptions, upstream
 
     @property
@@ -100,8 +113,14 @@ class LoopBroker:
     def pump(self) -> None:
         """Forward what is queued now, from the calling task (the virtual clock's fast
         path): on one thread, inproc delivery is then complete when this returns."""
-        while _forward(self._in, self._out) + _forward(self._out, self._in) >= MAX_BATCH:
+        while self._messages() + _forward(self._out, self._in) >= MAX_BATCH:
             pass
+
+    def _messages(self) -> int:
+        """Forward what other processes published (what ``admit`` lets through)."""
+        if self._admit is None:
+            return _forward(self._in, self._out)
+        return _forward_admitted(self._in, self._out, self._admit, self)
 
     def stop(self) -> None:
         """Cancel the forwarding task and close the sockets (linger 0)."""
@@ -129,4 +148,29 @@ def _forward(src: zmq.Socket[bytes], dst: zmq.Socket[bytes]) -> int:
             more = frame.more
             with contextlib.suppress(zmq.Again):
                 send(frame, _MORE if more else _NOBLOCK, copy=False)
+    return MAX_BATCH
+
+
+def _forward_admitted(src: zmq.Socket[bytes], dst: zmq.Socket[bytes], admit: Admit,
+                      broker: LoopBroker) -> int:  # fmt: skip
+    """`_forward`, whole messages at a time, each passed through ``admit`` (a message of
+    more than `MAX_FRAMES` frames is not a bus message: refused)."""
+    recv, send = src.recv, dst.send
+    for n in range(MAX_BATCH):
+        if not cast(int, _get(src, _EVENTS)) & _POLLIN:
+            return n
+        frame = recv(_NOBLOCK, copy=False)
+        frames, more = [frame], frame.more
+        while more:
+            frame = recv(_NOBLOCK, copy=False)
+            more = frame.more
+            if len(frames) <= MAX_FRAMES:  # one past the bound is kept, to refuse it
+                frames.append(frame)
+        if len(frames) > MAX_FRAMES or not admit(frames):
+            broker.refused += 1
+            continue
+        last = len(frames) - 1
+        with contextlib.suppress(zmq.Again):
+            for i, frame in enumerate(frames):
+                send(frame, _MORE if i < last else _NOBLOCK, copy=False)
     return MAX_BATCH
