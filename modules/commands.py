@@ -44,6 +44,7 @@ from ..score.json_form import score_to_json
 from ..score.model import Score
 from .assembly import MAX_SECONDS
 from .book import Book, BookError
+from .tracks import score_chains
 
 #: Texts the lexicon may hold, and their total size: `load` refuses more.
 MAX_LEXICON_TEXTS = 1000
@@ -139,6 +140,8 @@ class Commands:
         self.loaded: Loaded | None = Loaded(Lexicon())
         self.ids: set[str] = set()
         self.dropped = 0
+        #: Chains whose module died, failed or left, and why (until it joins again).
+        self.lost: dict[str, str] = {}
         self._parse = ParseCache()
 
     def handle(self, command: Command, now: float) -> Outcome:
@@ -242,6 +245,10 @@ class Commands:
             self.book.check(mode, after)
         except BookError as exc:
             return Outcome(_refused(ref, exc.reason, str(exc)))
+        lost = sorted(score_chains(score) & set(self.lost))
+        if lost:  # refused, not accepted to end in an error
+            message = f"{self.lost[lost[0]]}: {', '.join(lost)} cannot move until it rejoins"
+            return Outcome(_refused(ref, "unavailable", message))
         text = json.dumps(score_to_json(score), separators=(",", ":"))
         if len(text) > MAX_SCORE_JSON:  # refused before booking: nothing is left behind
             message = (

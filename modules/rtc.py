@@ -7,6 +7,11 @@ play one after the other; when none is left the avatar goes back to rest (arms d
 hands relaxed) and `rest` is published.
 
 Live commands arrive on the `command` topic (`Play`, `Interrupt`, from the gateway).
+
+A module that dies, fails or stops (on `system`) takes its chains out of play until it
+joins again: what plays on them ends (`error` with the reason, then `ended`, detail
+``interrupted``), queued Scores that need them are dropped the same way, and a return to
+rest does not wait for them.
 `now` and `interrupt` cut what plays short: its running parts end at once (`ended`, detail
 ``interrupted``), queued Scores are dropped (their root gets `ended`, detail
 ``cancelled``) and the chains it held take new targets from where they are, so nothing
@@ -22,13 +27,13 @@ from dataclasses import dataclass
 from typing import Any
 
 from ..protocols import topics
-from ..protocols.messages import Event, Interrupt, Play
+from ..protocols.messages import Event, Interrupt, Play, SystemEvent
 from ..runtime.clock import Tick
 from ..runtime.module import UNTIL_MESSAGE, Module
 from ..score.json_form import ScoreJsonError, score_from_json
 from ..score.model import Chain, Score, Track
 from ..score.schedule import Action, Dispatch, PartEvent, Scheduler
-from .tracks import track_message
+from .tracks import module_chains, score_chains, track_message
 
 REST_KEY = "rest"
 #: Scores waiting behind the one that plays; a `Play` past this is refused with `error`.
@@ -44,7 +49,9 @@ class _Playing:
 class RtcModule(Module):
     """Plays queued Scores; `rest` holds the track that takes each chain back to rest."""
 
-    subscriptions = (topics.EVENT, topics.COMMAND)
+    subscriptions = (topics.EVENT, topics.COMMAND, topics.SYSTEM)
+    #: System news that takes a module's chains out of play.
+    LOSSES = ("module-died", "module-failed", "module-stopped")
 
     def __init__(self, rest: dict[Chain, Track], name: str = "rtc") -> None:
         super().__init__(name)
@@ -54,6 +61,8 @@ class RtcModule(Module):
         self.resting: set[str] = set()
         self.at_rest = True
         self.performed: list[int] = []
+        #: Chains whose module died, failed or left (until it joins again), and why.
+        self.lost: dict[str, str] = {}
 
     def perform(
         self, score: Score, request_id: int = 0, mode: str = "queue", after: int | None = None
@@ -120,6 +129,9 @@ class RtcModule(Module):
         if isinstance(message, Interrupt):
             self.interrupt()
             return
+        if isinstance(message, SystemEvent):
+            self._system(message)
+            return
         if not isinstance(message, Event) or message.chain is None or message.index is None:
             return
         if message.kind not in ("reached", "unreachable"):
@@ -144,6 +156,47 @@ class RtcModule(Module):
             self._send(done, t)
             self._after(t)
 
+    def _system(self, news: SystemEvent) -> None:
+        chains = module_chains(news.module) & set(self.rest)
+        if not chains:
+            return
+        if news.kind == "module-joined":
+            for chain in chains:
+                self.lost.pop(chain, None)
+        elif news.kind in self.LOSSES:
+            why = f"module {news.module} {news.kind.removeprefix('module-')}"
+            self.lost.update(dict.fromkeys(chains, why))
+            self._drop_lost(max(self.tick.t, 0.0))
+
+    def _drop_lost(self, t: float) -> None:
+        """End what plays, and drop what is queued, on a lost chain; rest without them."""
+        self.sleep_until = 0
+        if self.playing is not None:
+            score = self.playing.scheduler.score
+            why = self._why_lost(score)
+            if why:
+                self._event("error", score.root, _root_name(score), t, self.playing.request_id,
+                            detail=why)  # fmt: skip
+                self._send(self.playing.scheduler.cut(t), t, detail="interrupted")
+                self.playing = None
+        for rid, score in list(self.queue):
+            why = self._why_lost(score)
+            if why:
+                self.queue.remove((rid, score))
+                self._event("error", score.root, _root_name(score), t, rid, detail=why)
+                self._event("ended", score.root, _root_name(score), t, rid, detail="cancelled")
+        self.resting -= set(self.lost)
+        if self.playing is None and self.queue:
+            self._play(t)
+        elif self.playing is None and not self.at_rest:
+            if self.resting:
+                return
+            self._go_to_rest(t)
+
+    def _why_lost(self, score: Score) -> str:
+        lost = sorted(score_chains(score) & set(self.lost))
+        return f"{self.lost[lost[0]]}: {', '.join(lost)} cannot move" if lost else ""
+
     def _take_play(self, message: Play) -> None:
         """A gateway's order; a Score that does not read back is reported, not played."""
         try:
@@ -165,6 +218,12 @@ class RtcModule(Module):
                 message.request_id,
                 detail=detail,
             )
+            return
+        why = self._why_lost(score)
+        if why:
+            t, rid = self.tick.t, message.request_id
+            self._event("error", score.root, _root_name(score), t, rid, detail=why)
+            self._event("ended", score.root, _root_name(score), t, rid, detail="cancelled")
             return
         self.perform(score, message.request_id, message.mode, message.after)
 
@@ -205,10 +264,13 @@ class RtcModule(Module):
         self._go_to_rest(t)
 
     def _go_to_rest(self, t: float) -> None:
-        self.resting = set(self.rest)
+        self.resting = set(self.rest) - set(self.lost)
         self.at_rest = False
-        for chain, track in self.rest.items():
-            self.publish(topics.target(chain), track_message(track, REST_KEY, t))
+        for chain in sorted(self.resting):
+            self.publish(topics.target(chain), track_message(self.rest[chain], REST_KEY, t))  # type: ignore[index]
+        if not self.resting:
+            self.at_rest = True
+            self._event("rest", REST_KEY, None, t, rid=0)
 
     def _send(self, actions: list[Action], t: float, detail: str = "") -> None:
         assert self.playing is not None

@@ -17,6 +17,7 @@ from ..control.targets import PositionTarget
 from ..protocols.messages import TargetTrack
 from ..score.model import (
     OrientationTarget,
+    Score,
     SpatialTarget,
     Target,
     Track,
@@ -31,6 +32,21 @@ _WIDTH = {"position": 3, "orientation": 6, "configuration": 20}
 def chain_kind(chain: str) -> str:
     """`arm`, `wrist` or `hand` for a chain name such as `right-wrist`."""
     return chain.partition("-")[2]
+
+
+def module_chains(module: str) -> frozenset[str]:
+    """The chains a module drives: an arm task its arm and wrist, a hand task its hand."""
+    side, _, part = module.partition("-")
+    if side not in ("left", "right"):
+        return frozenset()
+    if part == "arm":
+        return frozenset({module, f"{side}-wrist"})
+    return frozenset({module}) if part == "hand" else frozenset()
+
+
+def score_chains(score: Score) -> frozenset[str]:
+    """The chains a Score's tracks move."""
+    return frozenset(p.track.chain for p in score.parts if p.track is not None)
 
 
 def _row(target: Target) -> tuple[float, ...]:

@@ -136,7 +136,7 @@ class ErrorReply(Message, frozen=True, kw_only=True, tag="error"):
     """The command was refused; nothing was started."""
 
     ref: Ref = ""
-    reason: Literal["invalid", "qsl", "busy", "unknown-id", "protocol"] = "invalid"
+    reason: Literal["invalid", "qsl", "busy", "unknown-id", "protocol", "unavailable"] = "invalid"
     diagnostics: list[Diagnostic] = msgspec.field(default_factory=list)
 
 
