@@ -26,6 +26,10 @@ from .wiring import wire
 
 JOIN_INTERVAL = 0.05
 MAX_PER_TICK = 1000
+#: Seconds a runner waiting with no deadline goes between looks at a stop it was told of.
+STOP_LOOK = 0.25
+#: Seconds without a tick after which a runner under the real clock joins again.
+LOST_AFTER = 3.0
 #: Under the virtual clock's fast path, a runner that expects no message still looks at
 #: its socket this often (in ticks), for a request to stop (and a sleeping module is
 #: woken): with the coordinator's turns of the loop (`YIELD_EVERY`), 32.
@@ -140,7 +144,7 @@ class ModuleRunner:
         mine = topics.control(self.module.name)
         deadline = time.monotonic() + self._join_timeout
         join = ctl.Join(src=self.module.name, subscriptions=list(self._subs))
-        while time.monotonic() < deadline:
+        while time.monotonic() < deadline and not self._stopping:
             self.ep.publish(topics.JOIN, join, count=False)
             batch = await self.ep.receive(timeout=JOIN_INTERVAL)
             for i, inc in enumerate(batch):
@@ -160,13 +164,16 @@ class ModuleRunner:
         return w
 
     def request_stop(self) -> None:
-        """Stop after the current hook (from a signal handler, say): ``on_stop``, then leave."""
+        """Stop after the current hook (from a signal handler, say): ``on_stop``, then leave.
+        It holds even when the broker is gone: the stop is noted here, and the Stop sent to
+        oneself only wakes a receive under way sooner."""
+        self._stopping = True
         self.ep.publish(topics.control(self.module.name), ctl.Stop(reason="requested"), count=False)
         self._stop_sent = True  # a driven tick looks at its socket at once, not in a while
 
     async def _until_start(self) -> bool:
         """Wait for the engine's start; False if told to stop first."""
-        while True:
+        while not self._stopping:
             batch = await self._receive(None)
             for i, inc in enumerate(batch):
                 if isinstance(inc.message, ctl.Start) and inc.topic == topics.CLOCK:
@@ -174,12 +181,18 @@ class ModuleRunner:
                     return True
                 if isinstance(inc.message, ctl.Stop) and self._is_control(inc.topic):
                     return False
+        return False
 
     async def _receive(self, wait: float | None) -> list[Incoming]:
         if self._backlog:
             batch, self._backlog = self._backlog, []
             return batch
         timeout = self._idle if wait is None else wait
+        if timeout is None:  # wait for ever, but look at a stop noted meanwhile
+            while not (batch := await self.ep.receive(timeout=STOP_LOOK)):
+                if self._stopping:
+                    return []
+            return batch
         batch = await self.ep.receive(timeout=timeout)
         if not batch and timeout is not None:
             raise Stalled(self._silence(timeout))
@@ -198,8 +211,11 @@ class ModuleRunner:
 
     async def _loop(self) -> None:
         while not self._stopping:
-            wait = self._stall if self._pending else None
-            for inc in await self._receive(wait):
+            if self._virtual:
+                batch = await self._receive(self._stall if self._pending else None)
+            else:
+                batch = await self._receive_or_rejoin()
+            for inc in batch:
                 await self._take(inc)
             if self._virtual:
                 while self._pending and self._ready(self._pending[0]):
@@ -208,6 +224,22 @@ class ModuleRunner:
                 self.skipped += len(self._pending) - 1
                 await self._run_tick(self._pending[-1].index)
                 self._pending.clear()
+
+    async def _receive_or_rejoin(self) -> list[Incoming]:
+        """Under the real clock: what comes; after `LOST_AFTER` s without a word (the
+        broker went away), join again, for as long as it takes (the sockets reconnect on
+        their own when a broker comes back at the address)."""
+        if self._backlog:
+            return await self._receive(0)
+        batch = await self.ep.receive(timeout=LOST_AFTER)
+        while not batch and not self._stopping:
+            try:
+                await self._join()
+            except JoinFailed:
+                continue
+            self._done = -1  # a new engine counts its ticks from 0
+            batch, self._backlog = self._backlog, []
+        return batch
 
     def park(self, release: asyncio.Event, folded: Counter[str]) -> None:
         """After its start, wait for ``release`` instead of looping: a driver steps it and
