@@ -40,6 +40,7 @@ from ..qsl.lexicon import Lexicon
 from ..qsl.loading import Loaded, load_texts
 from ..qsl.parser import ParseResult, parse_source
 from ..qsl.sources import SourceText
+from ..runtime.clock import Lateness
 from ..score.json_form import score_to_json
 from ..score.model import Score
 from .assembly import MAX_SECONDS
@@ -194,7 +195,16 @@ class Commands:
         for name, text in texts.items():
             self.run(Load(text=text, name=name))
 
-    def status(self, ref: str, now: float, modules: list[str], streams: str = "") -> StatusReply:
+    def status(
+        self,
+        ref: str,
+        now: float,
+        modules: list[str],
+        streams: str = "",
+        clock: tuple[float, Lateness] | None = None,
+    ) -> StatusReply:
+        """The status reply; ``clock`` is the clock's rate and lateness, where known."""
+        rate, late = clock if clock is not None else (0.0, Lateness(0, 0.0, 0.0, 0.0, 0))
         return StatusReply(
             streams=streams,
             ref=ref,
@@ -203,6 +213,12 @@ class Commands:
             queued=self.book.queued(),
             dropped=self.dropped,
             modules=modules,
+            rate_hz=rate,
+            late_p50=late.p50,
+            late_p99=late.p99,
+            late_max=late.max,
+            missed=late.skipped,
+            joints=list(self.avatar.joint_names),
         )
 
     def compile(self, qsl: str | None, name: str | None, ref: str) -> Score | ErrorReply:

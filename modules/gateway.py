@@ -45,7 +45,7 @@ from ..protocols.messages import (
     SystemEvent,
 )
 from ..runtime.address import wants_ipv6
-from ..runtime.clock import Tick
+from ..runtime.clock import Lateness, Tick
 from ..runtime.ipc_claim import IpcClaim, PathInUse
 from ..runtime.module import Module
 from ..runtime.security import PublicBindError, check_bind
@@ -87,6 +87,8 @@ class GatewayModule(Module):
         #: The engine's living members, when the gateway runs in the engine's process
         #: (set before the engine starts): then it need not watch every state and pose.
         self.roster: Callable[[], Iterable[str]] | None = None
+        #: How late the engine's clock runs (set by whoever runs the clock: `Service`).
+        self.lateness: Callable[[], Lateness] | None = None
         self._outbox: list[Order] = []
         self._seen: dict[str, float] = {}
         self._ctx: zmq.asyncio.Context | None = None
@@ -107,7 +109,8 @@ class GatewayModule(Module):
         if isinstance(command, Load) and self._worker is not None:
             self._stop_worker()  # it restarts with every text, this one too
         if isinstance(command, Status):
-            return self.commands.status(command.ref, self.now, self.alive(), self.streams)
+            clock = None if self.lateness is None else (self.tick.rate_hz, self.lateness())
+            return self.commands.status(command.ref, self.now, self.alive(), self.streams, clock)
         return self._order(self.commands.handle(command, self.now))
 
     async def answer(self, command: Command) -> Reply:

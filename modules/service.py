@@ -99,6 +99,7 @@ class Service:
         gateway_security = security_for(where, curve_keys)
         self.gateway = GatewayModule(avatar, gateway_bind if bind else None, curve=gateway_security)
         self.gateway.roster = lambda: self.engine.coordinator.members
+        self.gateway.lateness = lambda: self.clock.lateness()
         mods = embedded_modules(avatar)
         self.rtc = mods.rtc
         # the pose frame first (see EmbeddedModules), then commands, so that what the

@@ -151,6 +151,15 @@ class StatusReply(Message, frozen=True, kw_only=True, tag="status-reply"):
     modules: list[Name] = msgspec.field(default_factory=list)
     #: Where to subscribe to the event, pose and system streams (the broker's XPUB).
     streams: Name = ""
+    #: The clock's rate, and how late its ticks started lately (seconds: median, 99th
+    #: percentile, largest over the last few thousand ticks) and how many it missed.
+    rate_hz: float = 0.0
+    late_p50: float = 0.0
+    late_p99: float = 0.0
+    late_max: float = 0.0
+    missed: int = 0
+    #: The pose stream's joints, in the order of a pose's ``q``.
+    joints: list[Name] = msgspec.field(default_factory=list)
 
 
 Reply = Accepted | ErrorReply | StatusReply

@@ -9,6 +9,7 @@ ticks go out on time and the ends of ticks only serve as signs of life.
 from __future__ import annotations
 
 import asyncio
+import math
 import time
 from collections import Counter
 from collections.abc import Callable, Set
@@ -24,6 +25,8 @@ from .errors import JoinFailed, ModuleFailed, Stalled
 from .wiring import wire
 
 ENGINE = "engine"
+#: Seconds between two ``overrun`` reports at most.
+OVERRUN_EVERY = 1.0
 #: Under the virtual clock's fast path, the ticks run between two turns of the event loop
 #: (a tick there takes a fifth of a millisecond, so a turn comes every 6-7 ms; a turn
 #: and the look at the engine's socket cost about 15 us: 8 ticks gave 204 us a tick on
@@ -46,6 +49,7 @@ class Coordinator:
     ) -> None:
         self.ep, self.clock, self.where = endpoint, clock, where
         self.members = set(members)
+        self._missed, self._overrun_said = 0, -math.inf
         self.stall_timeout, self.liveness = stall_timeout, liveness
         self.virtual = clock.kind == "virtual"
         self.next_index = 0
@@ -94,6 +98,8 @@ class Coordinator:
             if self.stop_requested:
                 return done
             index = await self.clock.wait(self.next_index)
+            if index > self.next_index:
+                self._overrun(index)
             if self.ep.counts:
                 self._counts.update(self.ep.take_counts())
             tick = ctl.Tick(index=index, t=index / rate, counts=dict(self._counts))
@@ -116,6 +122,15 @@ class Coordinator:
             if until is not None and until():
                 return done + 1
         return ticks
+
+    def _overrun(self, index: int) -> None:
+        """Ticks were missed (the loop was late): say so on ``system``, at most once a
+        second (the count covers every tick missed since the last report)."""
+        self._missed += index - self.next_index
+        now = time.monotonic()
+        if now - self._overrun_said >= OVERRUN_EVERY:
+            missed, self._missed, self._overrun_said = self._missed, 0, now
+            self._report("overrun", ENGINE, f"{missed} ticks missed: the loop ran late")
 
     async def _drive(self, driver: LocalDriver, tick: ctl.Tick, remote: bool) -> None:
         """Let ``driver`` run ``tick`` on the local members and take their ends of tick."""
