@@ -6,6 +6,9 @@ client process subscribes to the pose stream and sends commands. Both use the sa
 monotonic clock (Linux CLOCK_MONOTONIC), so a pose frame's latency is its arrival time
 minus its tick's deadline. First motion: from the reply's arrival to the first pose frame
 that differs from the one before (each trial starts at rest, after an interrupt).
+Then a flood: ``--flood-clients`` client processes (4) each send ``--flood-commands``
+commands lock-step (status, estimate by id and perform by id in turn, performs cut short
+with ``now``) while the clock's lateness is measured afresh.
 Prints the figures and writes JSON (``--out``, default benchmarks/results/live.json).
 """
 
@@ -22,6 +25,7 @@ import time
 from pathlib import Path
 from typing import Any
 
+import msgspec
 import numpy as np
 import zmq
 
@@ -99,6 +103,68 @@ def client(commands: str, streams: str, t0: float, rate: float, trials: int, out
     ctx.term()
 
 
+def flooder(commands: str, count: int, out: Any) -> None:
+    """One flooding client: ``count`` commands, each sent when the last was answered."""
+    ctx: zmq.Context[zmq.Socket[bytes]] = zmq.Context()
+    dealer = ctx.socket(zmq.DEALER)
+    dealer.connect(commands)
+    kinds = [
+        {"v": 1, "type": "status"},
+        {"v": 1, "type": "estimate", "id": "Me"},
+        {"v": 1, "type": "perform", "id": "Me", "mode": "now"},
+    ]
+    replies: dict[str, int] = {}
+    start = time.perf_counter()
+    for k in range(count):
+        dealer.send(msgspec.msgpack.encode(kinds[k % len(kinds)]))
+        if not dealer.poll(30_000):
+            break
+        kind = msgspec.msgpack.decode(dealer.recv()).get("reason") or "ok"
+        replies[kind] = replies.get(kind, 0) + 1
+    out.put({"seconds": time.perf_counter() - start, "replies": replies})
+    ctx.destroy(linger=0)
+
+
+async def flood(rate: float, clients: int, count: int) -> dict[str, Any]:
+    service = Service(load_avatar(), "tcp://127.0.0.1:0", clock=RealTimeClock(rate))
+    async with service:
+        text = (ROOT / "examples" / "thanks.qsl").read_text()
+        service.gateway.submit(Load(text=text, name="thanks.qsl"))
+        stop = asyncio.Event()
+        runner = asyncio.create_task(service.serve(stop))
+        await asyncio.sleep(1.0)
+        before = service.clock.lateness()
+        spawn = mp.get_context("spawn")
+        out: Any = spawn.Queue()
+        procs = [
+            spawn.Process(target=flooder, args=(service.addresses.commands, count, out))
+            for _ in range(clients)
+        ]
+        for p in procs:
+            p.start()
+        loop = asyncio.get_running_loop()
+        got = [await loop.run_in_executor(None, out.get) for _ in procs]
+        late = service.clock.lateness()
+        stop.set()
+        await runner
+        for p in procs:
+            p.join(timeout=10)
+    replies: dict[str, int] = {}
+    for g in got:
+        for kind, n in g["replies"].items():
+            replies[kind] = replies.get(kind, 0) + n
+    return {
+        "flood_clients": clients,
+        "flood_commands": sum(replies.values()),
+        "flood_replies": replies,
+        "flood_commands_per_s": sum(replies.values()) / max(g["seconds"] for g in got),
+        "flood_tick_lateness_p50_ms": late.p50 * 1e3,
+        "flood_tick_lateness_p99_ms": late.p99 * 1e3,
+        "flood_tick_lateness_max_ms": late.max * 1e3,
+        "flood_skipped_ticks": late.skipped - before.skipped,
+    }
+
+
 def pct(values: list[float], q: float) -> float:
     return float(np.percentile(values, q)) if values else float("nan")
 
@@ -145,9 +211,12 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--rate", type=float, default=100.0)
     parser.add_argument("--trials", type=int, default=20)
+    parser.add_argument("--flood-clients", type=int, default=4)
+    parser.add_argument("--flood-commands", type=int, default=300)
     parser.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "results" / "live.json")
     args = parser.parse_args()
     figures = asyncio.run(measure(args.rate, args.trials))
+    figures |= asyncio.run(flood(args.rate, args.flood_clients, args.flood_commands))
     for key, value in figures.items():
         print(f"{key:28} {value:.3f}" if isinstance(value, float) else f"{key:28} {value}")
     args.out.parent.mkdir(parents=True, exist_ok=True)
