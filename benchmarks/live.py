@@ -103,16 +103,18 @@ def client(commands: str, streams: str, t0: float, rate: float, trials: int, out
     ctx.term()
 
 
-def flooder(commands: str, count: int, out: Any) -> None:
+FLOOD = {
+    "status": {"v": 1, "type": "status"},
+    "estimate": {"v": 1, "type": "estimate", "id": "Me"},
+    "perform": {"v": 1, "type": "perform", "id": "Me", "mode": "now"},
+}
+
+
+def flooder(commands: str, count: int, kinds: list[dict[str, Any]], out: Any) -> None:
     """One flooding client: ``count`` commands, each sent when the last was answered."""
     ctx: zmq.Context[zmq.Socket[bytes]] = zmq.Context()
     dealer = ctx.socket(zmq.DEALER)
     dealer.connect(commands)
-    kinds = [
-        {"v": 1, "type": "status"},
-        {"v": 1, "type": "estimate", "id": "Me"},
-        {"v": 1, "type": "perform", "id": "Me", "mode": "now"},
-    ]
     replies: dict[str, int] = {}
     start = time.perf_counter()
     for k in range(count):
@@ -125,7 +127,7 @@ def flooder(commands: str, count: int, out: Any) -> None:
     ctx.destroy(linger=0)
 
 
-async def flood(rate: float, clients: int, count: int) -> dict[str, Any]:
+async def flood(rate: float, clients: int, count: int, kinds: list[str]) -> dict[str, Any]:
     service = Service(load_avatar(), "tcp://127.0.0.1:0", clock=RealTimeClock(rate))
     async with service:
         text = (ROOT / "examples" / "thanks.qsl").read_text()
@@ -137,7 +139,10 @@ async def flood(rate: float, clients: int, count: int) -> dict[str, Any]:
         spawn = mp.get_context("spawn")
         out: Any = spawn.Queue()
         procs = [
-            spawn.Process(target=flooder, args=(service.addresses.commands, count, out))
+            spawn.Process(
+                target=flooder,
+                args=(service.addresses.commands, count, [FLOOD[k] for k in kinds], out),
+            )
             for _ in range(clients)
         ]
         for p in procs:
@@ -155,6 +160,7 @@ async def flood(rate: float, clients: int, count: int) -> dict[str, Any]:
             replies[kind] = replies.get(kind, 0) + n
     return {
         "flood_clients": clients,
+        "flood_kinds": kinds,
         "flood_commands": sum(replies.values()),
         "flood_replies": replies,
         "flood_commands_per_s": sum(replies.values()) / max(g["seconds"] for g in got),
@@ -213,10 +219,12 @@ def main() -> None:
     parser.add_argument("--trials", type=int, default=20)
     parser.add_argument("--flood-clients", type=int, default=4)
     parser.add_argument("--flood-commands", type=int, default=300)
+    parser.add_argument("--flood-kinds", default="status,estimate,perform", help=", ".join(FLOOD))
     parser.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "results" / "live.json")
     args = parser.parse_args()
     figures = asyncio.run(measure(args.rate, args.trials))
-    figures |= asyncio.run(flood(args.rate, args.flood_clients, args.flood_commands))
+    kinds = args.flood_kinds.split(",")
+    figures |= asyncio.run(flood(args.rate, args.flood_clients, args.flood_commands, kinds))
     for key, value in figures.items():
         print(f"{key:28} {value:.3f}" if isinstance(value, float) else f"{key:28} {value}")
     args.out.parent.mkdir(parents=True, exist_ok=True)

@@ -50,6 +50,7 @@ from ..runtime.ipc_claim import IpcClaim, PathInUse
 from ..runtime.module import Module
 from ..runtime.security import PublicBindError, check_bind
 from ..score.model import Score
+from .client_budget import ClientBudget
 from .commands import Commands, Heavy, Order, Outcome
 from .compile_worker import CompileWorker, WorkerDied
 from .curve import Curve
@@ -98,6 +99,7 @@ class GatewayModule(Module):
         self._claim = IpcClaim()
         self._work_lock = asyncio.Lock()
         self._waiting: set[asyncio.Task[None]] = set()
+        self._budget = ClientBudget()
 
     @property
     def now(self) -> float:
@@ -253,10 +255,18 @@ class GatewayModule(Module):
                 envelope.append(b"")
                 body = body[1:]
             command = self._decode(body)
+            if not isinstance(command, ErrorReply) and not self._budget.allows(ident):
+                command = self._too_fast(command.ref)
             if isinstance(command, Heavy) and not self.virtual:
                 self._later(envelope, command)
             else:
                 await self._send(envelope, self._safely(command))
+            await asyncio.sleep(0)  # the clock's tick before the next command, if it is due
+
+    def _too_fast(self, ref: str) -> ErrorReply:
+        rate = self._budget.rate
+        message = f"more than {rate:g} commands a second from this client: slow down"
+        return ErrorReply(ref=ref, reason="busy", diagnostics=[Diagnostic(message=message)])
 
     def _later(self, envelope: list[bytes], command: Heavy) -> None:
         """Answer a heavy command when the worker is done with it (or ``busy`` at once)."""

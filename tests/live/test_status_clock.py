@@ -5,12 +5,20 @@ from __future__ import annotations
 
 import asyncio
 import time
+from pathlib import Path
+
+import msgspec.msgpack as msgpack
+import zmq
+from live_helpers import served
 
 from reactive_gest.avatar import load_avatar
+from reactive_gest.modules.client_budget import BURST as BURST_TOKENS
 from reactive_gest.modules.service import Service
 from reactive_gest.protocols import topics
 from reactive_gest.protocols.messages import Status, StatusReply, SystemEvent
 from reactive_gest.runtime.clock import RealTimeClock
+
+BURST = int(BURST_TOKENS)
 
 
 def test_a_stalled_loop_is_reported_as_overrun_and_shows_in_status() -> None:
@@ -36,3 +44,24 @@ def test_a_stalled_loop_is_reported_as_overrun_and_shows_in_status() -> None:
     assert after.missed >= 15 and after.late_max < 0.2
     overruns = [n for n in news if n.kind == "overrun"]
     assert len(overruns) == 1 and "ticks missed" in overruns[0].detail
+
+
+def test_a_client_past_its_budget_is_told_busy_and_others_are_served(tmp_path: Path) -> None:
+    with served(tmp_path) as (proc, to, _):
+        ctx: zmq.Context[zmq.Socket[bytes]] = zmq.Context()
+        try:
+            fast, calm = ctx.socket(zmq.DEALER), ctx.socket(zmq.DEALER)
+            for s in (fast, calm):
+                s.connect(to)
+            for _ in range(400):  # all at once: far past a burst
+                fast.send(msgpack.encode({"v": 1, "type": "status"}))
+            reasons = []
+            while len(reasons) < 400 and fast.poll(5000):
+                reasons.append(msgpack.decode(fast.recv()).get("reason", "ok"))
+            assert len(reasons) == 400 and {"ok", "busy"} == set(reasons)
+            assert reasons[:BURST] == ["ok"] * BURST
+            calm.send(msgpack.encode({"v": 1, "type": "status"}))
+            assert calm.poll(5000) and msgpack.decode(calm.recv())["type"] == "status-reply"
+        finally:
+            ctx.destroy(linger=0)
+        assert proc.stop() == 0
