@@ -166,8 +166,9 @@ class Commands:
         return None
 
     def work(self, command: Heavy) -> Work:
-        """The heavy part of a command: it reads the lexicon and changes nothing, so it may
-        run on another thread (one command at a time)."""
+        """The heavy part of a command: it reads the lexicon (and keeps what it parsed), and
+        leaves the book alone, so it may run in the compile worker (one command at a
+        time) while `finish` runs on the engine's loop."""
         if isinstance(command, Load):
             return self._load(command)
         return self.compile(command.qsl, command.id, command.ref)

@@ -54,7 +54,7 @@ from .client_budget import ClientBudget
 from .commands import Commands, Heavy, Order, Outcome
 from .compile_worker import CompileWorker, WorkerDied
 from .curve import Curve
-from .tracks import module_chains
+from .tracks import note_availability
 
 Listener = Callable[[Event | SystemEvent], None]
 #: Seconds without a word after which a module is no longer listed by `status`.
@@ -208,22 +208,12 @@ class GatewayModule(Module):
             self._seen["rtc" if chain is None else chain.replace("-wrist", "-arm")] = now
             self._track(message)
         if isinstance(message, SystemEvent):
-            self._availability(message)
+            note_availability(message, self.commands.lost)  # refused until it rejoins
         if isinstance(message, SystemEvent) and message.kind in ("module-died", "module-failed"):
             self._report_loss(message)
         if isinstance(message, Event | SystemEvent):
             for listener in list(self.listeners):
                 listener(message)
-
-    def _availability(self, news: SystemEvent) -> None:
-        """Keep which chains can move: a lost module's cannot, until it joins again."""
-        chains = module_chains(news.module)
-        if news.kind == "module-joined":
-            for chain in chains:
-                self.commands.lost.pop(chain, None)
-        elif news.kind in ("module-died", "module-failed", "module-stopped"):
-            why = f"module {news.module} {news.kind.removeprefix('module-')}"
-            self.commands.lost.update(dict.fromkeys(chains, why))
 
     def _report_loss(self, s: SystemEvent) -> None:
         """A lost module is news for the agents on the event stream too."""

@@ -33,7 +33,7 @@ from ..runtime.module import UNTIL_MESSAGE, Module
 from ..score.json_form import ScoreJsonError, score_from_json
 from ..score.model import Chain, Score, Track
 from ..score.schedule import Action, Dispatch, PartEvent, Scheduler
-from .tracks import module_chains, score_chains, track_message
+from .tracks import note_availability, score_chains, track_message
 
 REST_KEY = "rest"
 #: Scores waiting behind the one that plays; a `Play` past this is refused with `error`.
@@ -50,8 +50,6 @@ class RtcModule(Module):
     """Plays queued Scores; `rest` holds the track that takes each chain back to rest."""
 
     subscriptions = (topics.EVENT, topics.COMMAND, topics.SYSTEM)
-    #: System news that takes a module's chains out of play.
-    LOSSES = ("module-died", "module-failed", "module-stopped")
 
     def __init__(self, rest: dict[Chain, Track], name: str = "rtc") -> None:
         super().__init__(name)
@@ -157,15 +155,7 @@ class RtcModule(Module):
             self._after(t)
 
     def _system(self, news: SystemEvent) -> None:
-        chains = module_chains(news.module) & set(self.rest)
-        if not chains:
-            return
-        if news.kind == "module-joined":
-            for chain in chains:
-                self.lost.pop(chain, None)
-        elif news.kind in self.LOSSES:
-            why = f"module {news.module} {news.kind.removeprefix('module-')}"
-            self.lost.update(dict.fromkeys(chains, why))
+        if note_availability(news, self.lost) & set(self.rest):
             self._drop_lost(max(self.tick.t, 0.0))
 
     def _drop_lost(self, t: float) -> None:

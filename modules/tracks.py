@@ -14,7 +14,7 @@ import numpy as np
 from ..control.targets import ConfigurationTarget as LoopConfiguration
 from ..control.targets import OrientationTarget as LoopOrientation
 from ..control.targets import PositionTarget
-from ..protocols.messages import TargetTrack
+from ..protocols.messages import SystemEvent, TargetTrack
 from ..score.model import (
     OrientationTarget,
     Score,
@@ -42,6 +42,23 @@ def module_chains(module: str) -> frozenset[str]:
     if part == "arm":
         return frozenset({module, f"{side}-wrist"})
     return frozenset({module}) if part == "hand" else frozenset()
+
+
+#: System news that takes a module's chains out of play (until it joins again).
+LOSSES = ("module-died", "module-failed", "module-stopped")
+
+
+def note_availability(news: SystemEvent, lost: dict[str, str]) -> frozenset[str]:
+    """Update ``lost`` (chain -> why it cannot move) from a module's news; the chains the
+    news took out of play (none when it brought them back or concerns none)."""
+    chains = module_chains(news.module)
+    if news.kind == "module-joined":
+        for chain in chains:
+            lost.pop(chain, None)
+    elif news.kind in LOSSES and chains:
+        lost.update(dict.fromkeys(chains, f"module {news.module} {news.kind[len('module-') :]}"))
+        return chains
+    return frozenset()
 
 
 def score_chains(score: Score) -> frozenset[str]:
