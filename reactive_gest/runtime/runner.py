@@ -16,7 +16,7 @@ from typing import Any
 
 from reactive_gest.protocols import control as ctl
 from reactive_gest.protocols import topics
-from reactive_gest.protocols.messages import SystemEvent
+from reactive_gest.protocols.messages import SystemEvent, SystemKind
 
 from .bus import Endpoint, Incoming
 from .clock import Tick
@@ -119,26 +119,21 @@ class ModuleRunner:
         detail = f"on {inc.topic!r} from {inc.src or '?'}: {type(exc).__name__}: {exc}"
         self.ep.rejected += 1
         self.ep.last_error = detail
-        event = SystemEvent(
-            kind="message-refused",
-            module=self.module.name,
-            t=max(self.module.tick.t, 0.0),
-            detail=detail[:4000],
-        )
-        self.ep.publish(topics.SYSTEM, event, count=False)
+        self._say("message-refused", detail)
 
     def _hook_failed(self, hook: str, exc: Exception) -> ModuleFailed:
         """Say on ``system`` that ``hook`` failed; the error to raise (the tick's hooks
         catch it themselves: one coroutine less per call than `_call`)."""
         detail = f"{hook}: {type(exc).__name__}: {exc}"
+        self._say("module-failed", detail)
+        return ModuleFailed(self.module.name, detail)
+
+    def _say(self, kind: SystemKind, detail: str) -> None:
+        """This module's news on ``system`` (outside the barrier's counts)."""
         event = SystemEvent(
-            kind="module-failed",
-            module=self.module.name,
-            t=max(self.module.tick.t, 0.0),
-            detail=detail[:4000],
+            kind=kind, module=self.module.name, t=max(self.module.tick.t, 0.0), detail=detail[:4000]
         )
         self.ep.publish(topics.SYSTEM, event, count=False)
-        return ModuleFailed(self.module.name, detail)
 
     async def _join(self) -> ctl.Welcome:
         mine = topics.control(self.module.name)
