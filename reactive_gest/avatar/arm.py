@@ -21,11 +21,22 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from .arm_chain import ARM_JOINTS, ArmGeometry, Side
+from .arm_chain import ARM_JOINTS, ArmGeometry, Side, Step
 from .errors import AvatarError
 from .readonly import ReadOnly
 
 Arr = NDArray[np.float64]
+#: One joint of the chain for the float kinematics: its fixed rotation (row-major 9, or
+#: None), its translation (3), whether it moves the joint, the axis (0, 1, 2) and sign.
+_Step = tuple[tuple[float, ...] | None, float, float, float, bool, int, float]
+
+
+def _float_step(step: Step) -> _Step:
+    tx, ty, tz = step.translation.tolist()
+    rotation = None if step.rotation is None else tuple(step.rotation.ravel().tolist())
+    return (rotation, tx, ty, tz, bool(np.any(step.translation)), step.axis, step.sign)
+
+
 Floats = tuple[float, ...]
 #: Three rows of a matrix, in plain floats.
 Rows = Sequence[Floats]
@@ -70,11 +81,7 @@ class ArmChain(ReadOnly):
         self.hand_length = g.hand_length  # wrist centre to palm centre
         self.reach = self.upper_arm_length + self.forearm_length + self.hand_length
         self._g = g
-        self._steps = [
-            (None if s.rotation is None else tuple(s.rotation.ravel().tolist()),
-             *s.translation.tolist(), bool(np.any(s.translation)), s.axis, s.sign)
-            for s in g.steps
-        ]  # fmt: skip
+        self._steps = [_float_step(s) for s in g.steps]
         self._end_t = tuple(g.end_translation.tolist())
         self._end_r = tuple(g.end_rotation.ravel().tolist())
         self._seal()
@@ -196,7 +203,8 @@ class ArmChain(ReadOnly):
     def _frame(self, q: Arr, where: tuple[int, Arr]) -> Arr:
         k, offset = where
         frame, _ = self._forward(self._angles(q)[: k + 1])
-        return np.array(frame[9:]) + np.array(frame[:9]).reshape(3, 3) @ offset
+        out: Arr = np.array(frame[9:]) + np.array(frame[:9]).reshape(3, 3) @ offset
+        return out
 
     # ---- many poses, numpy ----------------------------------------------------------
 

@@ -16,12 +16,16 @@ from numpy.typing import NDArray
 from .urdf import JointSpec, UrdfModel
 
 Arr = NDArray[np.float64]
+Index = NDArray[np.intp]
 #: Poses per pass of `points`: a chunk's intermediate rotations stay in the cache.
 POSE_CHUNK = 256
 #: A level of `points`: the level's links, their parents and translations, then the
 #: links whose rotation is needed (those with children, and those asked for), with
 #: their parents, fixed rotations, turn terms and angle indices.
-_PrunedLevel = tuple[Arr, Arr, Arr, Arr, Arr, Arr, Arr, Arr, Arr]
+_PrunedLevel = tuple[Index, Index, Arr, Index, Index, Arr, Arr, Arr, Index]
+#: A level of `poses`: its links, their parents, fixed rotations, translations, turn
+#: terms and angle indices.
+_Level = tuple[Index, Index, Arr, Arr, Arr, Arr, Index]
 
 
 @dataclass(frozen=True)
@@ -92,12 +96,12 @@ class KinematicTree:
             i = self.links[i].parent
         return out[::-1]
 
-    def _levels(self) -> list[tuple[Arr, Arr, Arr, Arr, Arr, Arr, Arr]]:
+    def _levels(self) -> list[_Level]:
         """Links grouped by depth, with their fixed parts stacked, for poses()."""
         depth = [0] * len(self.links)
         for i, link in enumerate(self.links[1:], start=1):
             depth[i] = depth[link.parent] + 1
-        levels = []
+        levels: list[_Level] = []
         fixed_q = len(self.joints)  # fixed links read an extra, always-zero angle
         for d in range(1, max(depth) + 1):
             idx = [i for i in range(len(self.links)) if depth[i] == d]
@@ -106,13 +110,16 @@ class KinematicTree:
             fixed = np.array([link.rotation for link in links])
             levels.append(
                 (
-                    np.array(idx),
-                    np.array([link.parent for link in links]),
+                    np.array(idx, dtype=np.intp),
+                    np.array([link.parent for link in links], dtype=np.intp),
                     fixed,
                     np.array([link.translation for link in links]),
                     fixed @ k,  # the joint's turn folded into the fixed rotation:
                     fixed @ (k @ k),  # fixed @ (I + s K + (1 - c) K^2), no product per pose
-                    np.array([link.q_index if link.q_index >= 0 else fixed_q for link in links]),
+                    np.array(
+                        [link.q_index if link.q_index >= 0 else fixed_q for link in links],
+                        dtype=np.intp,
+                    ),
                 )
             )
         return levels

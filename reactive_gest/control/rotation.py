@@ -40,7 +40,7 @@ def rotation_error(current: Array, target: Array) -> Array:
     r = target @ current.T
     cos = max(-1.0, min(1.0, 0.5 * (r[0, 0] + r[1, 1] + r[2, 2] - 1.0)))
     angle = math.acos(cos)
-    axis = np.array((r[2, 1] - r[1, 2], r[0, 2] - r[2, 0], r[1, 0] - r[0, 1]))
+    axis: Array = np.array((r[2, 1] - r[1, 2], r[0, 2] - r[2, 0], r[1, 0] - r[0, 1]))
     s = math.sin(angle)
     if s > 1e-6:
         return axis * (0.5 * angle / s)
