@@ -145,6 +145,9 @@ def _hint(word: str, expected: set[str], line: str) -> str | None:
 
 
 def _end(expected: Iterable[str], source: str, text: str, names: Names) -> Diagnostic:
-    lines = lines_of(text) or ("",)
-    span = point_span(source, len(lines), len(lines[-1]) + 1)
+    # lines as the lexer counts them, ended by "\n" alone (a lone "\r" is not a break)
+    lines = text.split("\n")
+    if len(lines) > 1 and not lines[-1]:
+        lines.pop()
+    span = point_span(source, len(lines), len(lines[-1].rstrip("\r")) + 1)
     return error(f"unexpected end of file; expected {names.describe(expected)}", span)
