@@ -14,13 +14,15 @@ import math
 import platform
 import statistics
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 
 from reactive_gest.avatar import load_avatar, metacarpus_direction, palm_normal
-from reactive_gest.control.arm import ArmSms
 from reactive_gest.control.avatar_sms import SIDES, AvatarSms
+from reactive_gest.control.hand import Hands
+from reactive_gest.control.limb import Limb
 from reactive_gest.control.targets import ConfigurationTarget, OrientationTarget, PositionTarget
 
 DT = 0.01
@@ -50,6 +52,17 @@ def _busy_avatar() -> AvatarSms:
         shape = [ConfigurationTarget(tuple(hand + 0.4 * (k % 2)), 0.05, 0.12) for k in range(600)]
         body.set_targets(f"{side}-hand", shape, True)
     return body
+
+
+def _clocked(step: Callable[[float, float], object], t: float = 0.0) -> Callable[[float], None]:
+    """A loop's `step(t, dt)` as a step of dt on a clock of its own, from t."""
+    clock = [t]
+
+    def advance(dt: float) -> None:
+        step(clock[0], dt)
+        clock[0] += dt
+
+    return advance
 
 
 def _per_step(step: object, n: int, clock: object = time.perf_counter) -> float:
@@ -82,11 +95,11 @@ def main() -> None:
         chain.jacobians(q)
     kin = (time.perf_counter() - t0) / args.steps
 
-    arm = ArmSms(chain)
-    arm.set_targets([PositionTarget((0.1, 0.35, 1.3), 0.02, 0.12)] * 3, True)
-    arm_only = min(_per_step(arm.step, args.steps) for _ in range(args.repeats))
-    hand = body.hands["right"]
-    hand_only = min(_per_step(hand.step, args.steps) for _ in range(args.repeats))
+    limb = Limb(chain, palm_normal, metacarpus_direction)
+    limb.set_arm_targets([PositionTarget((0.1, 0.35, 1.3), 0.02, 0.12)] * 3, True, 0.0)
+    limb_only = min(_per_step(_clocked(limb.step), args.steps) for _ in range(args.repeats))
+    hand = Hands([body.hands["right"]])
+    hand_only = min(_per_step(_clocked(hand.step, body.t), args.steps) for _ in range(args.repeats))
 
     best = min(full)
     figures = {
@@ -94,8 +107,8 @@ def main() -> None:
         "full_avatar_step_cpu_us": {"best": min(cpu) * 1e6, "median": statistics.median(cpu) * 1e6},
         "real_time_factor_at_100hz": DT / best,
         "all_chains_busy_to_the_end": busy,
-        "arm_sms_step_us": arm_only * 1e6,
-        "hand_sms_step_us": hand_only * 1e6,
+        "limb_step_us": limb_only * 1e6,
+        "hand_step_us": hand_only * 1e6,
         "arm_fk_and_jacobians_us": kin * 1e6,
         "goal_full_step_us": 150.0,
         "python": platform.python_version(),

@@ -13,7 +13,8 @@ from dataclasses import dataclass
 from ..control.targets import SmsEvent
 from .tracks import LoopTarget, segments
 
-Load = Callable[[Sequence[LoopTarget], bool], None]
+#: Hands a segment to the loop: its targets, whether coarticulated, and the time it starts.
+Load = Callable[[Sequence[LoopTarget], bool, float], None]
 
 
 @dataclass(frozen=True)
@@ -43,16 +44,23 @@ class Feeder:
         return self._current < len(self._segments)
 
     def take(
-        self, targets: list[LoopTarget], coarticulated: bool, key: str, request_id: int
+        self,
+        targets: list[LoopTarget],
+        coarticulated: bool,
+        key: str,
+        request_id: int,
+        t: float,
     ) -> None:
-        """A new track replaces whatever was under way (the loop moves on from its state)."""
+        """A new track replaces whatever was under way at time t (the loop moves on from
+        its state)."""
         self._targets, self.key, self.request_id = targets, key, request_id
-        self._segments = segments([t.window for t in targets])
+        self._segments = segments([target.window for target in targets])
         self._coarticulated, self._current = coarticulated, 0
-        self._start_segment()
+        self._start_segment(t)
 
-    def events(self, raw: Sequence[SmsEvent]) -> list[TrackEvent]:
-        """Loop events to track events; loads the next segment after the last target."""
+    def events(self, raw: Sequence[SmsEvent], t: float) -> list[TrackEvent]:
+        """Loop events to track events; loads the next segment after the last target, to
+        start at time t (the end of the step that reported it)."""
         out = []
         for event in raw:
             if not self.busy:
@@ -62,12 +70,12 @@ class Feeder:
             out.append(TrackEvent(event.kind, self.key, index, self.request_id))
             if index == stop - 1:
                 self._current += 1
-                self._start_segment()
+                self._start_segment(t)
         return out
 
-    def _start_segment(self) -> None:
+    def _start_segment(self, t: float) -> None:
         if not self.busy:
             return
         begin, stop = self._segments[self._current]
         part = self._targets[begin:stop]
-        self._load(part, self._coarticulated and len(part) > 1)
+        self._load(part, self._coarticulated and len(part) > 1, t)

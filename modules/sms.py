@@ -8,8 +8,9 @@ publishes `reached` / `unreachable` events as they come, and its chain state at 
 tick and then whenever the angles change: one `ChainState` per tick, or, streaming in
 blocks of `block` ticks under the virtual clock (`simulate`), one `StateBlock` at the end
 of each block that saw a change (docs/modules.md). A chain that has settled (idle, and its last
-step ended at rest: `control/settle.py`) is not stepped until new targets come, only its
-loops' clocks advance, so a resting hand or arm costs next to nothing.
+step ended at rest: `control/settle.py`) is not stepped until new targets come; the loops
+take their time from the tick, so a resting hand or arm costs next to nothing and wakes
+with nothing to catch up.
 """
 
 from __future__ import annotations
@@ -19,11 +20,9 @@ from typing import Any
 import numpy as np
 
 from ..avatar import Avatar, Side, metacarpus_direction, palm_normal
-from ..control.arm import ArmSms
 from ..control.avatar_sms import AvatarParams, hand_chain
-from ..control.chain import kinematics_floats_of
-from ..control.hand import HandSms
-from ..control.wrist import WristSms
+from ..control.hand import Hands, HandSms
+from ..control.limb import Limb
 from ..protocols import topics
 from ..protocols.messages import MAX_BLOCK_TICKS, ChainState, Event, StateBlock, TargetTrack
 from ..runtime.clock import Tick
@@ -55,19 +54,11 @@ class _SmsModule(Module):
         if not self.virtual:
             self.block = 1  # live subscribers see every tick's state as it happens
 
-    def _rest(self, dt: float) -> None:
-        """A tick at rest: the loops' clocks move on, nothing else."""
-        raise NotImplementedError
-
-    def _wake(self) -> None:
-        """Under the virtual clock, the ticks the runtime left out while the task slept
-        (`sleep_until`: it was at rest), as the ticks at rest they would have been."""
-        index = self.tick.index
-        if index > self._ticked + 1 and self.virtual:
-            dt = self.tick.dt
-            for _ in range(self._ticked + 1, index):
-                self._rest(dt)
-            self._ticked = index - 1
+    def _next_t(self) -> float:
+        """When the loops' next step starts: the tick being run (a message handed over at
+        its start, under the virtual clock), else the one after the last they stepped."""
+        tick = self.tick
+        return max(tick.index, self._ticked + 1) / tick.rate_hz
 
     def _end_tick(self, settled: bool) -> None:
         """After a tick: its block's end, and how long the task may sleep (at rest, until
@@ -94,7 +85,8 @@ class _SmsModule(Module):
                 "unreachable", message.key, message.chain, last, message.request_id, str(exc)
             )
             return
-        feeders[message.chain].take(targets, message.coarticulated, message.key, message.request_id)
+        feeder = feeders[message.chain]
+        feeder.take(targets, message.coarticulated, message.key, message.request_id, self._next_t())
 
     def _publish_events(self, chain: str, events: list[TrackEvent], t: float) -> None:
         for e in events:
@@ -158,62 +150,40 @@ class _SmsModule(Module):
 
 
 class ArmModule(_SmsModule):
-    """`{side}-arm`: the arm's position loop and the wrist's orientation loop."""
+    """`{side}-arm`: the arm's position loop and the wrist's orientation loop (a `Limb`)."""
 
     def __init__(
         self, avatar: Avatar, side: Side, params: AvatarParams | None = None, *, block: int = 1
     ) -> None:
         super().__init__(f"{side}-arm", side, f"{side}-arm", block)
         p = params or AvatarParams()
-        self.chain = avatar.arm(side)
         q0 = np.asarray(avatar.rest_q)[list(avatar.arm_indices(side))]
-        self.arm = ArmSms(self.chain, p.arm, q0)
-        self.wrist = WristSms(self.chain, palm_normal, metacarpus_direction, p.wrist, q0)
+        self.limb = Limb(avatar.arm(side), palm_normal, metacarpus_direction, p.arm, p.wrist, q0)
         self._arm_name, self._wrist_name = f"{side}-arm", f"{side}-wrist"
-        self._arm_feeder = Feeder(self.arm.set_targets)
-        self._wrist_feeder = Feeder(self._load_wrist)
+        self._arm_feeder = Feeder(self.limb.set_arm_targets)
+        self._wrist_feeder = Feeder(self.limb.set_wrist_targets)
         self.feeders = {self._arm_name: self._arm_feeder, self._wrist_name: self._wrist_feeder}
-        self._kinematics = kinematics_floats_of(self.chain)  # looked up once, used each step
 
     def topics(self) -> tuple[str, ...]:
         return (topics.target(f"{self.side}-arm"), topics.target(f"{self.side}-wrist"))
 
-    def _load_wrist(self, targets: Any, coarticulated: bool) -> None:
-        self.wrist.set_targets(targets, coarticulated, self.arm.q)
-
     async def on_message(self, topic: str, message: Any) -> None:
-        self._wake()
         self._take(message, self.feeders)
 
     async def on_tick(self, tick: Tick) -> None:
-        self._wake()
-        arm, wrist = self.arm, self.wrist
-        if arm.settled and wrist.settled:
-            self._rest(tick.dt)
-        else:
-            self._step(tick)
-        self._end_tick(arm.settled and wrist.settled)
-
-    def _rest(self, dt: float) -> None:
-        self.arm.rest(dt)
-        self.wrist.rest(dt)
-
-    def _step(self, tick: Tick) -> None:
-        arm, wrist = self.arm, self.wrist
-        arm.set_wrist_floats(wrist.q_floats)
-        q = arm.q_floats
-        x, rotation, jp, jw = self._kinematics(q)
-        wrist.set_arm_floats(q)
-        dt = tick.dt
-        arm_events = arm.step_floats(dt, x, jp)
-        wrist_events = wrist.step_floats(dt, rotation, jw)
-        arm.set_wrist_floats(wrist.q_floats)
-        t = tick.t + dt
-        if arm_events:
-            self._publish_events(self._arm_name, self._arm_feeder.events(arm_events), t)
-        if wrist_events:
-            self._publish_events(self._wrist_name, self._wrist_feeder.events(wrist_events), t)
-        self._state(arm.q_floats, t)
+        limb = self.limb
+        if not limb.settled:
+            t, dt = tick.t, tick.dt
+            arm_events, wrist_events = limb.step(t, dt)
+            end = t + dt
+            if arm_events:
+                events = self._arm_feeder.events(arm_events, end)
+                self._publish_events(self._arm_name, events, end)
+            if wrist_events:
+                events = self._wrist_feeder.events(wrist_events, end)
+                self._publish_events(self._wrist_name, events, end)
+            self._state(limb.q, end)
+        self._end_tick(limb.settled)
 
 
 class HandModule(_SmsModule):
@@ -227,25 +197,20 @@ class HandModule(_SmsModule):
         chain = hand_chain(avatar, side)
         q0 = np.asarray(avatar.rest_q)[list(avatar.hand_indices(side))]
         self.hand = HandSms(chain, p.hand, q0)
+        self._hands = Hands([self.hand])
         self.feeder = Feeder(self.hand.set_targets)
 
     def topics(self) -> tuple[str, ...]:
         return (topics.target(f"{self.side}-hand"),)
 
     async def on_message(self, topic: str, message: Any) -> None:
-        self._wake()
         self._take(message, {f"{self.side}-hand": self.feeder})
 
     async def on_tick(self, tick: Tick) -> None:
-        self._wake()
-        if self.hand.settled:
-            self.hand.rest(tick.dt)
-        else:
-            events = self.hand.step(tick.dt)
-            t = tick.t + tick.dt
-            self._publish_events(self.state_chain, self.feeder.events(events), t)
-            self._state(self.hand.q.tolist(), t)
+        if not self.hand.settled:
+            t, dt = tick.t, tick.dt
+            (events,) = self._hands.step(t, dt)
+            end = t + dt
+            self._publish_events(self.state_chain, self.feeder.events(events, end), end)
+            self._state(self.hand.q.tolist(), end)
         self._end_tick(self.hand.settled)
-
-    def _rest(self, dt: float) -> None:
-        self.hand.rest(dt)

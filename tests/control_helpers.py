@@ -9,8 +9,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from reactive_gest.avatar import load_avatar
-from reactive_gest.control.arm import ArmSms
-from reactive_gest.control.law_runs import HOME
+from reactive_gest.control.law_runs import HOME, ArmAlone
 from reactive_gest.control.targets import PositionTarget, SmsEvent
 
 Array = NDArray[np.float64]
@@ -20,9 +19,9 @@ def right_arm():  # type: ignore[no-untyped-def]
     return load_avatar().arm("right")
 
 
-def home_arm() -> ArmSms:
+def home_arm() -> ArmAlone:
     """The right arm SMS at rest at HOME."""
-    sms = ArmSms(right_arm(), q0=np.array(HOME))
+    sms = ArmAlone(right_arm(), q0=np.array(HOME))
     for _ in range(30):
         sms.step(0.01)
     return sms
@@ -51,13 +50,13 @@ class Trace:
         return np.asarray(np.linalg.norm(np.gradient(self.palm, self.t, axis=0), axis=1))
 
 
-def trace(sms: ArmSms, seconds: float, dt: float = 0.01) -> Trace:
+def trace(sms: ArmAlone, seconds: float, dt: float = 0.01) -> Trace:
     """Step the arm SMS for `seconds`, sampling after every step."""
-    ts, xs, qs, ev = [sms.t], [sms.state.palm], [sms.q], []
+    ts, xs, qs, ev = [sms.t], [sms.palm], [sms.q], []
     for _ in range(round(seconds / dt)):
         ev.extend(sms.step(dt))
         ts.append(sms.t)
-        xs.append(sms.state.palm)
+        xs.append(sms.palm)
         qs.append(sms.q)
     return Trace(np.array(ts), np.array(xs), np.array(qs), ev)
 

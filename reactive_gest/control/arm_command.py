@@ -1,9 +1,10 @@
 """The arm SMS's command for one step, in plain floats.
 
 The arm drives 4 joints against a 3-row task: at that size numpy's per-call cost is most
-of the time, so the chain of small products of `ArmSms.step_with` is written out here.
-Same mathematics as the docstring of `arm`: the bell (or the coarticulated pull) on the
-predicted palm, C, the posture pull in the null space, one damped 3x3 solve.
+of the time, so the chain of small products is written out here (the matrix form is in
+`tests/control/test_commands.py`). The mathematics of the docstring of `arm`: the bell (or
+the coarticulated pull) on the predicted palm, C, the posture pull in the null space, one
+damped 3x3 solve.
 """
 
 from __future__ import annotations

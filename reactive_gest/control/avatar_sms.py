@@ -1,10 +1,9 @@
 """The whole upper body's control loops: two arms, two wrists, two hands (ten fingers).
 
-`AvatarSms` steps every SMS of the avatar on one clock, sharing each arm's forward
-kinematics between its arm SMS and its wrist SMS (one FK and one Jacobian per arm per
-step, in plain floats) and stepping both hands' filters as one state (`HandPair`). It is
-what the laws experiments and the benchmark drive; the runtime runs the per-chain classes
-as separate tasks instead.
+`AvatarSms` steps every SMS of the avatar on one clock: each arm as a `Limb` (its arm and
+wrist loops on one forward kinematics), both hands as one `Hands`. It is what the laws
+experiments and the benchmark drive; the runtime steps the same `Limb` and `Hands` in a
+task per arm and per hand instead.
 
 Chains are named as in the score: `left-arm`, `right-arm`, `left-wrist`,
 `right-wrist`, `left-hand`, `right-hand`.
@@ -19,14 +18,13 @@ from typing import Any, Literal, Protocol, TypeAlias, TypeVar
 import numpy as np
 import numpy.typing as npt
 
-from .arm import ArmSms
-from .chain import ArmLike, HandChain, Mimic, kinematics_floats_of
+from .chain import HandChain, Mimic
 from .errors import ControlError
-from .hand import HandPair, HandSms
+from .hand import Hands, HandSms
+from .limb import Limb
 from .params import ArmParams, HandParams, WristParams
 from .rotation import DirectionOf
 from .targets import ConfigurationTarget, OrientationTarget, PositionTarget, SmsEvent
-from .wrist import WristSms
 
 Array = npt.NDArray[np.float64]
 Side: TypeAlias = Literal["left", "right"]
@@ -84,7 +82,8 @@ class AvatarParams:
 
 
 class AvatarSms:
-    """Every SMS of the avatar, stepped together; `q` is the avatar's full joint vector."""
+    """Every SMS of the avatar, stepped together on its own clock; `q` is the avatar's
+    full joint vector."""
 
     def __init__(
         self,
@@ -95,29 +94,22 @@ class AvatarSms:
         q0: Array | None = None,
     ) -> None:
         p = params or AvatarParams()
-        self._avatar = avatar
         q = np.array(avatar.rest_q if q0 is None else q0, dtype=np.float64)
         if q.shape != (len(avatar.joint_names),):
             raise ControlError(f"avatar posture must hold {len(avatar.joint_names)} angles")
         self._q = q
         self._arm_idx = {s: np.array(avatar.arm_indices(s)) for s in SIDES}
         self._hand_idx = {s: np.array(avatar.hand_indices(s)) for s in SIDES}
-        self._chains: dict[Side, ArmLike] = {s: avatar.arm(s) for s in SIDES}
-        self.arms = {s: ArmSms(self._chains[s], p.arm, q[self._arm_idx[s]]) for s in SIDES}
-        self.wrists = {
-            s: WristSms(self._chains[s], palm_normal, metacarpus, p.wrist, q[self._arm_idx[s]])
+        self.limbs = {
+            s: Limb(avatar.arm(s), palm_normal, metacarpus, p.arm, p.wrist, q[self._arm_idx[s]])
             for s in SIDES
         }
         self.hands = {
             s: HandSms(hand_chain(avatar, s), p.hand, q[self._hand_idx[s]]) for s in SIDES
         }
-        self._hand_pair = HandPair(self.hands["left"], self.hands["right"])
-        #: per side, what a step works through: looked up once, not at every step
-        self._loops = [
-            (self.arms[s], self.wrists[s], kinematics_floats_of(self._chains[s]),
-             (f"{s}-arm", f"{s}-wrist", f"{s}-hand"))
-            for s in SIDES
-        ]  # fmt: skip
+        self._hands = Hands([self.hands[s] for s in SIDES])
+        #: per side, in the order of SIDES: the limb and its chains' names
+        self._sides = [(self.limbs[s], (f"{s}-arm", f"{s}-wrist", f"{s}-hand")) for s in SIDES]
         self._t = 0.0
 
     @property
@@ -128,49 +120,44 @@ class AvatarSms:
     def q(self) -> Array:
         """The avatar's joint vector (in `avatar.joint_names` order) after the last step."""
         for s in SIDES:
-            self._q[self._arm_idx[s]] = self.arms[s].q
+            self._q[self._arm_idx[s]] = self.limbs[s].q
             self._q[self._hand_idx[s]] = self.hands[s].q
         return self._q.copy()
 
     @property
     def idle(self) -> bool:
-        arms = all(a.idle for a in self.arms.values())
-        wrists = all(w.idle for w in self.wrists.values())
-        return arms and wrists and all(h.idle for h in self.hands.values())
+        limbs = all(limb.idle for limb in self.limbs.values())
+        return limbs and all(h.idle for h in self.hands.values())
 
     def set_targets(self, chain: str, targets: Sequence[Target], coarticulated: bool) -> None:
-        """Give chain `left-arm` ... `right-hand` a new target sequence."""
+        """Give chain `left-arm` ... `right-hand` a new target sequence, now."""
         side, _, kind = chain.partition("-")
         if side not in SIDES or kind not in ("arm", "wrist", "hand"):
             raise ControlError(f"unknown chain {chain!r} (left|right-arm|wrist|hand)")
         s: Side = "left" if side == "left" else "right"
+        t = self._t
         if kind == "arm":
-            self.arms[s].set_targets(
-                [_as(PositionTarget, t, chain) for t in targets], coarticulated
-            )
+            arm = [_as(PositionTarget, target, chain) for target in targets]
+            self.limbs[s].set_arm_targets(arm, coarticulated, t)
         elif kind == "wrist":
-            wrist = [_as(OrientationTarget, t, chain) for t in targets]
-            self.wrists[s].set_targets(wrist, coarticulated, self.arms[s].q)
+            wrist = [_as(OrientationTarget, target, chain) for target in targets]
+            self.limbs[s].set_wrist_targets(wrist, coarticulated, t)
         else:
-            hand = [_as(ConfigurationTarget, t, chain) for t in targets]
-            self.hands[s].set_targets(hand, coarticulated)
+            hand = [_as(ConfigurationTarget, target, chain) for target in targets]
+            self.hands[s].set_targets(hand, coarticulated, t)
 
     def step(self, dt: float) -> list[tuple[str, SmsEvent]]:
         """Advance every loop by dt; the events of this step, tagged with their chain."""
+        t = self._t
         out: list[tuple[str, SmsEvent]] = []
-        hand_events = self._hand_pair.step(dt)  # (left, right), as SIDES
-        for (arm, wrist, kinematics, names), hand in zip(self._loops, hand_events, strict=True):
-            arm.set_wrist_floats(wrist.q_floats)
-            q = arm.q_floats
-            x, rotation, jp, jw = kinematics(q)
-            wrist.set_arm_floats(q)
-            events = arm.step_floats(dt, x, jp)
-            if events:
-                out.extend((names[0], e) for e in events)
-            events = wrist.step_floats(dt, rotation, jw)
-            arm.set_wrist_floats(wrist.q_floats)  # the sides are independent: set here
-            if events:
-                out.extend((names[1], e) for e in events)
+        hand_events = self._hands.step(t, dt)  # in the order of SIDES
+        for (limb, names), hand in zip(self._sides, hand_events, strict=True):
+            arm, wrist = limb.step(t, dt)
+            # most steps have no event: no generator made for nothing
+            if arm:
+                out.extend((names[0], e) for e in arm)
+            if wrist:
+                out.extend((names[1], e) for e in wrist)
             if hand:
                 out.extend((names[2], e) for e in hand)
         self._t += dt

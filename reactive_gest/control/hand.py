@@ -1,6 +1,6 @@
-"""The finger SMS of one hand: configuration targets under direct control.
+"""The finger SMS: configuration targets under direct control.
 
-The paper's five finger chains, stepped together as one array of 20 angles (finger-major:
+The paper's five finger chains of a hand, as one vector of 20 angles (finger-major:
 thumb, index, middle, ring, little; 4 joints each). There is no Jacobian (section 5.2:
 "a direct control"): the error is in joint space. Each finger is its own loop with its
 own bell movement, planned from its own largest angle change, so a finger that barely
@@ -8,12 +8,17 @@ moves does so slowly and all of them arrive together only if their changes match
 coupling theta3 = 2/3 theta2 is held at every step: the mimic joints are not driven but
 set from their source joint.
 
+`HandSms` is one hand's loop: its targets, its fingers' movements and its command.
+`Hands` steps one or more of them as one (3, 20 k) filter state: the filter, the bound
+on the command, the limits and the coupling run once on all of them (numpy's per-call
+cost is most of a step's time at this size), each hand's state a view of the shared one.
+
 A configuration target is reached when every angle is within `accuracy` of its goal.
-`HandPair` steps two hands as one (3, 40) filter state, with the same result.
 """
 
 from __future__ import annotations
 
+import itertools
 import operator
 from collections.abc import Sequence
 
@@ -23,179 +28,126 @@ import numpy.typing as npt
 from .bell import Bell, Movement
 from .chain import HandChain
 from .errors import ControlError
-from .filter import JointFilter, TrackStep
+from .filter import Filter, JointLimits
 from .params import HandParams
-from .sequence import BlendPair, Leg, Sequencer
+from .sequence import Blends, Leg, Sequencer
 from .settle import came_to_rest
 from .targets import ConfigurationTarget, SmsEvent
 
 Array = npt.NDArray[np.float64]
 FINGERS = 5
+JOINTS = 20
 
 
 class HandSms:
-    """Drives the 20 finger angles of one hand through configuration targets."""
+    """The loop of one hand's 20 finger angles; stepped by a `Hands`."""
 
     def __init__(
         self, chain: HandChain, params: HandParams | None = None, q0: Array | None = None
     ) -> None:
-        self._chain = chain
-        self._p = params or HandParams()
+        self.chain = chain
+        self.params = params or HandParams()
         q = np.array(chain.rest if q0 is None else q0, dtype=np.float64)
-        if q.shape != (20,) or not np.all(np.isfinite(q)):
+        if q.shape != (JOINTS,) or not np.all(np.isfinite(q)):
             raise ControlError(f"hand start angles must be 20 finite numbers, got {q}")
         q = np.clip(q, chain.lower, chain.upper)
         chain.couple(q)
-        self._filter = JointFilter(q, self._p.loop.omega)
-        self._driven = np.ones(20, dtype=bool)
+        #: the filter state [q; v; a] (3, 20): a view of its `Hands`' shared state
+        self.x: Array = np.zeros((3, JOINTS))
+        self.x[0] = q
+        driven = np.ones(JOINTS, dtype=bool)
         for m in chain.mimic:
-            self._driven[m.joint] = False
+            driven[m.joint] = False
+        #: the limits a step holds: the mimic joints' are infinite (their state is set
+        #: from their source's after the step, whatever a clamp did to it)
+        self.free_lower: list[float] = np.where(driven, chain.lower, -np.inf).tolist()
+        self.free_upper: list[float] = np.where(driven, chain.upper, np.inf).tolist()
         self._dst = np.array([m.joint for m in chain.mimic], dtype=np.intp)
-        self._src = np.array([m.source for m in chain.mimic], dtype=np.intp)
-        self._mult = np.array([m.multiplier for m in chain.mimic], dtype=np.float64)
         self._off = np.array([m.offset for m in chain.mimic], dtype=np.float64)
-        self._has_off = bool(np.any(self._off != 0.0))
-        # the coupling as one product x @ P: identity on the driven joints, a mimic joint's
-        # column picks its source times the multiplier (exact: the other terms are zeros)
-        self._couple_matrix = np.eye(20)
+        self.has_offsets = bool(np.any(self._off != 0.0))
+        #: the coupling as one product x @ P: identity on the driven joints, a mimic
+        #: joint's column picks its source times the multiplier (exact: the other terms
+        #: are zeros); the offsets are added after it
+        self.coupling = np.eye(JOINTS)
         for m in chain.mimic:
-            self._couple_matrix[:, m.joint] = 0.0
-            self._couple_matrix[m.source, m.joint] = m.multiplier
-        loop = self._p.loop
-        limits = free_limits(chain.lower, chain.upper, self._driven)
-        self._tracker = TrackStep(
-            loop.omega, loop.lead, loop.track_gain, loop.max_speed, self._couple_matrix, limits
-        )
-        self._bell = Bell(loop.bell)
-        self._seq = Sequencer(self._bell, loop.sequence)
+            self.coupling[:, m.joint] = 0.0
+            self.coupling[m.source, m.joint] = m.multiplier
+        self._bell = Bell(self.params.loop.bell)
+        self.sequencer = Sequencer(self._bell, self.params.loop.sequence)
         self._serial = -1
         self._fingers: list[Movement] = []
-        self._t = 0.0
-        self._seq.load(np.zeros((0, 20)), [], [], False, q, self._dist, 0.0)
-        self._still = False
+        self.sequencer.load(np.zeros((0, JOINTS)), [], [], False, q, self._dist, 0.0)
+        self.still = False
 
     @property
     def q(self) -> Array:
-        """The 20 finger angles (rad)."""
-        return self._filter.q.copy()
+        """The 20 finger angles (rad), a copy."""
+        out: Array = self.x[0].copy()
+        return out
 
     @property
     def idle(self) -> bool:
-        return self._seq.done
+        return self.sequencer.done
 
     @property
     def settled(self) -> bool:
         """Idle, and the last step ended at rest (`settle`): further steps would move
         it by next to nothing, until new targets come."""
-        return self._still and self._seq.done
+        return self.still and self.sequencer.done
 
-    def rest(self, dt: float) -> None:
-        """Advance the clock by dt without stepping (while `settled`: a step would move
-        nothing that matters)."""
-        self._t += dt
-
-    @property
-    def t(self) -> float:
-        return self._t
-
-    def set_targets(self, targets: Sequence[ConfigurationTarget], coarticulated: bool) -> None:
-        """Take a new sequence of hand configurations now, from the current angles."""
+    def set_targets(
+        self, targets: Sequence[ConfigurationTarget], coarticulated: bool, t: float
+    ) -> None:
+        """Take a new sequence of hand configurations at time t, from the current angles."""
         goals = []
         for k, target in enumerate(targets):
             if not isinstance(target, ConfigurationTarget):
                 kind = type(target).__name__
                 raise ControlError(f"hand target {k} is a {kind}, not a configuration")
             g = np.array(target.angles, dtype=np.float64)
-            g = np.clip(g, self._chain.lower, self._chain.upper)
-            self._chain.couple(g)
+            g = np.clip(g, self.chain.lower, self.chain.upper)
+            self.chain.couple(g)
             goals.append(g)
-        self._seq.load(
-            np.array(goals).reshape(-1, 20),
-            [t.accuracy for t in targets],
-            [t.window for t in targets],
+        self.sequencer.load(
+            np.array(goals).reshape(-1, JOINTS),
+            [target.accuracy for target in targets],
+            [target.window for target in targets],
             coarticulated,
-            self._filter.q,
+            self.x[0],
             self._dist,
-            self._t,
+            t,
         )
-        self._still = False
+        self.still = False
 
-    def step(self, dt: float) -> list[SmsEvent]:
-        """Advance every finger by dt; report what happened at the state it started from."""
-        before = self._filter.x.tolist() if self._seq.done else None
-        events, leg = self._leg(self._tracker.goal_parts[0])
-        if leg.movement is not None or not self._track(leg.goal, dt):
-            self._step_general(leg, dt)
-        self._still = before is not None and came_to_rest(before, self._filter.x.tolist())
-        self._t += dt
-        return events
+    def update(self, t: float) -> list[SmsEvent]:
+        """The events of the state at time t (the sequence moves on)."""
+        return self.sequencer.update(t, self._dist)
 
-    # -- internals ------------------------------------------------------------------
-    def _track(self, goal: Array, dt: float) -> bool:
-        """The step towards a coarticulated blend in one product (`TrackStep`); False, the
-        state untouched, when a bound or a limit acts there."""
-        x = self._tracker.step(self._filter.x, (goal,), dt)
-        if x is None:
-            return False
-        self._filter.x = x
-        if self._has_off:
-            self._couple_offsets()
-        return True
-
-    def _step_general(self, leg: Leg, dt: float) -> None:
-        """Command, filter, limits and coupling, one operation each."""
-        loop = self._p.loop
-        x = self._filter.x
-        qd = self._velocity(leg, (leg.goal - x[0]) - loop.lead * x[1])
-        # the mimic joints' commands do not matter: each joint's filter is its own, and
-        # `_couple` overwrites the mimic joints' whole state after the step
-        np.maximum(qd, -loop.max_speed, out=qd)
-        np.minimum(qd, loop.max_speed, out=qd)
-        f = self._filter
-        f.step(qd, dt)
-        f.clamp(self._chain.lower, self._chain.upper)
-        self._couple()
-
-    def _leg(self, out: Array) -> tuple[list[SmsEvent], Leg]:
-        """This step's events and leg; a blend is written into `out` (the tracking step's
-        goal buffer)."""
-        events = self._seq.update(self._t, self._dist)
-        return events, self._seq.leg(self._t, out)
-
-    def _velocity(self, leg: Leg, ep: Array) -> Array:
-        """The command for the predicted error `ep` (goal - q - lead v)."""
+    def command(self, leg: Leg, ep: Array) -> Array:
+        """The joint-velocity command (20) for the predicted error `ep` (goal - q - lead v):
+        each finger's bell on its largest error, or tracking the coarticulated blend."""
         if leg.movement is None:
-            out: Array = self._p.loop.track_gain * ep
+            out: Array = self.params.loop.track_gain * ep
             return out
         if leg.serial != self._serial:
-            self._plan(leg.goal, leg.movement.accuracy, leg.serial)
-        return self._bell_command(ep)
-
-    def _plan(self, goal: Array, accuracy: float, serial: int) -> None:
-        change = np.abs(goal - self._filter.q).reshape(FINGERS, 4).max(axis=1)
-        self._fingers = [self._bell.plan(float(c), accuracy) for c in change]
-        self._serial = serial
-
-    def _bell_command(self, ep: Array) -> Array:
+            change = np.abs(leg.goal - self.x[0]).reshape(FINGERS, 4).max(axis=1)
+            self._fingers = [self._bell.plan(float(c), leg.movement.accuracy) for c in change]
+            self._serial = leg.serial
         per = ep.reshape(FINGERS, 4)
         speed = self._bell.speed
         scale = [
             speed(m, d) / d if d > 1e-12 else 0.0
             for m, d in zip(self._fingers, _row_max(np.abs(per)), strict=True)
         ]
-        out: Array = (per * np.array(scale)[:, None]).reshape(20)
-        return out
+        bell: Array = (per * np.array(scale)[:, None]).reshape(JOINTS)
+        return bell
 
-    def _couple(self) -> None:
-        self._filter.x = self._filter.x.dot(self._couple_matrix)
-        if self._has_off:
-            self._couple_offsets()
-
-    def _couple_offsets(self) -> None:
-        self._filter.x[0, self._dst] += self._off
+    def add_offsets(self) -> None:
+        """The mimic joints' offsets, in place on the state (after the coupling product)."""
+        self.x[0, self._dst] += self._off
 
     def _dist(self, goal: list[float]) -> float:
-        q: list[float] = self._filter.x[0].tolist()
+        q: list[float] = self.x[0].tolist()
         far: float = max(map(abs, map(operator.sub, goal, q)))
         return far
 
@@ -207,94 +159,169 @@ def _row_max(a: Array) -> list[float]:
     return out
 
 
-def free_limits(lower: Array, upper: Array, driven: Array) -> tuple[list[float], list[float]]:
-    """The joint limits as floats, infinite for the mimic joints: their state is set from
-    their source's after the step, whatever a clamp did to it."""
-    lo = np.where(driven, lower, -np.inf).tolist()
-    hi = np.where(driven, upper, np.inf).tolist()
-    return lo, hi
+class Hands:
+    """One or more `HandSms` stepped as one filter state (3, 20 k)."""
 
-
-class HandPair:
-    """Both hands stepped as one (3, 40) filter state: the same arithmetic as two `step`s
-    (each hand's own sequence and command), with the filter, the bound on the command, the
-    limits and the coupling run once on both, which halves numpy's per-call cost of it.
-
-    Each hand's filter state is left as a view of the shared one, so the hands stay usable
-    on their own (`q`, `set_targets`, even `step`: the pair then gathers them again)."""
-
-    def __init__(self, left: HandSms, right: HandSms) -> None:
-        self._hands = (left, right)
-        loop = left._p.loop
-        if loop != right._p.loop:
-            raise ControlError("a hand pair needs the same loop parameters for both hands")
+    def __init__(self, hands: Sequence[HandSms]) -> None:
+        if not hands:
+            raise ControlError("a group of hands needs at least one hand")
+        loop = hands[0].params.loop
+        if any(h.params.loop != loop for h in hands):
+            raise ControlError("hands stepped together need the same loop parameters")
+        self.hands = tuple(hands)
         self._top, self._lead, self._gain = loop.max_speed, loop.lead, loop.track_gain
-        self._filter = JointFilter(np.concatenate((left._filter.q, right._filter.q)), loop.omega)
-        chains = (left._chain, right._chain)
-        self._lower = np.concatenate([c.lower for c in chains])
-        self._upper = np.concatenate([c.upper for c in chains])
-        self._couple = np.zeros((40, 40))
-        self._couple[:20, :20] = left._couple_matrix
-        self._couple[20:, 20:] = right._couple_matrix
-        self._offsets = left._has_off or right._has_off
-        self._views: tuple[Array, Array] | None = None
-        limits = [free_limits(h._chain.lower, h._chain.upper, h._driven) for h in self._hands]
+        self._filter = Filter(loop.omega)
+        self._x: Array = np.concatenate([h.x for h in hands], axis=1)
+        self._limits = JointLimits(
+            np.concatenate([h.chain.lower for h in hands]),
+            np.concatenate([h.chain.upper for h in hands]),
+        )
+        n = JOINTS * len(hands)
+        self._coupling = np.zeros((n, n))
+        for k, h in enumerate(hands):
+            self._coupling[JOINTS * k : JOINTS * (k + 1), JOINTS * k : JOINTS * (k + 1)] = (
+                h.coupling
+            )
+        self._offsets = any(h.has_offsets for h in hands)
+        self._columns = [slice(JOINTS * k, JOINTS * (k + 1)) for k in range(len(hands))]
         self._tracker = TrackStep(
-            loop.omega, loop.lead, loop.track_gain, loop.max_speed, self._couple,
-            (limits[0][0] + limits[1][0], limits[0][1] + limits[1][1]), (20, 20),
+            self._filter, loop.lead, loop.track_gain, loop.max_speed, self._coupling,
+            JointLimits(
+                np.array([v for h in hands for v in h.free_lower]),
+                np.array([v for h in hands for v in h.free_upper]),
+            ),
+            [JOINTS] * len(hands),
         )  # fmt: skip
-        left_part, right_part = self._tracker.goal_parts
-        self._blends = BlendPair(
-            left._seq, right._seq, self._tracker.goal_row, (left_part, right_part)
+        self._blends = Blends(
+            [h.sequencer for h in hands], self._tracker.goal_row, self._tracker.goal_parts
         )
+        self._share()
 
-    def step(self, dt: float) -> tuple[list[SmsEvent], list[SmsEvent]]:
-        """Advance both hands by dt; each hand's events, as its own `step` gives them."""
-        left, right = self._hands
-        # written out, not a comprehension (a call per step)
-        before = (
-            left._filter.x.tolist() if left._seq.done else None,
-            right._filter.x.tolist() if right._seq.done else None,
-        )
-        events_left = left._seq.update(left._t, left._dist)
-        events_right = right._seq.update(right._t, right._dist)
-        leg_left, leg_right = self._blends.legs(left._t, right._t)
-        f = self._filter
-        views = self._views
-        if views is None or left._filter.x is not views[0] or right._filter.x is not views[1]:
-            f.x = np.concatenate((left._filter.x, right._filter.x), axis=1)  # stepped alone
-        tracked = None
-        if leg_left.movement is None and leg_right.movement is None:
-            tracked = self._tracker.step(f.x, (leg_left.goal, leg_right.goal), dt)
-        if tracked is None:
-            goal = np.concatenate((leg_left.goal, leg_right.goal))
-            self._step_general(goal, leg_left, leg_right, dt)
-        else:
-            f.x = tracked
-        x = f.x
-        self._views = left._filter.x, right._filter.x = x[:, :20], x[:, 20:]
-        if self._offsets:  # in place, on the shared state
-            left._couple_offsets()
-            right._couple_offsets()
-        for hand, rows in zip(self._hands, before, strict=True):
-            hand._still = rows is not None and came_to_rest(rows, hand._filter.x.tolist())
-            hand._t += dt
-        return events_left, events_right
+    def step(self, t: float, dt: float) -> list[list[SmsEvent]]:
+        """Advance every hand from t to t + dt; each hand's events, in order."""
+        hands = self.hands
+        before, events = [], []
+        for hand in hands:  # loops, not comprehensions: this runs every step
+            before.append(hand.x.tolist() if hand.sequencer.done else None)
+            events.append(hand.update(t))
+        legs = self._blends.legs(t)
+        tracking, goals = True, []
+        for leg in legs:
+            tracking = tracking and leg.movement is None
+            goals.append(leg.goal)
+        tracked = self._tracker.step(self._x, goals, dt) if tracking else None
+        self._x = self._general_step(legs, tracking, dt) if tracked is None else tracked
+        self._share()
+        for hand, rows in zip(hands, before, strict=True):
+            if self._offsets:
+                hand.add_offsets()
+            hand.still = rows is not None and came_to_rest(rows, hand.x.tolist())
+        return events
 
-    def _step_general(self, goal: Array, leg_left: Leg, leg_right: Leg, dt: float) -> None:
-        """Each hand's command, then the filter, limits and coupling once on both."""
-        left, right = self._hands
-        f = self._filter
-        x = f.x
+    def _share(self) -> None:
+        """Each hand's state, a view of the shared one."""
+        x = self._x
+        for hand, columns in zip(self.hands, self._columns, strict=True):
+            hand.x = x[:, columns]
+
+    def _general_step(self, legs: Sequence[Leg], tracking: bool, dt: float) -> Array:
+        """Each hand's command (`tracking`: every leg tracks its blend), then the filter,
+        limits and coupling once on all."""
+        x = self._x
+        goal = legs[0].goal if len(legs) == 1 else np.concatenate([leg.goal for leg in legs])
         ep = (goal - x[0]) - self._lead * x[1]
-        if leg_left.movement is None and leg_right.movement is None:
+        if tracking:
             qd = self._gain * ep
         else:
             qd = np.concatenate(
-                (left._velocity(leg_left, ep[:20]), right._velocity(leg_right, ep[20:]))
+                [
+                    h.command(leg, ep[JOINTS * k : JOINTS * (k + 1)])
+                    for k, (h, leg) in enumerate(zip(self.hands, legs, strict=True))
+                ]
             )
+        # the mimic joints' commands do not matter: each joint's filter is its own, and
+        # the coupling overwrites the mimic joints' whole state after the step
         np.maximum(qd, -self._top, out=qd)
         np.minimum(qd, self._top, out=qd)
-        f.step(qd, dt)
-        f.clamp(self._lower, self._upper)
-        f.x = f.x.dot(self._couple)
+        x = self._filter.step_array(x, qd, dt)
+        self._limits.clamp(x)
+        out: Array = x.dot(self._coupling)
+        return out
+
+
+class TrackStep:
+    """The step towards a tracked goal in two small products: `Hands`' usual step.
+
+    The tracking command u = gain ((goal - q) - lead v) and L's update x' = M x + b u are
+    linear in each joint's state and goal with the same coefficients for every joint, so
+    the next state and u are y = K [q; v; a; goal], K = [[M + b c, g b]; [c, g]] (4 x 4,
+    c = (-g, -g lead, 0)) acting on (4, n) columns; the coupling is then the product by P
+    (n, n). It only holds while neither the bound on the command nor a joint limit acts:
+    `step` then gives None and the caller takes the general step (command, filter, clamp,
+    coupling), whose result it is.
+    """
+
+    __slots__ = (
+        "_dt", "_filter", "_gain", "_k", "_lead", "_limits", "_p", "_top", "_z", "goal_parts",
+        "goal_row",
+    )  # fmt: skip
+
+    def __init__(
+        self,
+        filter_: Filter,
+        lead: float,
+        gain: float,
+        top: float,
+        couple: Array,
+        limits: JointLimits,
+        parts: Sequence[int],
+    ) -> None:
+        """`couple`: the (n, n) coupling P; `limits`: the joints' bounds, the mimic joints'
+        infinite (their state is set from their source's, never clamped); `parts`: the
+        sizes of the consecutive parts of the goal."""
+        self._filter, self._lead, self._gain, self._top = filter_, lead, gain, top
+        self._p = couple
+        self._limits = limits
+        self._dt = -1.0
+        self._k: Array = np.zeros((4, 4))
+        n = couple.shape[0]
+        self._z: Array = np.zeros((4, n))  # [x; goal], filled at each step
+        bounds = np.cumsum([0, *parts]).tolist()
+        if bounds[-1] != n:
+            raise ControlError(f"a tracking step's goal parts must sum to {n} joints")
+        #: the goal row of the product's input, and views of it, one per part: a goal
+        #: computed into its part is not copied
+        self.goal_row: Array = self._z[3]
+        self.goal_parts: tuple[Array, ...] = tuple(
+            self.goal_row[a:b] for a, b in itertools.pairwise(bounds)
+        )
+
+    def _for(self, dt: float) -> None:
+        m, b = self._filter.update(dt)
+        g = self._gain
+        command = np.array(((-g, -g * self._lead, 0.0, g),))
+        state = np.hstack((m, np.zeros((3, 1)))) + b @ command
+        self._k = np.vstack((state, command))
+        self._dt = dt
+
+    def step(self, x: Array, goals: Sequence[Array], dt: float) -> Array | None:
+        """The coupled next state (3, n) from state x (3, n) pulled to the goal (n) whose
+        consecutive parts are `goals` (a part that is its `goal_parts` view is already in
+        place), or None if the command's bound or a joint limit would act."""
+        if dt != self._dt:
+            self._for(dt)
+        z = self._z
+        z[:3] = x
+        for goal, part in zip(goals, self.goal_parts, strict=True):
+            if goal is not part:
+                part[:] = goal
+        y = self._k.dot(z)  # the method: less per-call cost than the operator
+        u = y[3].tolist()
+        if max(u) > self._top or min(u) < -self._top:
+            return None
+        # the driven joints' angles are the same before and after the coupling, and the
+        # mimic joints' bounds are infinite: the uncoupled angles tell
+        if not self._limits.inside(y[0].tolist()):
+            return None
+        out: Array = y[:3].dot(self._p)
+        return out

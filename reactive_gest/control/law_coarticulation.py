@@ -42,7 +42,7 @@ def _targets(home: np.ndarray) -> list[PositionTarget]:
 
 def sequence_run(chain: ArmLike, coarticulated: bool, dt: float = 0.01) -> dict[str, Any]:
     sms = settled_arm(chain)
-    targets = _targets(sms.state.palm)
+    targets = _targets(sms.palm)
     run = run_arm(sms, targets, coarticulated, dt, 10.0, until_idle=0.3)
     first = run.first("reached", 0)
     last = run.first("reached", len(targets) - 1)

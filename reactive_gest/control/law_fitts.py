@@ -46,7 +46,7 @@ def pointing(
 ) -> tuple[Pointing, dict[str, Any]]:
     """One pointing movement; the result and its raw samples."""
     sms = settled_arm(chain, params)
-    start = sms.state.palm
+    start = sms.palm
     goal = start + distance * np.array(direction)
     run = run_arm(sms, [PositionTarget((goal[0], goal[1], goal[2]), accuracy)], False, dt, 2.5)
     t_in = run.first("reached", 0)

@@ -44,7 +44,7 @@ def ellipse_points(centre: np.ndarray, a: float, ratio: float) -> list[PositionT
 
 def ellipse_run(chain: ArmLike, a: float, ratio: float, dt: float = 0.01) -> dict[str, Any]:
     sms = settled_arm(chain)
-    centre = sms.state.palm + np.array((0.0, 0.0, RAISE))
+    centre = sms.palm + np.array((0.0, 0.0, RAISE))
     start = centre + np.array((a, 0.0, 0.0))
     run_arm(sms, [PositionTarget((start[0], start[1], start[2]), 0.005)], False, dt, 2.0, 0.2)
     targets = ellipse_points(centre, a, ratio)

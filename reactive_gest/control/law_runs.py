@@ -8,8 +8,8 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from .arm import ArmSms
-from .chain import ArmLike
+from .arm import ArmSms, start_posture
+from .chain import ORIENTATION_JOINTS, ArmLike, kinematics_floats_of
 from .params import ArmParams
 from .targets import PositionTarget, SmsEvent
 
@@ -37,18 +37,54 @@ class Run:
         return None
 
 
+class ArmAlone:
+    """The arm SMS stepped on its own clock, the forearm and wrist held at their start
+    angles: the arm's experiments, where only the palm centre's loop is under test."""
+
+    def __init__(self, chain: ArmLike, params: ArmParams | None = None, q0: Array | None = None):
+        self.chain = chain
+        self.sms = ArmSms(chain, params, q0)
+        self.wrist: list[float] = start_posture(chain, q0, "arm")[ORIENTATION_JOINTS].tolist()
+        self._kinematics = kinematics_floats_of(chain)
+        self.t = 0.0
+
+    @property
+    def q(self) -> Array:
+        """The seven arm angles."""
+        return np.array(self.sms.q + self.wrist)
+
+    @property
+    def palm(self) -> Array:
+        """The palm centre in the current posture."""
+        return np.asarray(self.chain.fk(self.q).position, dtype=np.float64)
+
+    @property
+    def idle(self) -> bool:
+        return self.sms.idle
+
+    def set_targets(self, targets: Sequence[PositionTarget], coarticulated: bool) -> None:
+        x, _, jp, _ = self._kinematics(self.sms.q + self.wrist)
+        self.sms.set_targets(targets, coarticulated, self.t, x, jp)
+
+    def step(self, dt: float) -> list[SmsEvent]:
+        x, _, jp, _ = self._kinematics(self.sms.q + self.wrist)
+        events = self.sms.step(self.t, dt, x, jp)
+        self.t += dt
+        return events
+
+
 def settled_arm(
     chain: ArmLike, params: ArmParams | None = None, q0: Sequence[float] = HOME
-) -> ArmSms:
+) -> ArmAlone:
     """An arm SMS at rest at posture q0 (no targets, stepped until still)."""
-    sms = ArmSms(chain, params, np.array(q0, dtype=np.float64))
+    sms = ArmAlone(chain, params, np.array(q0, dtype=np.float64))
     for _ in range(100):
         sms.step(0.01)
     return sms
 
 
 def run_arm(
-    sms: ArmSms,
+    sms: ArmAlone,
     targets: Sequence[PositionTarget],
     coarticulated: bool,
     dt: float,
@@ -58,7 +94,7 @@ def run_arm(
     """Give the targets, step for `duration` s (or until idle plus `until_idle` s)."""
     sms.set_targets(targets, coarticulated)
     t0 = sms.t
-    ts, xs, qs = [0.0], [sms.state.palm], [sms.q]
+    ts, xs, qs = [0.0], [sms.palm], [sms.q]
     events: list[SmsEvent] = []
     steps = round(duration / dt)
     idle_at: float | None = None
@@ -66,7 +102,7 @@ def run_arm(
         for e in sms.step(dt):
             events.append(SmsEvent(e.kind, e.index, e.t - t0, e.error))
         ts.append(sms.t - t0)
-        xs.append(sms.state.palm)
+        xs.append(sms.palm)
         qs.append(sms.q)
         if until_idle is not None and sms.idle:
             idle_at = sms.t if idle_at is None else idle_at

@@ -14,8 +14,8 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from .chain import ArmLike, HandChain
-from .hand import HandSms
+from .chain import ArmLike, HandChain, kinematics_floats_of
+from .hand import Hands, HandSms
 from .law_measures import fitts_index, line_fit
 from .law_runs import HOME
 from .targets import ConfigurationTarget, OrientationTarget
@@ -47,18 +47,21 @@ def orientation_time(
 ) -> float | None:
     """Time for the wrist SMS to turn the hand by `angle` about its metacarpus, or None."""
     q = np.array(HOME, dtype=np.float64)
+    kinematics = kinematics_floats_of(chain)
     rot = np.asarray(chain.fk(q).rotation)
     palm, meta = palm_normal(rot), metacarpus(rot)
     # supination side has the larger range from HOME's forearm angle: try it first
     for sign in (-1.0, 1.0):
         target = _rotate(palm, meta, sign * angle)
         sms = WristSms(chain, palm_normal, metacarpus, q0=q)
+        arm = q[0:4].tolist()  # held still: only the wrist's loop is under test
         sms.set_targets(
-            [OrientationTarget(tuple(target), tuple(meta), "absolute", accuracy)], False
+            [OrientationTarget(tuple(target), tuple(meta), "absolute", accuracy)], False, 0.0, arm
         )
         t = 0.0
         while t < MAX_TIME:
-            for e in sms.step(dt, q):
+            _, rotation, _, jw = kinematics(arm + sms.q)
+            for e in sms.step(t, dt, arm, rotation, jw):
                 if e.kind == "reached":
                     return e.t
                 if e.kind == "unreachable":
@@ -77,10 +80,11 @@ def configuration_time(
             goal[4 * f + k] = min(goal[4 * f + k] + change, hand.upper[4 * f + k])
     hand.couple(goal)
     sms = HandSms(hand)
-    sms.set_targets([ConfigurationTarget(tuple(goal.tolist()), accuracy)], False)
+    sms.set_targets([ConfigurationTarget(tuple(goal.tolist()), accuracy)], False, 0.0)
+    stepper = Hands([sms])
     t = 0.0
     while t < MAX_TIME:
-        for e in sms.step(dt):
+        for e in stepper.step(t, dt)[0]:
             return e.t if e.kind == "reached" else None
         t += dt
     return None

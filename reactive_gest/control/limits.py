@@ -3,7 +3,7 @@
 A joint far from its limits has weight 1; within `margin` of a limit, and only when the
 descent direction pushes it towards that limit, its weight falls smoothly to 0, so the
 other joints take over the task instead of the loop grinding into the stop. The filter's
-state is also clipped at the limits (`JointFilter.clamp`), so no step ever exceeds them.
+state is also clipped at the limits (`filter`), so no step ever exceeds them.
 """
 
 from __future__ import annotations

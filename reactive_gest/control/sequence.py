@@ -20,8 +20,9 @@ from __future__ import annotations
 
 import bisect
 import dataclasses
+import itertools
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -392,39 +393,43 @@ class Sequencer:
         return t - self._t_best > self._p.stall_time or elapsed > self._give_up
 
 
-class BlendPair:
-    """Two sequencers' blends summed in one product into `row`, whose consecutive parts
-    `parts` (views of it) are their goals.
+class Blends:
+    """Several sequencers' blends summed in one product into `row`, whose consecutive
+    parts `parts` (views of it) are their goals.
 
-    Stacked, each sequencer's near rows in its own columns (zeros in the other's), the two
+    Stacked, each sequencer's near rows in its own columns (zeros in the others'), the
     weighted sums are one product by the joined weights: one array and one `dot` per step
-    instead of two of each (numpy's per-call cost rules at this size). The zeros add
-    nothing but may change the order of the sums: the same goals to rounding. Where either
-    goal is not a plain blend, each sequencer's own `leg` writes it into its part."""
+    instead of one of each per sequencer (numpy's per-call cost rules at this size). The
+    zeros add nothing but may change the order of the sums: the same goals to rounding.
+    Where a goal is not a plain blend (or there is one sequencer), each sequencer's own
+    `leg` writes it into its part."""
 
-    def __init__(self, first: Sequencer, second: Sequencer, row: Array, parts: tuple[Array, Array]):
-        self._seqs = (first, second)
+    def __init__(self, sequencers: Sequence[Sequencer], row: Array, parts: Sequence[Array]):
+        self._seqs = tuple(sequencers)
         self._row = row
-        self._parts = parts
-        split = len(parts[0])
-        self._cols = (slice(0, split), slice(split, len(row)))
-        self._block: Array = np.zeros((4 * _REACH, len(row)))
-        self._rows: list[Array | None] = [None, None]
+        self._parts = tuple(parts)
+        bounds = [0, *itertools.accumulate(len(part) for part in parts)]
+        self._cols = [slice(a, b) for a, b in itertools.pairwise(bounds)]
+        self._block: Array = np.zeros((2 * _REACH * len(parts), len(row)))
+        self._rows: list[Array | None] = [None] * len(parts)
 
-    def legs(self, t_first: float, t_second: float) -> tuple[Leg, Leg]:
-        """Both sequencers' legs, each at its own time (their `update` already run)."""
-        first, second = self._seqs
-        a = first.plain_blend(t_first)
-        b = second.plain_blend(t_second)
-        if a is None or b is None:
-            left, right = self._parts
-            return first.leg(t_first, left), second.leg(t_second, right)
-        self._fill(0, first.near_points)
-        self._fill(1, second.near_points)
-        pad = 2 * _REACH
-        weights = np.array(a + [0.0] * (pad - len(a)) + b + [0.0] * (pad - len(b)))
-        weights.dot(self._block, self._row)
-        return first.blended_leg(self._parts[0]), second.blended_leg(self._parts[1])
+    def legs(self, t: float) -> list[Leg]:
+        """Every sequencer's leg at time t (their `update` already run)."""
+        seqs, parts = self._seqs, self._parts
+        if len(seqs) > 1:
+            pad = 2 * _REACH
+            joined: list[float] = []
+            for k, seq in enumerate(seqs):
+                weights = seq.plain_blend(t)
+                if weights is None:
+                    break
+                self._fill(k, seq.near_points)
+                joined += weights
+                joined += [0.0] * (pad - len(weights))
+            else:
+                np.array(joined).dot(self._block, self._row)
+                return [seq.blended_leg(part) for seq, part in zip(seqs, parts, strict=True)]
+        return [seq.leg(t, part) for seq, part in zip(seqs, parts, strict=True)]
 
     def _fill(self, k: int, rows: Array) -> None:
         """Sequencer k's near rows into its block (once per target: they change then)."""

@@ -1,8 +1,9 @@
 """The loops' fast paths give the same numbers as the plain ones they stand in for.
 
-`AvatarSms` steps both hands as one filter state (`HandPair`), a hand tracking its blend
-steps in one product (`TrackStep`), the arm and wrist filters run on floats (`FloatFilter`), and the wrist reads the hand frame by permutation when the
-hand axes are one: each is checked against the form it replaces, on random inputs.
+`Hands` steps several hands as one filter state, a group tracking its blends steps in one
+product (`TrackStep`), the arm and wrist filters run on floats (`Filter.step_floats`), and
+the wrist reads the hand frame by permutation when the hand axes are one: each is checked
+against the form it replaces, on random inputs.
 """
 
 from __future__ import annotations
@@ -13,8 +14,8 @@ from hypothesis import strategies as st
 
 from reactive_gest.avatar import load_avatar
 from reactive_gest.control.avatar_sms import hand_chain
-from reactive_gest.control.filter import FloatFilter, JointFilter
-from reactive_gest.control.hand import HandPair, HandSms
+from reactive_gest.control.filter import Filter, JointLimits
+from reactive_gest.control.hand import Hands, HandSms, TrackStep
 from reactive_gest.control.targets import ConfigurationTarget
 from reactive_gest.control.wrist_command import hand_frame, permuted_frame, signed_permutation
 
@@ -31,29 +32,37 @@ def _give(hands: tuple[HandSms, ...], left: list[float], right: list[float], co:
         shapes = [ConfigurationTarget(tuple(angles), 0.05, 0.12)]
         if co:  # a coarticulated back and forth
             shapes = [*shapes, ConfigurationTarget(tuple(hand.q), 0.05, 0.12)] * 2
-        hand.set_targets(shapes, co)
+        hand.set_targets(shapes, co, 0.0)
+
+
+class _Declines(TrackStep):
+    """The product that always hands over to the general step."""
+
+    __slots__ = ()
+
+    def step(self, x: np.ndarray, goals: object, dt: float) -> None:  # type: ignore[override]
+        return None
+
+
+def _kinds(events: list) -> list:  # type: ignore[type-arg]
+    return [(e.kind, e.index) for e in events]
 
 
 @settings(max_examples=12, deadline=None)
-@given(_ANGLES, _ANGLES, st.booleans(), st.integers(0, 60))
-def test_a_hand_pair_moves_both_hands_as_their_own_steps_do(
-    left: list[float], right: list[float], co: bool, alone_at: int
+@given(_ANGLES, _ANGLES, st.booleans())
+def test_two_hands_stepped_as_one_move_as_each_stepped_alone(
+    left: list[float], right: list[float], co: bool
 ) -> None:
-    """Same angles (to rounding) and the same events, also when a hand is stepped on its
-    own in between (the pair then gathers the hands' states again)."""
+    """Same angles (to rounding) and the same events at every step."""
     paired, single = _hands(), _hands()
     _give(paired, left, right, co)
     _give(single, left, right, co)
-    pair = HandPair(*paired)
+    pair, alone = Hands(paired), [Hands([hand]) for hand in single]
     for k in range(140):  # long enough for a hand given one target to settle (about 100)
-        if k == alone_at:
-            assert paired[0].step(0.01) == single[0].step(0.01)
-            continue
-        got = pair.step(0.01)
-        want = (single[0].step(0.01), single[1].step(0.01))
-        assert [[(e.kind, e.index) for e in side] for side in got] == [
-            [(e.kind, e.index) for e in side] for side in want
-        ]
+        t = 0.01 * k
+        got = pair.step(t, 0.01)
+        want = [hands.step(t, 0.01)[0] for hands in alone]
+        assert [_kinds(side) for side in got] == [_kinds(side) for side in want]
         for a, b in zip(paired, single, strict=True):
             assert np.allclose(a.q, b.q, rtol=0.0, atol=1e-12)
             assert (a.idle, a.settled) == (b.idle, b.settled)
@@ -67,14 +76,17 @@ def test_a_hand_tracking_its_blend_in_one_product_moves_as_the_general_step(
     """Same angles (to rounding) and events as the command, filter, clamp and coupling run
     one by one, limits and bounds included (the product then hands over to them)."""
     fast, plain = _hands()[1], _hands()[1]
-    plain._track = lambda goal, dt: False  # type: ignore[method-assign]
     _give((fast, plain), angles, angles, True)
-    for _ in range(140):
-        assert [(e.kind, e.index) for e in fast.step(0.01)] == [
-            (e.kind, e.index) for e in plain.step(0.01)
-        ]
+    fast_hands, plain_hands = Hands([fast]), Hands([plain])
+    plain_hands._tracker.__class__ = _Declines
+    tracked = 0
+    for k in range(140):
+        t = 0.01 * k
+        assert _kinds(fast_hands.step(t, 0.01)[0]) == _kinds(plain_hands.step(t, 0.01)[0])
         assert np.allclose(fast.q, plain.q, rtol=0.0, atol=1e-12)
         assert (fast.idle, fast.settled) == (plain.idle, plain.settled)
+        tracked += fast_hands._tracker._dt > 0.0
+    assert tracked  # the product did run
 
 
 @settings(max_examples=40, deadline=None)
@@ -83,22 +95,22 @@ def test_a_hand_tracking_its_blend_in_one_product_moves_as_the_general_step(
     st.lists(st.floats(-10.0, 10.0), min_size=4, max_size=4),
     st.lists(st.floats(-30.0, 30.0), min_size=4, max_size=4),
 )
-def test_the_float_filter_steps_and_clamps_as_the_array_filter(
+def test_the_filter_on_floats_steps_and_clamps_as_on_arrays(
     q: list[float], v: list[float], command: list[float]
 ) -> None:
     lower, upper = [-1.0, -0.5, 0.0, -2.0], [1.0, 0.5, 1.5, 0.1]
-    arrays = JointFilter(np.array(q), 70.0)
-    arrays.x[1] = v
-    floats = FloatFilter(q, 70.0)
-    floats.v = list(v)
+    limits = JointLimits(np.array(lower), np.array(upper))
+    on_arrays, on_floats = Filter(70.0), Filter(70.0)
+    x = np.array([q, v, [0.0] * 4])
+    state = (list(q), list(v), [0.0] * 4)
     for _ in range(5):
-        arrays.step(np.clip(command, -10.0, 10.0), 0.01)
-        arrays.clamp(np.array(lower), np.array(upper))
-        floats.step_clamped(command, 0.01, lower, upper, 10.0)
+        x = on_arrays.step_array(x, np.clip(command, -10.0, 10.0), 0.01)
+        limits.clamp(x)
+        state = on_floats.step_floats(state, command, 0.01, lower, upper, 10.0)
         # the same sums, the array form's product may round them in another order
-        for got, want in ((floats.q, arrays.q), (floats.v, arrays.v), (floats.a, arrays.a)):
+        for got, want in zip(state, x, strict=True):
             assert np.allclose(got, want, rtol=1e-14, atol=1e-15)
-        assert all(lo <= x <= hi for x, lo, hi in zip(floats.q, lower, upper, strict=True))
+        assert all(lo <= q <= hi for q, lo, hi in zip(state[0], lower, upper, strict=True))
 
 
 @settings(max_examples=40, deadline=None)

@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 from reactive_gest.avatar import load_avatar
 from reactive_gest.control.avatar_sms import hand_chain
 from reactive_gest.control.errors import ControlError
-from reactive_gest.control.hand import HandSms
+from reactive_gest.control.hand import Hands, HandSms
 from reactive_gest.control.targets import ConfigurationTarget
 
 
@@ -20,8 +20,9 @@ def _hand() -> HandSms:
 
 def _run(sms: HandSms, seconds: float) -> tuple[np.ndarray, list]:  # type: ignore[type-arg]
     qs, events = [sms.q], []
-    for _ in range(round(seconds / 0.01)):
-        events += sms.step(0.01)
+    hands = Hands([sms])
+    for k in range(round(seconds / 0.01)):
+        events += hands.step(0.01 * k, 0.01)[0]
         qs.append(sms.q)
     return np.array(qs), events
 
@@ -41,7 +42,7 @@ def test_any_configuration_is_reached_within_limits_with_the_coupling_held_at_ev
 ) -> None:
     sms = _hand()
     chain = hand_chain(load_avatar(), "right")
-    sms.set_targets([ConfigurationTarget(tuple(angles), accuracy)], False)
+    sms.set_targets([ConfigurationTarget(tuple(angles), accuracy)], False, 0.0)
     qs, events = _run(sms, 2.0)
     assert [e.kind for e in events] == ["reached"]
     assert np.all(qs >= chain.lower - 1e-12) and np.all(qs <= chain.upper + 1e-12)
@@ -53,7 +54,7 @@ def test_each_finger_moves_with_one_bell_shaped_speed_peak_and_no_overshoot() ->
     sms = _hand()
     start = sms.q
     goal = np.clip(start + 0.8, *_limits())
-    sms.set_targets([ConfigurationTarget(tuple(goal), 0.05)], False)
+    sms.set_targets([ConfigurationTarget(tuple(goal), 0.05)], False, 0.0)
     qs, _ = _run(sms, 1.5)
     for f in range(5):
         k = 4 * f + 2  # the middle flexion of each finger

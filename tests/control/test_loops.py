@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 
 from reactive_gest.control.bell import Bell, BellParams, min_jerk_position, phi_of_remaining
 from reactive_gest.control.errors import ControlError
-from reactive_gest.control.filter import JointFilter
+from reactive_gest.control.filter import Filter, JointLimits
 
 _state = st.floats(-3.0, 3.0)
 
@@ -19,30 +19,29 @@ _state = st.floats(-3.0, 3.0)
 def test_filter_steps_are_exact_two_half_steps_equal_one_step(
     q: float, v: float, a: float, u: float, dt: float, omega: float
 ) -> None:
-    one, two = JointFilter(np.array([q]), omega), JointFilter(np.array([q]), omega)
-    for f in (one, two):
-        f.v[:] = v
-        f.a[:] = a
-    one.step(np.array([u]), dt)
-    two.step(np.array([u]), dt / 2)
-    two.step(np.array([u]), dt / 2)
-    assert np.allclose(one.x, two.x, rtol=1e-9, atol=1e-9)
+    f, x = Filter(omega), np.array([[q], [v], [a]])
+    one = f.step_array(x, np.array([u]), dt)
+    two = f.step_array(f.step_array(x, np.array([u]), dt / 2), np.array([u]), dt / 2)
+    assert np.allclose(one, two, rtol=1e-9, atol=1e-9)
 
 
 def test_filter_settles_on_the_commanded_velocity() -> None:
-    f = JointFilter(np.zeros(3), 70.0)
+    f, x = Filter(70.0), np.zeros((3, 3))
     for _ in range(100):
-        f.step(np.array([1.0, -0.5, 0.0]), 0.01)
-    assert np.allclose(f.v, [1.0, -0.5, 0.0]) and np.allclose(f.a, 0.0, atol=1e-9)
+        x = f.step_array(x, np.array([1.0, -0.5, 0.0]), 0.01)
+    assert np.allclose(x[1], [1.0, -0.5, 0.0]) and np.allclose(x[2], 0.0, atol=1e-9)
 
 
 def test_filter_clamp_stops_a_joint_on_its_limit() -> None:
-    f = JointFilter(np.array([0.95]), 70.0)
+    f, x = Filter(70.0), np.array([[0.95], [0.0], [0.0]])
+    limits = JointLimits(np.array([-1.0]), np.array([1.0]))
+    state = ([0.95], [0.0], [0.0])
     for _ in range(50):
-        f.step(np.array([2.0]), 0.01)
-        f.clamp(np.array([-1.0]), np.array([1.0]))
-        assert f.q[0] <= 1.0
-    assert f.v[0] == 0.0
+        x = f.step_array(x, np.array([2.0]), 0.01)
+        limits.clamp(x)
+        state = f.step_floats(state, [2.0], 0.01, [-1.0], [1.0])
+        assert x[0, 0] <= 1.0 and state[0][0] <= 1.0
+    assert x[1, 0] == 0.0 and state[1][0] == 0.0
 
 
 def test_the_gain_shape_is_the_minimum_jerk_speed_read_against_the_remaining_way() -> None:
@@ -72,4 +71,4 @@ def test_bad_parameters_are_named() -> None:
     with pytest.raises(ControlError, match="capacity"):
         BellParams(capacity=0.0)
     with pytest.raises(ControlError, match="bandwidth"):
-        JointFilter(np.zeros(2), -1.0)
+        Filter(-1.0)

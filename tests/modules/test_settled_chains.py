@@ -1,7 +1,7 @@
 """A settled chain is not stepped: that must change the cost, not the motion.
 
 The SMS tasks skip the loops of a chain that is idle and has come to rest (`settle`),
-advancing only the loops' clocks, and publish a chain's state only when it changes. These
+(the loops take their time from the tick), and publish a chain's state only when it changes. These
 tests run each task against the same task made to step every tick, through a rest, a
 movement, a second rest and new targets: the same events at the same times, and angles
 within 1e-9 rad at every tick.
@@ -44,8 +44,8 @@ class _TirelessHand(HandSms):
 
 def _tireless(module: Module) -> Module:
     if isinstance(module, ArmModule):
-        module.arm.__class__ = _TirelessArm
-        module.wrist.__class__ = _TirelessWrist
+        module.limb.arm.__class__ = _TirelessArm
+        module.limb.wrist.__class__ = _TirelessWrist
     elif isinstance(module, HandModule):
         module.hand.__class__ = _TirelessHand
     return module
@@ -67,7 +67,7 @@ SETTLED: list[bool] = []
 
 def _settled(module: Module) -> bool:
     if isinstance(module, ArmModule):
-        return module.arm.settled and module.wrist.settled
+        return module.limb.settled
     assert isinstance(module, HandModule)
     return module.hand.settled
 

@@ -51,15 +51,15 @@ def test_segments_cover_the_track_and_end_where_the_chain_settles(ws: list[float
 
 
 def test_the_feeder_loads_the_next_segment_when_the_last_target_of_one_is_reported() -> None:
-    loads: list[tuple[int, bool]] = []
-    feeder = Feeder(lambda targets, co: loads.append((len(targets), co)))
+    loads: list[tuple[int, bool, float]] = []
+    feeder = Feeder(lambda targets, co, t: loads.append((len(targets), co, t)))
     stop, via = PositionTarget((0, 0, 1), 0.02), PositionTarget((0, 0, 1), 0.04, 0.1)
-    feeder.take([stop, via, via, stop], True, "leaf", 7)
-    assert loads == [(1, False)]
-    (first,) = feeder.events([SmsEvent("reached", 0, 0.5)])
+    feeder.take([stop, via, via, stop], True, "leaf", 7, 0.25)
+    assert loads == [(1, False, 0.25)]
+    (first,) = feeder.events([SmsEvent("reached", 0, 0.5)], 0.51)
     assert (first.index, first.key, first.request_id) == (0, "leaf", 7)
-    assert loads == [(1, False), (3, True)]
-    events = feeder.events([SmsEvent("reached", 0, 0.6), SmsEvent("unreachable", 2, 0.9)])
+    assert loads == [(1, False, 0.25), (3, True, 0.51)]
+    events = feeder.events([SmsEvent("reached", 0, 0.6), SmsEvent("unreachable", 2, 0.9)], 0.91)
     assert [(e.kind, e.index) for e in events] == [("reached", 1), ("unreachable", 3)]
     assert not feeder.busy
 
