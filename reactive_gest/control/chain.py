@@ -48,29 +48,14 @@ class ArmLike(Protocol):
     def jacobians(self, q: Array) -> tuple[Array, Array]: ...
 
 
-def arm_kinematics(chain: ArmLike, q: Array) -> tuple[PoseLike, Array, Array]:
-    """Hand pose and both Jacobians, in one pass when the chain offers `kinematics`."""
-    both = getattr(chain, "kinematics", None)
-    if both is not None:
-        pose, jp, jw = both(q)
-        return pose, jp, jw
-    jp, jw = chain.jacobians(q)
-    return chain.fk(q), jp, jw
-
-
 KinematicsFloats = Callable[[list[float]], tuple[Floats, Rows, Rows, Rows]]
 
 
-def arm_kinematics_floats(chain: ArmLike, q: list[float]) -> tuple[Floats, Rows, Rows, Rows]:
-    """`arm_kinematics` in plain floats: palm centre, the hand frame's rows and the rows of
-    both Jacobians, directly when the chain offers `kinematics_floats` (what the loops'
-    arithmetic works on: no arrays built only to be taken apart again)."""
-    return kinematics_floats_of(chain)(q)
-
-
 def kinematics_floats_of(chain: ArmLike) -> KinematicsFloats:
-    """The function `arm_kinematics_floats` calls for this chain (looked up once by a
-    caller that steps the chain often)."""
+    """The chain's kinematics in plain floats, a function of the 7 angles: palm centre, the
+    hand frame's rows and the rows of both Jacobians (what the loops' arithmetic works on).
+    The chain's own `kinematics_floats` where it has one (no arrays built only to be taken
+    apart again), else from its array forms. Looked up once by a caller that steps often."""
     floats: KinematicsFloats | None = getattr(chain, "kinematics_floats", None)
     if floats is not None:
         return floats
@@ -78,10 +63,12 @@ def kinematics_floats_of(chain: ArmLike) -> KinematicsFloats:
 
 
 def _kinematics_from_arrays(chain: ArmLike, q: list[float]) -> tuple[Floats, Rows, Rows, Rows]:
-    pose, jp_a, jw_a = arm_kinematics(chain, np.array(q, dtype=np.float64))
+    angles = np.array(q, dtype=np.float64)
+    pose = chain.fk(angles)
+    jp, jw = chain.jacobians(angles)
     position = np.asarray(pose.position, dtype=np.float64).tolist()
     rotation = np.asarray(pose.rotation, dtype=np.float64).tolist()
-    return position, rotation, jp_a.tolist(), jw_a.tolist()
+    return position, rotation, jp.tolist(), jw.tolist()
 
 
 #: Joints of the arm chain the arm SMS drives (the hand's position) and the wrist SMS

@@ -50,8 +50,3 @@ def rotation_error(current: Array, target: Array) -> Array:
     b = r + np.eye(3)
     k = int(np.argmax(np.linalg.norm(b, axis=0)))
     return b[:, k] / np.linalg.norm(b[:, k]) * math.pi
-
-
-def direction_angle(a: Array, b: Array) -> float:
-    """Angle (rad) between two unit vectors."""
-    return math.acos(max(-1.0, min(1.0, float(a @ b))))
