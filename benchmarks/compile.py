@@ -44,7 +44,8 @@ def main() -> None:
     parser.add_argument("--out", type=Path, default=ROOT / "benchmarks/results/compile.json")
     args = parser.parse_args()
 
-    geometry, timing = AvatarGeometry(load_avatar()), SmsTiming()
+    avatar = load_avatar()
+    geometry, timing = AvatarGeometry(avatar), SmsTiming(avatar)
     phrase = (ROOT / "examples" / "thanks.qsl").read_text()
 
     def live_command() -> None:

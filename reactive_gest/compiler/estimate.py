@@ -85,9 +85,11 @@ def _track_time(track: Track, state: ChainState, timing: TimingModel, geo: Geome
     for target in track.targets:
         if isinstance(target, SpatialTarget):
             before = state.get(track.chain) or geo.rest_hand_position(side)
-            distance = _distance(before, target.position)
-            fit = timing.via_time if target.window > 0 else timing.movement_time
-            total += fit(distance, target.accuracy)
+            if target.window > 0:
+                total += timing.via_time(_distance(before, target.position), target.accuracy)
+            else:
+                start = (before[0], before[1], before[2])
+                total += timing.movement_time(side, start, target.position, target.accuracy)
             state[track.chain] = target.position
         elif isinstance(target, OrientationTarget):
             held = state.get(track.chain)

@@ -44,7 +44,10 @@ class Geometry(Protocol):
 class TimingModel(Protocol):
     """Durations (s) of the SMS's movements, as fitted on the SMS themselves."""
 
-    def movement_time(self, distance: float, accuracy: float) -> float: ...
+    def movement_time(self, side: Side, start: Vec3, goal: Vec3, accuracy: float) -> float:
+        """A discrete movement of the palm of arm `side` from `start` into the sphere of
+        radius `accuracy` around `goal`."""
+        ...
 
     def via_time(self, distance: float, accuracy: float) -> float: ...
 

@@ -54,7 +54,7 @@ def prepare(
     if scores:
         return _from_score_file(files, scores, lexicon_dirs, play, avatar)
     loaded = load_files(list(files), list(lexicon_dirs))
-    geometry, timing = AvatarGeometry(avatar), SmsTiming()
+    geometry, timing = AvatarGeometry(avatar), SmsTiming(avatar)
     compiled = compile_loaded(loaded, list(files), play, geometry, timing, dominant)
     return _checked(Prepared(compiled.score, avatar, compiled.diagnostics, dict(loaded.texts)))
 
@@ -79,7 +79,7 @@ def prepare_text(
 def prepare_loaded(loaded: Loaded, files: list[str], play: str | None, avatar: Avatar) -> Prepared:
     """The checked Score of an already loaded lexicon: what ``files`` perform, or ``play``
     (only that description is compiled)."""
-    geometry, timing = AvatarGeometry(avatar), SmsTiming()
+    geometry, timing = AvatarGeometry(avatar), SmsTiming(avatar)
     compiled = compile_loaded(loaded, files, play, geometry, timing, avatar.dominant)
     return _checked(Prepared(compiled.score, avatar, compiled.diagnostics, dict(loaded.texts)))
 

@@ -1,15 +1,43 @@
-"""The compiler's `TimingModel` on the control loops' own Fitts fits."""
+"""The compiler's `TimingModel` on the control loops: their Fitts fits, and the arm's own
+plan of each discrete movement (`ArmSms.planned_time`)."""
 
 from __future__ import annotations
 
+import math
+
+from ..avatar import Avatar
 from ..control import timing
+from ..control.arm import ArmSms
+from ..control.bell import Bell
+from ..control.params import ArmParams
+from ..score.model import Side, Vec3
+
+#: Planned movements kept per side (a lexicon's signs go between the same places).
+_KEPT = 4096
 
 
 class SmsTiming:
-    """Durations as `reactive_gest.control.timing` measured them on the SMS."""
+    """Durations as `reactive_gest.control.timing` measured them on the SMS, a discrete
+    arm movement lengthened as the arm loop plans it for the avatar's arms."""
 
-    def movement_time(self, distance: float, accuracy: float) -> float:
-        return timing.movement_time(distance, accuracy)
+    def __init__(self, avatar: Avatar, params: ArmParams | None = None) -> None:
+        p = params or ArmParams()
+        self._arms = {side: ArmSms(avatar.arm(side), p) for side in ("left", "right")}
+        self._bell = Bell(p.loop.bell)
+        self._planned: dict[tuple[Side, Vec3, Vec3, float], float] = {}
+
+    def movement_time(self, side: Side, start: Vec3, goal: Vec3, accuracy: float) -> float:
+        distance = math.dist(start, goal)
+        if not distance > accuracy > 0.0:
+            return 0.0
+        key = (side, start, goal, accuracy)
+        lengthening = self._planned.get(key)
+        if lengthening is None:
+            planned = self._arms[side].planned_time(start, goal, accuracy)
+            lengthening = max(planned / self._bell.time_scale(distance, accuracy), 1.0)
+            if len(self._planned) < _KEPT:
+                self._planned[key] = lengthening
+        return timing.movement_time(distance, accuracy, lengthening)
 
     def via_time(self, distance: float, accuracy: float) -> float:
         return timing.via_time(distance, accuracy)

@@ -17,8 +17,9 @@ import numpy as np
 import numpy.typing as npt
 
 from .arm_command import ArmInputs, arm_command
-from .bell import Bell
-from .chain import POSITION_JOINTS, ArmLike, Floats, Rows
+from .arm_posture import PostureSolver
+from .bell import Bell, Movement
+from .chain import POSITION_JOINTS, ArmLike, Floats, Rows, kinematics_floats_of
 from .errors import ControlError
 from .filter import Filter
 from .params import ArmParams
@@ -68,6 +69,7 @@ class ArmSms:
         rest = np.array(chain.rest, dtype=np.float64)
         self._rest: list[float] = np.clip(rest[POSITION_JOINTS], lower, upper).tolist()
         self._rest_palm: list[float] = np.asarray(chain.fk(rest).position).tolist()
+        self._rest_wrist: list[float] = rest[4:7].tolist()
         self._bell = Bell(loop.bell)
         self._seq = Sequencer(self._bell, loop.sequence)
         reach = getattr(chain, "reach", None)
@@ -79,6 +81,16 @@ class ArmSms:
         self._jp: Rows = ((0.0,) * 7,) * 3
         self._carry: list[float] = [0.0, 0.0, 0.0]
         self._carry_t = -1e9
+        self._solver = PostureSolver(
+            kinematics_floats_of(chain), self._p, self._bell, self._lower, self._upper
+        )
+        # the joint-space movement under way (`_joint_command`): the task-space movement it
+        # was planned for, the joint goal, its bell and the momentum it carries
+        self._joint_for: Movement | None = None
+        self._joint_goal: list[float] = list(self.q)
+        self._joint_move = Movement(1.0, 1.0, 1.0)
+        self._joint_carry: list[float] = [0.0] * 4
+        self._joint_carry_t = -1e9
         self._still = False
         self._settled = False
         self._seq.load(np.zeros((0, 3)), [], [], False, np.array(self._x), self._dist, 0.0)
@@ -117,42 +129,122 @@ class ArmSms:
         self._seq.load(goals, acc, win, coarticulated, here, self._dist, t)
         self._still = self._settled = False
 
-    def step(self, t: float, dt: float, x: Floats, jp: Rows) -> list[SmsEvent]:
+    def step(
+        self, t: float, dt: float, x: Floats, jp: Rows, wrist: Sequence[float]
+    ) -> list[SmsEvent]:
         """Advance the loop from time t to t + dt, from the posture whose palm centre is x
         (3) and whose position Jacobian's rows are jp (at least the 4 columns of joints
-        0-3; both kept, not copied); report what happened at the state it started from."""
+        0-3; both kept, not copied), the forearm and wrist at `wrist` (3); report what
+        happened at the state it started from."""
         self._x, self._jp = x, jp
         seq = self._seq
         before = (self.q, self.v, self.a) if seq.done else None
         events = seq.update(t, self._dist, x)
         goal, movement = seq.leg_point(t)
         p = self._p
-        age = t - self._carry_t
-        fade = math.exp(-age / p.carry_time) if age < 6.0 * p.carry_time else 0.0
-        done = seq.done
-        inputs = ArmInputs(
-            x,
-            goal,
-            self._proxy(goal) if movement is not None else goal,
-            jp,
-            self.q,
-            self.v,
-            self._posture if done else self._posture_for(goal),
-            [c * fade for c in self._carry] if fade > 0.0 else None,
-            done,
-        )
-        cmd, dp = arm_command(inputs, movement, self._bell, p, self._lower, self._upper)
-        if movement is not None and dp > movement.distance:
-            seq.stretch(dp)
+        if movement is not None:  # a discrete movement, or holding its end: joint space
+            cmd = self._joint_command(goal, movement, wrist, t)
+        else:  # the coarticulated blend: eq. (1) on the palm
+            age = t - self._carry_t
+            fade = math.exp(-age / p.carry_time) if age < 6.0 * p.carry_time else 0.0
+            done = seq.done
+            inputs = ArmInputs(
+                x,
+                goal,
+                goal,
+                jp,
+                self.q,
+                self.v,
+                self._posture if done else self._posture_for(goal),
+                [c * fade for c in self._carry] if fade > 0.0 else None,
+                done,
+            )
+            cmd, _ = arm_command(inputs, None, self._bell, p, self._lower, self._upper)
         state = self._filter.step_floats(
             (self.q, self.v, self.a), cmd, dt, self._lower, self._upper, p.loop.max_speed
         )
         self.q, self.v, self.a = state
         self._still = before is not None and came_to_rest(before, state)
-        self._settled = self._still and seq.done and t + dt - self._carry_t >= 6.0 * p.carry_time
+        momentum = max(self._carry_t, self._joint_carry_t)
+        self._settled = self._still and seq.done and t + dt - momentum >= 6.0 * p.carry_time
         return events
 
-    # -- internals ------------------------------------------------------------------
+    def _joint_command(
+        self, goal: list[float], movement: Movement, wrist: Sequence[float], t: float
+    ) -> list[float]:
+        """The joint velocity command (4) of a discrete movement: a bell in joint space,
+        along the straight line to the posture that puts the palm on the goal (re-solved
+        at every step for the wrist's current angles), ending where the palm enters the
+        target's sphere, over the time the palm's movement takes (`movement_time`). The
+        momentum of a movement cut short fades as the palm's does in task space."""
+        q, v = self.q, self.v
+        aim = self._proxy(goal)
+        comfortable = self._posture_for(goal)
+        if movement is not self._joint_for:  # a new movement: plan it
+            self._joint_for = movement
+            target = self._solver.solve(aim, wrist, comfortable)
+            self._joint_move = self._joint_plan(q, target, wrist, aim, movement)
+            gap = [g - qk for g, qk in zip(target, q, strict=True)]
+            along = sum(vk * g for vk, g in zip(v, gap, strict=True)) / (
+                sum(g * g for g in gap) or 1.0
+            )
+            carry = [vk - along * g for vk, g in zip(v, gap, strict=True)]
+            self._joint_carry = carry
+            if any(carry):  # a still arm carries nothing: nothing to wait for
+                self._joint_carry_t = t
+        else:
+            target = self._solver.solve(aim, wrist, comfortable, 1, self._joint_goal)
+        self._joint_goal = target
+        lead = self._p.loop.lead
+        ep = [g - qk - lead * vk for g, qk, vk in zip(target, q, v, strict=True)]
+        d = math.sqrt(sum(e * e for e in ep))
+        k = self._bell.speed(self._joint_move, d) / d if d > 1e-12 else 0.0
+        cmd = [k * e for e in ep]
+        age = t - self._joint_carry_t
+        carry_time = self._p.carry_time
+        if age < 6.0 * carry_time:
+            fade = math.exp(-age / carry_time)
+            cmd = [c + fade * m for c, m in zip(cmd, self._joint_carry, strict=True)]
+        return cmd
+
+    def _joint_plan(
+        self,
+        q: list[float],
+        target: list[float],
+        wrist: Sequence[float],
+        aim: list[float],
+        movement: Movement,
+    ) -> Movement:
+        """The bell of a joint-space movement from q to `target` for the palm's
+        `movement`: in radians along the line, its sphere the part of the line inside the
+        palm's (so the bell ends where the palm enters it, as in task space), the speed the
+        joints already have along the line carried on. A target already entered is held:
+        the bell then starts from twice its sphere, as the palm's hold does."""
+        gap = [g - qk for g, qk in zip(target, q, strict=True)]
+        span = math.sqrt(sum(g * g for g in gap))
+        duration, _ = self._solver.movement_time(
+            q, target, wrist, movement.distance, movement.accuracy
+        )
+        duration = max(duration, movement.duration)
+        entry = self._solver.entry(q, target, wrist, aim, movement.accuracy)
+        accuracy = max((1.0 - entry) * span, 1e-9)
+        start = span if entry > 0.0 else 2.0 * accuracy
+        v = self.v
+        along = sum(vk * g for vk, g in zip(v, gap, strict=True)) / span if span > 1e-12 else 0.0
+        return self._bell.plan_timed(start, accuracy, duration, max(along, 0.0))
+
+    def planned_time(self, start: Floats, goal: Floats, accuracy: float) -> float:
+        """The time scale (s) this loop plans for a discrete movement of the palm from
+        `start` to `goal` (its sphere of radius `accuracy`), the wrist at rest: what the
+        compiler's estimates read."""
+        wrist = self._rest_wrist
+        aim = self._proxy(list(goal))
+        here = self._solver.solve(self._proxy(list(start)), wrist, self._posture_for(list(start)))
+        there = self._solver.solve(aim, wrist, self._posture_for(list(goal)))
+        distance = math.dist(start, aim)
+        duration, _ = self._solver.movement_time(here, there, wrist, distance, accuracy)
+        return duration
+
     def _palm_velocity(self) -> Array:
         """The palm's velocity from joints 0-3 (J v)."""
         j4 = np.array([row[:4] for row in self._jp], dtype=np.float64)

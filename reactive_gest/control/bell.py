@@ -45,12 +45,6 @@ def min_jerk_position(tau: float) -> float:
     return t * t * t * (10.0 - 15.0 * t + 6.0 * t * t)
 
 
-def min_jerk_speed(tau: float) -> float:
-    """Minimum-jerk speed at phase tau, in units of distance / duration (peak 1.875)."""
-    t = min(max(tau, 0.0), 1.0)
-    return 30.0 * t * t * (1.0 - t) * (1.0 - t)
-
-
 def phi_of_remaining(u: float) -> float:
     """Minimum-jerk speed (distance / duration units) when a fraction u of the way is left."""
     if u <= 0.0:
@@ -71,7 +65,7 @@ def _rising_phase(phi: float) -> float:
     if phi >= 1.875:
         return 0.5
     lo, hi = 0.0, 0.5
-    for _ in range(30):  # `min_jerk_speed` written in (mid is in [0, 0.5]: no clamp)
+    for _ in range(30):  # the speed 30 t^2 (1 - t)^2 at mid, in [0, 0.5]
         mid = 0.5 * (lo + hi)
         if 30.0 * mid * mid * (1.0 - mid) * (1.0 - mid) < phi:
             lo = mid
@@ -149,7 +143,14 @@ class Bell:
         a target given mid-movement carries the motion on instead of braking it.
         """
         d = max(distance, accuracy * (1.0 + 1e-9))
-        duration = self.time_scale(d, accuracy)
+        return self.plan_timed(d, accuracy, self.time_scale(d, accuracy), speed)
+
+    def plan_timed(
+        self, distance: float, accuracy: float, duration: float, speed: float = 0.0
+    ) -> Movement:
+        """`plan` with the time scale given: a movement measured in other units (the arm's
+        joint angles) than the ones its time is planned in (the palm's metres)."""
+        d = max(distance, accuracy * (1.0 + 1e-9))
         p = self._params
         phase = min(p.start_time / duration, p.max_start_phase)
         if speed > 0.0:

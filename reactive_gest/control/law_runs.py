@@ -68,7 +68,7 @@ class ArmAlone:
 
     def step(self, dt: float) -> list[SmsEvent]:
         x, _, jp, _ = self._kinematics(self.sms.q + self.wrist)
-        events = self.sms.step(self.t, dt, x, jp)
+        events = self.sms.step(self.t, dt, x, jp, self.wrist)
         self.t += dt
         return events
 

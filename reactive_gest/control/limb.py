@@ -77,6 +77,6 @@ class Limb:
         """Advance both loops from t to t + dt; the arm's events and the wrist's."""
         q = self.arm.q + self.wrist.q
         x, rotation, jp, jw = self._kinematics(q)
-        arm_events = self.arm.step(t, dt, x, jp)
+        arm_events = self.arm.step(t, dt, x, jp, q[4:7])
         wrist_events = self.wrist.step(t, dt, q[0:4], rotation, jw)
         return arm_events, wrist_events

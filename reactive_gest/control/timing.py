@@ -44,9 +44,12 @@ _BELL = BellParams()
 _SEQ = SequenceParams()
 
 
-def movement_time(distance_m: float, accuracy_m: float) -> float:
-    """Seconds for the arm SMS to bring the palm from rest into a sphere `distance_m` away."""
-    return POINTING.time(distance_m, accuracy_m)
+def movement_time(distance_m: float, accuracy_m: float, lengthening: float = 1.0) -> float:
+    """Seconds for the arm SMS to bring the palm from rest into a sphere `distance_m` away;
+    `lengthening`: how much longer than the bell's time scale for that distance the
+    movement was planned (`ArmSms`: a joint-space path longer than the straight line, or
+    one whose palm would otherwise exceed its top speed)."""
+    return POINTING.time(distance_m, accuracy_m) * lengthening
 
 
 def via_time(distance_m: float, accuracy_m: float) -> float:

@@ -30,14 +30,22 @@ Array = np.ndarray
 BELL = Bell(BellParams())
 LOWER4, UPPER4 = [-1.0, -0.3, -1.2, 0.0], [2.5, 1.6, 1.2, 2.4]
 LOWER3, UPPER3 = [-1.5, -1.2, -0.4], [1.5, 1.0, 0.5]
-#: Relative agreement of two solves of a damped system: near a singular posture the
-#: condition number reaches 1 / damping^2 (1e4 for the arm's 0.01 m), and the adjugate and
-#: LU round differently by up to that times 1e-15 or so.
-AGREE = 1e-6
+#: Relative agreement of two solves of a damped system. Near a singular posture its
+#: condition number reaches 1 / damping^2 (1e4 for the arm's 0.01 m), and the damping's
+#: rise reads sqrt(det) where det is near 0: two roundings of det 1e-17 apart give square
+#: roots 3e-9 apart, 5e-7 of the manipulability threshold (0.006).
+AGREE = 1e-5
 
 
 def _vectors(n: int, size: float) -> st.SearchStrategy[list[float]]:
-    return st.lists(st.floats(-size, size), min_size=n, max_size=n)
+    return st.lists(st.floats(-size, size, allow_subnormal=False), min_size=n, max_size=n)
+
+
+def _agree(got: list[float], want: Array) -> None:
+    """The same command to `AGREE` of its size (a small component is not held to its own
+    relative precision: the solve's rounding is relative to the whole vector)."""
+    gap = float(np.linalg.norm(np.array(got) - want))
+    assert gap <= AGREE * float(np.linalg.norm(want)) + 1e-12, (got, want)
 
 
 def _damped_solve(a: Array, rhs: Array, damping: float, singular: float, threshold: float) -> Array:
@@ -110,7 +118,7 @@ def test_the_arm_command_is_the_damped_weighted_solve_of_its_equations(
     s = ArmInputs(x, goal, proxy, rows, q, v, [0.45, 0.45, 0.0, 1.4], carry, holding)
     got, dp = arm_command(s, movement, BELL, p, LOWER4, UPPER4)
     want, want_dp = _arm_reference(s, movement, p, LOWER4, UPPER4)
-    assert np.allclose(got, want, rtol=AGREE, atol=1e-9)
+    _agree(got, want)
     assert math.isclose(dp, want_dp, rel_tol=1e-12, abs_tol=1e-12)
 
 
@@ -145,7 +153,7 @@ def test_the_absolute_wrist_command_is_feedback_on_the_frame_error_plus_feedforw
     c = np.array([weight(push[i], q[i], LOWER3[i], UPPER3[i], p.limit_margin) for i in range(3)])
     jc = j_wrist * c
     want = jc.T @ _damped_solve(jc @ j_wrist.T, w, p.damping, 0.0, 1.0)
-    assert np.allclose(got, want, rtol=AGREE, atol=1e-9)
+    _agree(got, want)
 
 
 @settings(max_examples=100, deadline=None)
