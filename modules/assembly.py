@@ -8,9 +8,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ..avatar import Avatar
+import numpy as np
+
+from ..avatar import Avatar, metacarpus_direction, palm_normal
 from ..compiler.avatar_geometry import AvatarGeometry
-from ..compiler.defaults import DEFAULTS
+from ..control.params import WristParams
 from ..runtime.clock import VirtualClock
 from ..runtime.engine import Engine
 from ..runtime.module import Module
@@ -38,21 +40,39 @@ MAX_SECONDS = 3600.0
 SIMULATE_BLOCK = 32
 
 
+#: How close the rest tracks bring each chain to the rest posture: the palm (m), the wrist
+#: and finger angles (rad). Tight, so that `rest` means the posture itself, each joint
+#: within 0.01 rad of where the avatar started.
+REST_POSITION_ACCURACY = 0.004
+REST_ANGLE_ACCURACY = 0.005
+
+
 def rest_tracks(avatar: Avatar) -> dict[Chain, Track]:
-    """The tracks that take every chain back to the rest posture (the compiler's default
-    accuracies; the rest orientation held in the body frame)."""
+    """The tracks that take every chain back to the rest posture: the palm to its rest
+    place (the arm's joint-space movement lands on the rest posture there), the hand's
+    rest orientation in the forearm's frame (so the wrist returns to its rest angles, not
+    to some angles giving that orientation in the body), the rest hand shape."""
     rest = AvatarGeometry(avatar)
-    d = DEFAULTS
+    reference = WristParams().reference_posture
     out: dict[Chain, Track] = {}
     for side in ("left", "right"):
-        spot = SpatialTarget(rest.rest_hand_position(side), d.end_accuracy)
-        palm, meta = rest.rest_orientation(side)
-        turn = OrientationTarget(palm, meta, "absolute", d.orientation_accuracy)
-        shape = ConfigurationTarget(rest.rest_hand(), d.configuration_accuracy)
+        spot = SpatialTarget(rest.rest_hand_position(side), REST_POSITION_ACCURACY)
+        arm = avatar.arm(side)
+        # the rest wrist angles at the forearm's reference pose, where relative
+        # orientations are read
+        frame = arm.fk(np.array([*reference, *np.asarray(arm.rest)[4:7]])).rotation
+        palm, meta = palm_normal(frame), metacarpus_direction(frame)
+        turn = OrientationTarget(_vec(palm), _vec(meta), "relative", REST_ANGLE_ACCURACY)
+        shape = ConfigurationTarget(rest.rest_hand(), REST_ANGLE_ACCURACY)
         out[f"{side}-arm"] = Track(f"{side}-arm", (spot,))  # type: ignore[index]
         out[f"{side}-wrist"] = Track(f"{side}-wrist", (turn,))  # type: ignore[index]
         out[f"{side}-hand"] = Track(f"{side}-hand", (shape,))  # type: ignore[index]
     return out
+
+
+def _vec(a: object) -> tuple[float, float, float]:
+    x, y, z = np.asarray(a, dtype=np.float64).reshape(3).tolist()
+    return (x, y, z)
 
 
 @dataclass

@@ -33,9 +33,8 @@ from ..runtime.module import UNTIL_MESSAGE, Module
 from ..score.json_form import ScoreJsonError, score_from_json
 from ..score.model import Chain, Score, Track
 from ..score.schedule import Action, Dispatch, PartEvent, Scheduler
-from .tracks import note_availability, score_chains, track_message
+from .tracks import REST_KEY, note_availability, score_chains, track_message
 
-REST_KEY = "rest"
 #: Scores waiting behind the one that plays; a `Play` past this is refused with `error`.
 MAX_QUEUED = 256
 

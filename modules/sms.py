@@ -28,7 +28,7 @@ from ..protocols.messages import MAX_BLOCK_TICKS, ChainState, Event, StateBlock,
 from ..runtime.clock import Tick
 from ..runtime.module import UNTIL_MESSAGE, Module
 from .feeder import Feeder, TrackEvent
-from .tracks import loop_targets
+from .tracks import REST_KEY, REST_STILL, loop_targets
 
 
 class _SmsModule(Module):
@@ -49,6 +49,8 @@ class _SmsModule(Module):
         self._row_ticks: list[int] = []
         self._row_t: list[float] = []
         self._ticked = -1  # the last tick the loops went through
+        #: per chain, the end of its rest track, reported once the chain is still
+        self._held: dict[str, TrackEvent] = {}
 
     async def on_start(self) -> None:
         if not self.virtual:
@@ -60,13 +62,22 @@ class _SmsModule(Module):
         tick = self.tick
         return max(tick.index, self._ticked + 1) / tick.rate_hz
 
+    def _still(self, chain: str) -> bool:
+        """Whether every joint of `chain` moves slower than `REST_STILL`."""
+        raise NotImplementedError
+
     def _end_tick(self, settled: bool) -> None:
-        """After a tick: its block's end, and how long the task may sleep (at rest, until
-        a track comes, or until the end of the block if it holds states to send)."""
+        """After a tick: a rest track's end once its chain is still, the block's end, and
+        how long the task may sleep (at rest, until a track comes, or until the end of the
+        block if it holds states to send)."""
         self._ticked = self.tick.index
+        for chain, event in list(self._held.items()):
+            if self._still(chain):
+                del self._held[chain]
+                self._publish_events(chain, [event], self.tick.t + self.tick.dt)
         if self.block > 1:
             self._end_block()
-        if not settled:
+        if not settled or self._held:
             self.sleep_until = 0
         elif not self._rows:
             self.sleep_until = UNTIL_MESSAGE
@@ -85,11 +96,16 @@ class _SmsModule(Module):
                 "unreachable", message.key, message.chain, last, message.request_id, str(exc)
             )
             return
+        self._held.pop(message.chain, None)  # a new track: the rest is over
         feeder = feeders[message.chain]
         feeder.take(targets, message.coarticulated, message.key, message.request_id, self._next_t())
 
     def _publish_events(self, chain: str, events: list[TrackEvent], t: float) -> None:
         for e in events:
+            resting = e.key == REST_KEY and e.kind == "reached" and chain not in self._held
+            if resting and not self._still(chain):  # in the rest posture, not yet still
+                self._held[chain] = e
+                continue
             self._report(e.kind, e.key, chain, e.index, e.request_id, "", t)
 
     def _report(
@@ -167,6 +183,10 @@ class ArmModule(_SmsModule):
     def topics(self) -> tuple[str, ...]:
         return (topics.target(f"{self.side}-arm"), topics.target(f"{self.side}-wrist"))
 
+    def _still(self, chain: str) -> bool:
+        v = self.limb.arm.v if chain == self._arm_name else self.limb.wrist.v
+        return max(map(abs, v)) < REST_STILL
+
     async def on_message(self, topic: str, message: Any) -> None:
         self._take(message, self.feeders)
 
@@ -202,6 +222,9 @@ class HandModule(_SmsModule):
 
     def topics(self) -> tuple[str, ...]:
         return (topics.target(f"{self.side}-hand"),)
+
+    def _still(self, chain: str) -> bool:
+        return float(np.max(np.abs(self.hand.x[1]))) < REST_STILL
 
     async def on_message(self, topic: str, message: Any) -> None:
         self._take(message, {f"{self.side}-hand": self.feeder})

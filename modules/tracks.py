@@ -25,6 +25,12 @@ from ..score.model import (
 
 LoopTarget = PositionTarget | LoopOrientation | LoopConfiguration
 
+#: The key of the tracks that take the chains back to rest. The last target of such a
+#: track is reported `reached` once the chain is still there (`REST_STILL`), so that the
+#: RTC's `rest` event means the avatar is at rest, not entering its rest posture.
+REST_KEY = "rest"
+#: Joint speed (rad/s) under which a chain is still, for the end of a rest track.
+REST_STILL = 1e-3
 _KIND = {"arm": "position", "wrist": "orientation", "hand": "configuration"}
 _WIDTH = {"position": 3, "orientation": 6, "configuration": 20}
 

@@ -222,12 +222,18 @@ class ArmSms:
         the bell then starts from twice its sphere, as the palm's hold does."""
         gap = [g - qk for g, qk in zip(target, q, strict=True)]
         span = math.sqrt(sum(g * g for g in gap))
-        duration, _ = self._solver.movement_time(
+        duration, end = self._solver.movement_time(
             q, target, wrist, movement.distance, movement.accuracy
         )
         duration = max(duration, movement.duration)
         entry = self._solver.entry(q, target, wrist, aim, movement.accuracy)
-        accuracy = max((1.0 - entry) * span, 1e-9)
+        if entry < 1.0:
+            accuracy = (1.0 - entry) * span
+        else:  # the line's end is outside (the goal beyond reach, or the solve not yet
+            # converged at a singular posture): the sphere as the palm's distances map to
+            # the joints' there
+            accuracy = movement.accuracy * span / end if end > 1e-9 else 0.0
+        accuracy = max(accuracy, 1e-9)
         start = span if entry > 0.0 else 2.0 * accuracy
         v = self.v
         along = sum(vk * g for vk, g in zip(v, gap, strict=True)) / span if span > 1e-12 else 0.0

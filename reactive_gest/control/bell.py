@@ -82,7 +82,10 @@ class BellParams:
     `start_time` (s) is how far into the minimum-jerk course the command starts (at most
     `max_start_phase` of T); `floor` the lowest
     speed (in units of (D - r) / T) near and inside the sphere; `min_time` (s) a lower
-    bound on T for tiny movements.
+    bound on T for tiny movements. `settle_gain` (1/s) bounds the gain inside the sphere,
+    where the speed falls in proportion to the distance: a small sphere at the end of a
+    long movement would otherwise give a gain the filter L cannot follow at its bandwidth,
+    and the chain would chatter about the centre.
     """
 
     t0: float = 0.1
@@ -91,9 +94,10 @@ class BellParams:
     max_start_phase: float = 0.3
     floor: float = 0.08
     min_time: float = 0.15
+    settle_gain: float = 12.0
 
     def __post_init__(self) -> None:
-        for name in ("t0", "capacity", "floor", "min_time", "start_time"):
+        for name in ("t0", "capacity", "floor", "min_time", "start_time", "settle_gain"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0.0):
                 raise ControlError(f"bell parameter {name} must be finite and >= 0, got {value}")
@@ -119,11 +123,12 @@ class Movement:
 class Bell:
     """The speed law of one SMS: plan a movement, then read its speed from the error."""
 
-    __slots__ = ("_floor", "_params")
+    __slots__ = ("_floor", "_params", "_settle")
 
     def __init__(self, params: BellParams) -> None:
         self._params = params
         self._floor = params.floor
+        self._settle = params.settle_gain
 
     @property
     def params(self) -> BellParams:
@@ -164,4 +169,5 @@ class Bell:
         if d > m.accuracy:
             u = min((d - m.accuracy) / span, m.start)
             return scale * max(phi_of_remaining(u), self._floor)
-        return scale * self._floor * max(d, 0.0) / m.accuracy
+        gain = scale * self._floor / m.accuracy
+        return (gain if gain < self._settle else self._settle) * max(d, 0.0)
