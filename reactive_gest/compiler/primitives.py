@@ -15,6 +15,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from ..score.model import Side
+
 Points = NDArray[np.float64]
 
 #: Via points per full turn of an ellipse or a spiral: enough for a smooth closed path.
@@ -83,18 +85,23 @@ def zigzag(start: Points, middle: Points, end: Points, periods: int) -> Path:
     return Path(_oscillation(start, middle, end, periods), coarticulated=False)
 
 
-def spiral(start: Points, centre: Points, end: Points, turns: int) -> Path:
+def spiral(start: Points, centre: Points, end: Points, turns: int, side: Side) -> Path:
     """A planar spiral around `centre`, winding `turns` times from `start` to `end`.
 
-    The plane is that of the three points (the frontal plane through the centre when
-    they are in line); the radius goes steadily from the start's distance to the
-    centre to the end's.
+    The plane is that of the three points, and the spiral turns from the start towards
+    the end the short way round. When the points are in line, the plane is the frontal
+    one (or the nearest plane holding them) and the spiral turns clockwise as the signer
+    sees it for the right arm, counterclockwise for the left: the two arms' spirals are
+    mirror images, as the rest of a gesture is. The radius goes steadily from the start's
+    distance to the centre to the end's.
     """
     a, b = start - centre, end - centre
     r0, r1 = float(np.linalg.norm(a)), float(np.linalg.norm(b))
     normal = np.cross(a, b)
     if np.linalg.norm(normal) < 1e-9 * max(r0 * r1, 1e-12):
         normal = _facing_normal(a if r0 >= r1 else b)
+        if side == "left":  # a turn's sense is mirrored with the arm
+            normal = -normal
     normal /= np.linalg.norm(normal)
     e1 = a if r0 > 1e-9 else (b if r1 > 1e-9 else _any_perpendicular(normal))
     e1 = e1 - normal * float(e1 @ normal)

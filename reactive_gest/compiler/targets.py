@@ -102,7 +102,7 @@ class TrackBuilder:
             case "zigzag":
                 return primitives.zigzag(p[0], p[1], p[2], count)
             case _:
-                return primitives.spiral(p[0], p[1], p[2], count)
+                return primitives.spiral(p[0], p[1], p[2], count, side)
 
     def _spatial(self, path: primitives.Path, origin: Origin | None) -> list[Target]:
         d = self.defaults

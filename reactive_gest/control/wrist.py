@@ -50,6 +50,10 @@ from .wrist_command import (
 
 Array = npt.NDArray[np.float64]
 _SOLVE_ITERATIONS = 30
+#: Forearm rotations the solve starts from, in order of preference (rad): neutral first.
+_FOREARM_STARTS = (0.0, -0.5 * math.pi, 0.5 * math.pi, -math.pi)
+#: Solutions whose errors differ by less than this (rad) are taken as equally good.
+_SAME_ERROR = 1e-4
 #: Solved goal frames kept per wrist (a lexicon's signs come back to the same ones).
 _SOLVED_KEPT = 1024
 
@@ -219,16 +223,34 @@ class WristSms:
         return known.copy()
 
     def _iterate(self, goal: Array) -> Array:
+        """The best of damped Gauss-Newton solves from a few forearm rotations: one start
+        can stall on a limit (a goal half a turn of the forearm away, its nearer way
+        blocked by the stop), and which start wins must not depend on rounding (the two
+        arms' mirrored goals then give mirrored angles)."""
+        best, best_error = np.zeros(3), math.inf
+        for forearm in _FOREARM_STARTS:
+            start = np.clip(np.array([forearm, 0.0, 0.0]), self._lower, self._upper)
+            q, error = self._descend(goal, start)
+            if error < best_error - _SAME_ERROR:
+                best, best_error = q, error
+        return best
+
+    def _descend(self, goal: Array, q: Array) -> tuple[Array, float]:
+        """Damped Gauss-Newton from q towards the frame `goal` at the reference forearm;
+        the angles and their remaining rotation error (rad)."""
         full = np.zeros(7)
         full[POSITION_JOINTS] = self._p.reference_posture
-        q = np.zeros(3)
+        error = math.inf
         for _ in range(_SOLVE_ITERATIONS):
             full[ORIENTATION_JOINTS] = q
             e = rotation_error(np.asarray(self._chain.fk(full).rotation), goal)
-            if float(e @ e) < 1e-10:
+            error = math.sqrt(float(e @ e))
+            if error * error < 1e-10:
                 break
             j = self._chain.jacobians(full)[1][:, ORIENTATION_JOINTS]
             c = constraint_weights(q, j.T @ e, self._lower, self._upper, 1e-3)
             step = damped_inverse_apply(j * c, j, self._p.damping, e)
             q = np.clip(q + step, self._lower, self._upper)
-        return q
+        full[ORIENTATION_JOINTS] = q
+        e = rotation_error(np.asarray(self._chain.fk(full).rotation), goal)
+        return q, math.sqrt(float(e @ e))

@@ -86,7 +86,7 @@ def test_wave_and_zigzag_sweep_the_three_points_per_period(periods: int) -> None
 def test_spiral_winds_from_start_to_end_with_a_steady_radius(
     start: np.ndarray, centre: np.ndarray, end: np.ndarray, turns: int
 ) -> None:
-    path = primitives.spiral(start, centre, end, turns)
+    path = primitives.spiral(start, centre, end, turns, "right")
     assert np.array_equal(path.points[0], start) and np.array_equal(path.points[-1], end)
     assert np.all(np.isfinite(path.points))
     radius = np.linalg.norm(path.points - centre, axis=1)
@@ -98,6 +98,31 @@ def test_spiral_winds_from_start_to_end_with_a_steady_radius(
 def test_spiral_in_line_points_wind_in_the_frontal_plane() -> None:
     centre = np.array([0.0, 0.4, 1.2])
     start = centre + np.array([0.0, 0.0, 0.2])
-    path = primitives.spiral(start, centre, centre, 2)
+    path = primitives.spiral(start, centre, centre, 2, "right")
     assert np.allclose(path.points[:, 1], 0.4)  # y is constant: the plane faces the signer
     assert np.allclose(path.points[-1], centre)
+
+
+MIRROR = np.array([-1.0, 1.0, 1.0])
+
+
+@settings(max_examples=60, deadline=None)
+@given(start=point, centre=point, end=point, turns=st.integers(1, 3), in_line=st.booleans())
+def test_the_left_arms_spiral_is_the_mirror_image_of_the_right_arms(
+    start: np.ndarray, centre: np.ndarray, end: np.ndarray, turns: int, in_line: bool
+) -> None:
+    if in_line:  # the plane then comes from the convention, not from the points
+        end = centre
+    right = primitives.spiral(start, centre, end, turns, "right")
+    left = primitives.spiral(start * MIRROR, centre * MIRROR, end * MIRROR, turns, "left")
+    assert np.allclose(left.points, right.points * MIRROR, atol=1e-9)
+
+
+def test_an_in_line_spiral_turns_clockwise_for_the_right_arm_as_the_signer_sees_it() -> None:
+    centre = np.array([0.2, 0.4, 1.2])
+    start = centre + np.array([0.0, 0.0, 0.2])
+    for side, sense in (("right", 1.0), ("left", -1.0)):
+        path = primitives.spiral(start, centre, centre, 1, side)  # type: ignore[arg-type]
+        # from above the centre, the first step goes to the signer's right (x > 0) for
+        # the right arm: clockwise as seen from behind the hand, looking forward
+        assert sense * (path.points[1][0] - centre[0]) > 0.0

@@ -9,56 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from gesture_helpers import CASES
 from perform_helpers import performed
-
-ONE_ARM = """
-begin gesture Reach
-  parbegin elementary-gesture {arm}
-    begin seq-gestem
-      pointing(point(forward-up, medial))
-      pointing(point(forward-down, distal))
-    end seq-gestem
-    begin seq-gestem
-      configuration(fist)
-      configuration(spread)
-    end seq-gestem
-    begin seq-gestem
-      orientation(down, forward, absolute)
-      orientation(left, up, relative)
-    end seq-gestem
-  parend elementary-gesture
-end gesture
-"""
-
-BOTH = """
-begin gesture Both
-  parbegin elementary-gesture right-arm
-    begin seq-gestem
-      pointing(point(right-forward, medial))
-    end seq-gestem
-    begin seq-gestem
-      configuration(angle)
-    end seq-gestem
-  parend elementary-gesture
-  parbegin elementary-gesture left-arm
-    begin seq-gestem
-      pointing(point(left-forward, medial))
-    end seq-gestem
-    begin seq-gestem
-      configuration(hook)
-    end seq-gestem
-    begin seq-gestem
-      orientation(up, forward, absolute)
-    end seq-gestem
-  parend elementary-gesture
-end gesture
-"""
-
-CASES = {
-    "right arm": ONE_ARM.format(arm="right-arm"),
-    "left arm": ONE_ARM.format(arm="left-arm"),
-    "both arms": BOTH,
-}
 
 
 @pytest.mark.parametrize("text", CASES.values(), ids=CASES.keys())
