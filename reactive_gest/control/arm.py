@@ -10,6 +10,7 @@ runs the result through L.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Sequence
 
@@ -198,6 +199,10 @@ class ArmSms:
         lead = self._p.loop.lead
         ep = [g - qk - lead * vk for g, qk, vk in zip(target, q, v, strict=True)]
         d = math.sqrt(sum(e * e for e in ep))
+        if d > self._joint_move.distance and not self._seq.done:
+            # carried further than the movement began (momentum of one cut short): it now
+            # starts from there, at the same pace (as `Sequencer.stretch` in task space)
+            self._joint_move = dataclasses.replace(self._joint_move, distance=d)
         k = self._bell.speed(self._joint_move, d) / d if d > 1e-12 else 0.0
         cmd = [k * e for e in ep]
         age = t - self._joint_carry_t

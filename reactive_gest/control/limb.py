@@ -77,6 +77,9 @@ class Limb:
         """Advance both loops from t to t + dt; the arm's events and the wrist's."""
         q = self.arm.q + self.wrist.q
         x, rotation, jp, jw = self._kinematics(q)
-        arm_events = self.arm.step(t, dt, x, jp, q[4:7])
+        # the arm's joint goal is solved for the wrist's own goal where it has one (a
+        # relative frame: the angles it is heading to), else for its angles now
+        heading = self.wrist.heading
+        arm_events = self.arm.step(t, dt, x, jp, q[4:7] if heading is None else heading)
         wrist_events = self.wrist.step(t, dt, q[0:4], rotation, jw)
         return arm_events, wrist_events

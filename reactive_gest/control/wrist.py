@@ -94,6 +94,8 @@ class WristSms:
         self._seq.load(np.zeros((0, 10)), [], [], False, self._goal_now(), self._dist, 0.0)
         self._still = False
         self._solved: dict[bytes, Array] = {}
+        #: the angles the loop drives to, while it drives to angles (a relative frame)
+        self.heading: list[float] | None = list(self.q)
 
     @property
     def idle(self) -> bool:
@@ -152,6 +154,7 @@ class WristSms:
             arm_rate = [(n0 - p0) / dt, (n1 - p1) / dt, (n2 - p2) / dt, (n3 - p3) / dt]
         self._arm_before = arm
         goal = leg.goal.tolist()
+        self.heading = None if goal[9] > 0.5 else goal[6:9]
         if goal[9] > 0.5:
             # feedback on the hand frame's error, plus feedforward cancelling the turn the
             # arm gives the hand

@@ -107,9 +107,16 @@ def test_the_filter_on_floats_steps_and_clamps_as_on_arrays(
         x = on_arrays.step_array(x, np.clip(command, -10.0, 10.0), 0.01)
         limits.clamp(x)
         state = on_floats.step_floats(state, command, 0.01, lower, upper, 10.0)
-        # the same sums, the array form's product may round them in another order
-        for got, want in zip(state, x, strict=True):
-            assert np.allclose(got, want, rtol=1e-14, atol=1e-15)
+        # a joint that lands on a limit to rounding may be clamped in one form and not in
+        # the other (the two round the same sum in another order): its angle agrees, its
+        # speed and acceleration may not
+        free = np.array([min(abs(a - lo), abs(a - hi)) > 1e-9 for a, lo, hi in
+                         zip(x[0], lower, upper, strict=True)])  # fmt: skip
+        assert np.allclose(state[0], x[0], rtol=1e-14, atol=1e-15)
+        for got, want in zip(state[1:], x[1:], strict=True):
+            assert np.allclose(np.array(got)[free], want[free], rtol=1e-14, atol=1e-15)
+        if not np.allclose(state[1], x[1], rtol=1e-14, atol=1e-15):
+            break  # one form clamped a joint the other did not: two trajectories from here
         assert all(lo <= q <= hi for q, lo, hi in zip(state[0], lower, upper, strict=True))
 
 

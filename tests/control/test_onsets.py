@@ -102,3 +102,21 @@ def test_the_same_target_gives_the_same_posture_whatever_came_before(side: str) 
             limb.step(t + k * DT, DT)
         postures.append(np.array(limb.q[:4]))
     assert max(float(np.abs(p - postures[0]).max()) for p in postures) <= 0.05
+
+
+@pytest.mark.parametrize("side", ["right", "left"])
+def test_a_movement_cut_short_by_a_target_behind_it_turns_back_and_reaches_it(
+    side: str,
+) -> None:
+    limb, shoulder = _limb(side)
+    limb.set_arm_targets([_goal(side, OFFSETS[2], shoulder)], False, 0.0)
+    t = 0.0
+    for _ in range(40):  # under way, fast, when the new target comes
+        limb.step(t, DT)
+        t += DT
+    assert max(map(abs, limb.arm.v)) > 1.0
+    home = limb.chain.fk(limb.chain.rest).position
+    ts, xs, _ = _move(limb, PositionTarget(tuple(float(v) for v in home), 0.01), t)
+    assert ts[-1] - t <= 1.6
+    speed = np.linalg.norm(np.gradient(xs, ts, axis=0), axis=1)
+    assert speed.max() <= 2.0
