@@ -89,6 +89,9 @@ class ArmSms:
         # was planned for, the joint goal, its bell and the momentum it carries
         self._joint_for: Movement | None = None
         self._joint_goal: list[float] = list(self.q)
+        self._joint_aim: list[float] = []  # the palm goal it was solved for
+        self._joint_wrist: list[float] = []  # and the wrist angles
+        self._joint_moving = False  # whether the goal has followed the wrist unconverged
         self._joint_move = Movement(1.0, 1.0, 1.0)
         self._joint_carry: list[float] = [0.0] * 4
         self._joint_carry_t = -1e9
@@ -183,7 +186,12 @@ class ArmSms:
         comfortable = self._posture_for(goal)
         if movement is not self._joint_for:  # a new movement: plan it
             self._joint_for = movement
-            target = self._solver.solve(aim, wrist, comfortable)
+            if aim == self._joint_aim and list(wrist) == self._joint_wrist:
+                target = self._joint_goal  # the same goal (holding it): solved already
+            else:
+                target = self._solver.solve(aim, wrist, comfortable)
+            self._joint_aim = list(aim)
+            self._joint_moving = False
             self._joint_move = self._joint_plan(q, target, wrist, aim, movement)
             gap = [g - qk for g, qk in zip(target, q, strict=True)]
             along = sum(vk * g for vk, g in zip(v, gap, strict=True)) / (
@@ -193,9 +201,16 @@ class ArmSms:
             self._joint_carry = carry
             if any(carry):  # a still arm carries nothing: nothing to wait for
                 self._joint_carry_t = t
-        else:
+        elif list(wrist) != self._joint_wrist:  # the wrist moved the palm: follow it
             target = self._solver.solve(aim, wrist, comfortable, 1, self._joint_goal)
+            self._joint_moving = True
+        elif self._joint_moving:  # the wrist has stopped: converge once, from there
+            target = self._solver.solve(aim, wrist, comfortable, start=self._joint_goal)
+            self._joint_moving = False
+        else:
+            target = self._joint_goal
         self._joint_goal = target
+        self._joint_wrist = list(wrist)
         lead = self._p.loop.lead
         ep = [g - qk - lead * vk for g, qk, vk in zip(target, q, v, strict=True)]
         d = math.sqrt(sum(e * e for e in ep))

@@ -21,9 +21,10 @@ from .chain import KinematicsFloats
 from .params import ArmParams
 
 _STILL = (0.0, 0.0, 0.0, 0.0)
-#: Gauss-Newton iterations of a full solve: the null-space pull closes a quarter of its
-#: gap per iteration, so 60 leave under 1e-7 of it.
-FULL_SOLVE = 60
+#: The share of the gap to the comfortable posture (in the task's null space) that one
+#: iteration closes, and the iterations of a full solve (0.25^30: under 1e-18 of it left).
+_PULL = 0.75
+FULL_SOLVE = 30
 #: A solve stops early once the palm is this close to the goal (m) and the posture moves
 #: less than this (rad) per iteration.
 _TOLERANCE = 1e-7
@@ -66,8 +67,11 @@ class PostureSolver:
         self._kinematics = kinematics
         # C acts only on a joint about to pass its limit: the loop's wider margin would
         # also weaken the pull towards the comfortable posture near a limit, and leave the
-        # solution parked by it
-        self._p = dataclasses.replace(params, limit_margin=_SOLVE_MARGIN)
+        # solution parked by it; the pull closes `_PULL` of its gap per iteration (the
+        # solution is the same at any rate, the loop's own would need 60 iterations)
+        self._p = dataclasses.replace(
+            params, limit_margin=_SOLVE_MARGIN, posture_gain=_PULL * params.loop.track_gain
+        )
         self._bell = bell
         self._lower, self._upper = lower, upper
         #: one iteration moves the posture by the joint velocity for the task's tracking
