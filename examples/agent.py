@@ -57,7 +57,7 @@ async def main(lexicon: list[str]) -> None:
                 continue
             for sign in signs_in(line, known):
                 try:
-                    handle = await engine.perform(sign)
+                    handle = await engine.perform(id=sign)
                 except CommandError as exc:
                     print(exc)
                     continue

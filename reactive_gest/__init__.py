@@ -14,9 +14,41 @@ from . import _source_layout
 _source_layout.install(__name__, _Path(__file__).resolve().parent)
 
 if TYPE_CHECKING:
-    from .agent import CommandError, Engine, Handle
+    from .agent import (
+        Accepted,
+        CommandError,
+        Diagnostic,
+        Engine,
+        ErrorReply,
+        Estimate,
+        Event,
+        Handle,
+        PerformanceCancelled,
+        PerformanceError,
+        PerformanceFailed,
+        PerformanceInterrupted,
+        StatusReply,
+        SystemEvent,
+    )
 
-__all__ = ["CommandError", "Engine", "Handle"]
+#: The agent API: the engine, a performance's handle and its errors, the replies and
+#: events it hands over.
+__all__ = [
+    "Accepted",
+    "CommandError",
+    "Diagnostic",
+    "Engine",
+    "ErrorReply",
+    "Estimate",
+    "Event",
+    "Handle",
+    "PerformanceCancelled",
+    "PerformanceError",
+    "PerformanceFailed",
+    "PerformanceInterrupted",
+    "StatusReply",
+    "SystemEvent",
+]
 
 
 def __getattr__(name: str) -> Any:

@@ -1,10 +1,10 @@
 """The Python API for an agent in the same process: the live service in your asyncio loop.
 
     async with Engine(lexicon=["signs/"]) as engine:
-        handle = await engine.perform("Thank you")
+        handle = await engine.perform(id="Thank you")     # or perform(qsl=text)
         print(handle.estimates)
         await handle.started
-        await handle.ended
+        await handle.wait()   # PerformanceInterrupted, ...Cancelled, ...Failed if not played
 
 The engine runs as a task of the caller's loop (the real-time clock sleeps between ticks,
 so the loop stays free); commands go straight to the gateway, with the same replies and
@@ -19,6 +19,7 @@ from collections.abc import AsyncIterator, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import TracebackType
+from typing import TypeVar
 
 from .avatar import Side, load_avatar
 from .modules.service import Addresses, Service
@@ -41,8 +42,27 @@ from .protocols.messages import (
 from .qsl.loading import QSL_SUFFIX, lexicon_files
 from .runtime.clock import Clock, RealTimeClock
 
+__all__ = [
+    "Accepted",
+    "CommandError",
+    "Diagnostic",
+    "Engine",
+    "ErrorReply",
+    "Estimate",
+    "Event",
+    "Handle",
+    "PerformanceCancelled",
+    "PerformanceError",
+    "PerformanceFailed",
+    "PerformanceInterrupted",
+    "StatusReply",
+    "SystemEvent",
+]
+
 #: Events an `events()` iterator holds for a slow reader before dropping the oldest.
 EVENT_BUFFER = 10_000
+#: Ticks per second of the engine's real-time clock unless told otherwise.
+DEFAULT_RATE = 100.0
 
 
 class CommandError(Exception):
@@ -53,6 +73,33 @@ class CommandError(Exception):
         self.diagnostics: list[Diagnostic] = list(reply.diagnostics)
         text = "\n".join(d.text or d.message for d in reply.diagnostics) or reply.reason
         super().__init__(text)
+
+
+class PerformanceError(Exception):
+    """A performance that was accepted did not play through: `Handle.wait` raises it.
+    ``detail`` is what its last event said, ``t`` when it ended (engine clock)."""
+
+    def __init__(self, handle: Handle, detail: str, t: float) -> None:
+        self.handle, self.detail, self.t = handle, detail, t
+        super().__init__(f"{handle.root!r} (request {handle.request_id}): {detail} at {t:.3f} s")
+
+
+class PerformanceInterrupted(PerformanceError):
+    """It was playing when an interrupt (or a `now` performance) ended it."""
+
+
+class PerformanceCancelled(PerformanceError):
+    """It was queued and dropped before it started."""
+
+
+class PerformanceFailed(PerformanceError):
+    """The engine could not play it (its `error` event, e.g. a chain lost on the way)."""
+
+
+_ENDINGS: dict[str, type[PerformanceError]] = {
+    "interrupted": PerformanceInterrupted,
+    "cancelled": PerformanceCancelled,
+}
 
 
 @dataclass
@@ -69,12 +116,23 @@ class Handle:
     @property
     def cancelled(self) -> bool:
         """Whether it ended without playing through (interrupted or dropped)."""
-        last = next((e for e in reversed(self.events) if e.key == self.root), None)
+        last = self._last()
         return last is not None and last.detail in ("interrupted", "cancelled")
 
+    async def wait(self) -> float:
+        """When it ended (engine clock), once it has played through; else the
+        `PerformanceError` that says how it ended instead. (`ended` resolves with the
+        time of the end whatever happened.)"""
+        t = await self.ended
+        last = self._last()
+        if last is not None and last.kind == "error":
+            raise PerformanceFailed(self, last.detail or "error", t)
+        if last is not None and last.detail in _ENDINGS:
+            raise _ENDINGS[last.detail](self, last.detail, t)
+        return t
 
-def _is_qsl(text: str) -> bool:
-    return "\n" in text or text.lstrip().startswith("begin ")
+    def _last(self) -> Event | None:
+        return next((e for e in reversed(self.events) if e.key == self.root), None)
 
 
 class Engine:
@@ -84,17 +142,21 @@ class Engine:
         self,
         lexicon: Sequence[str | Path] = (),
         *,
-        rate: float = 100.0,
+        rate: float | None = None,
         clock: Clock | None = None,
         bind: str | None = None,
         curve_keys: str | Path | None = None,
         height: float = 1.75,
         dominant: Side = "right",
     ) -> None:
+        """`rate` (ticks per second, default 100) runs the real-time clock; `clock` gives
+        another (a `VirtualClock` in tests), which has its own rate: not both."""
+        if clock is not None and rate is not None:
+            raise ValueError("give the engine a rate or a clock, not both (a clock has a rate)")
         self._service = Service(
             load_avatar(height, dominant),
             bind,
-            clock=clock or RealTimeClock(rate),
+            clock=clock or RealTimeClock(DEFAULT_RATE if rate is None else rate),
             curve_keys=curve_keys,
         )
         self._lexicon = list(lexicon)
@@ -154,22 +216,28 @@ class Engine:
         self._check_running()
         return _accepted(self._service.gateway.submit(command))
 
-    async def _answer(self, command: Perform | EstimateRequest | Load) -> Reply:
+    async def _answer(self, command: Perform | EstimateRequest | Load) -> Accepted:
         """The reply, the heavy work done off the event loop under the real clock."""
         self._check_running()
-        return _accepted(await self._service.gateway.answer(command))
+        return _expect(_accepted(await self._service.gateway.answer(command)), Accepted)
 
     async def perform(
-        self, qsl_or_id: str, *, mode: Mode = "queue", after: Handle | int | None = None
+        self,
+        *,
+        id: str | None = None,
+        qsl: str | None = None,
+        mode: Mode = "queue",
+        after: Handle | int | None = None,
     ) -> Handle:
-        """Perform QSL text (a description, or several: the last is performed) or the id
-        of a loaded description; `CommandError` if it is refused."""
+        """Perform the loaded description `id`, or QSL text `qsl` (one description, or
+        several: the last is performed); exactly one of them. `CommandError` if it is
+        refused, with the QSL's positions."""
+        if (id is None) == (qsl is None):
+            raise ValueError("perform takes exactly one of id= and qsl=")
         after_id = after.request_id if isinstance(after, Handle) else after
         if after_id is not None and mode == "queue":
             mode = "after"
-        text, name = (qsl_or_id, None) if _is_qsl(qsl_or_id) else (None, qsl_or_id)
-        reply = await self._answer(Perform(qsl=text, id=name, mode=mode, after=after_id))
-        assert isinstance(reply, Accepted)
+        reply = await self._answer(Perform(qsl=qsl, id=id, mode=mode, after=after_id))
         loop = asyncio.get_running_loop()
         handle = Handle(
             reply.request_id,
@@ -182,27 +250,24 @@ class Engine:
         await asyncio.sleep(0)
         return handle
 
-    async def estimate(self, qsl_or_id: str) -> list[Estimate]:
-        """Timing only: every description's start (from the performance's start) and length."""
-        text, name = (qsl_or_id, None) if _is_qsl(qsl_or_id) else (None, qsl_or_id)
-        reply = await self._answer(EstimateRequest(qsl=text, id=name))
-        assert isinstance(reply, Accepted)
-        return reply.estimates
+    async def estimate(self, *, id: str | None = None, qsl: str | None = None) -> list[Estimate]:
+        """Timing only, of `id` or `qsl` as `perform` takes them: every description's start
+        (from the performance's start) and length."""
+        if (id is None) == (qsl is None):
+            raise ValueError("estimate takes exactly one of id= and qsl=")
+        return (await self._answer(EstimateRequest(qsl=qsl, id=id))).estimates
 
     async def load(self, text: str, name: str = "<load>") -> list[str]:
         """Add lexicon text; the ids it added."""
-        reply = await self._answer(Load(text=text, name=name))
-        assert isinstance(reply, Accepted)
-        return reply.loaded
+        return (await self._answer(Load(text=text, name=name))).loaded
 
     def interrupt(self) -> None:
         """End everything, smoothly back to rest."""
         self._submit(Interrupt())
 
-    async def status(self) -> StatusReply:
-        reply = self._submit(Status())
-        assert isinstance(reply, StatusReply)
-        return reply
+    def status(self) -> StatusReply:
+        """What plays, what is queued, the clock's figures."""
+        return _expect(self._submit(Status()), StatusReply)
 
     async def events(self) -> AsyncIterator[Event | SystemEvent]:
         """Every event from now on, as it comes (until the engine stops)."""
@@ -247,4 +312,14 @@ class Engine:
 def _accepted(reply: Reply) -> Reply:
     if isinstance(reply, ErrorReply):
         raise CommandError(reply)
+    return reply
+
+
+_R = TypeVar("_R")
+
+
+def _expect(reply: Reply, kind: type[_R]) -> _R:
+    """The reply as the command's kind of answer (another is the gateway's bug, said so)."""
+    if not isinstance(reply, kind):
+        raise RuntimeError(f"the gateway answered a {type(reply).__name__}, not {kind.__name__}")
     return reply

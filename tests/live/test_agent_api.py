@@ -12,8 +12,13 @@ from pathlib import Path
 import pytest
 from live_helpers import ROOT, THANKS
 
-from reactive_gest import CommandError, Engine
-from reactive_gest.protocols.messages import Event
+from reactive_gest import (
+    CommandError,
+    Engine,
+    Event,
+    PerformanceCancelled,
+    PerformanceInterrupted,
+)
 from reactive_gest.runtime.clock import VirtualClock
 
 BAD = """begin gesture Bad
@@ -44,12 +49,13 @@ def test_a_handle_resolves_its_start_and_end_as_the_events_say() -> None:
 
             reader = asyncio.create_task(read())
             await asyncio.sleep(0)
-            h = await e.perform("You")
+            h = await e.perform(id="You")
             assert h.estimates[0].description_id == "You"
             start, end = await h.started, await h.ended
             assert start == pytest.approx(h.estimates[0].start, abs=0.02)
             assert end - start == pytest.approx(h.estimates[0].duration, rel=0.5)
             assert not h.cancelled
+            assert await h.wait() == end
             await asyncio.wait_for(reader, 10)
             ours = [m for m in seen if m.request_id == h.request_id]
             assert (ours[0].kind, ours[0].key) == ("started", h.root)
@@ -62,11 +68,11 @@ def test_refusals_raise_command_error_with_the_qsl_position() -> None:
     async def go() -> None:
         async with engine() as e:
             with pytest.raises(CommandError) as caught:
-                await e.perform(BAD)
+                await e.perform(qsl=BAD)
             (d,) = caught.value.diagnostics
             assert (d.line, d.column) == (4, 31) and "medial" in d.text
             with pytest.raises(CommandError, match="Nobody"):
-                await e.perform("Nobody")
+                await e.perform(id="Nobody")
 
     asyncio.run(go())
 
@@ -74,10 +80,10 @@ def test_refusals_raise_command_error_with_the_qsl_position() -> None:
 def test_interrupt_and_now_resolve_the_handles_they_cut_short() -> None:
     async def go() -> None:
         async with engine() as e:
-            a = await e.perform("Thank you")
-            b = await e.perform("Me")
+            a = await e.perform(id="Thank you")
+            b = await e.perform(id="Me")
             await a.started
-            c = await e.perform("You", mode="now")
+            c = await e.perform(id="You", mode="now")
             await a.ended
             await b.ended
             assert a.cancelled and b.cancelled
@@ -85,7 +91,12 @@ def test_interrupt_and_now_resolve_the_handles_they_cut_short() -> None:
             e.interrupt()
             await c.ended
             assert c.cancelled
-            assert (await e.status()).playing == []
+            assert e.status().playing == []
+            with pytest.raises(PerformanceInterrupted) as cut:
+                await a.wait()
+            assert cut.value.detail == "interrupted" and cut.value.handle is a
+            with pytest.raises(PerformanceCancelled):
+                await b.wait()
 
     asyncio.run(go())
 
@@ -96,7 +107,7 @@ def test_estimate_and_load_through_the_api() -> None:
             assert "Thank you" in e.ids
             added = await e.load(BAD.replace("medail", "medial").replace("Bad", "Good"), "good.qsl")
             assert added == ["Good"]
-            est, *_ = await e.estimate("Good")
+            est, *_ = await e.estimate(id="Good")
             assert est.start == 0.0 and est.duration > 0.2
 
     asyncio.run(go())
@@ -110,3 +121,30 @@ def test_the_example_agent_signs_the_words_it_knows(tmp_path: Path) -> None:
     assert done.returncode == 0, done.stderr
     assert "Thank you: request 1" in done.stdout
     assert "#1 ended Thank you" in done.stdout
+
+
+def test_a_one_line_qsl_text_is_qsl_and_an_id_is_an_id() -> None:
+    async def go() -> None:
+        async with engine() as e:
+            # one line given as QSL is read as QSL (its error is a QSL position), never
+            # looked up as an id
+            one_line = "begin seq-gestem Tap right-arm pointing(point(forward)) end seq-gestem"
+            with pytest.raises(CommandError) as caught:
+                await e.perform(qsl=one_line)
+            (d,) = caught.value.diagnostics
+            assert (d.line, d.column) == (1, 32)
+            tap = "begin seq-gestem Tap right-arm\n  pointing(point(forward))\nend seq-gestem\n"
+            h = await e.perform(qsl=tap)
+            assert h.root == "Tap"
+            await h.wait()
+            with pytest.raises(ValueError, match="exactly one"):
+                await e.perform(id="You", qsl=one_line)
+            with pytest.raises(ValueError, match="exactly one"):
+                await e.perform()
+
+    asyncio.run(go())
+
+
+def test_a_rate_and_a_clock_together_are_refused() -> None:
+    with pytest.raises(ValueError, match="not both"):
+        Engine([THANKS], rate=50.0, clock=VirtualClock(100.0))
