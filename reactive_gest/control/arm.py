@@ -1,11 +1,13 @@
-"""The arm SMS: eq. (1) on the palm centre, through C, N and L (Fig. 10).
+"""The arm SMS: the palm centre through C, N and L (Fig. 10).
 
 Each step takes the time, the palm centre x and the position Jacobian J of the arm's
 current posture (joints 0-3 are this loop's; the forearm and wrist joints belong to the
-wrist SMS, and `Limb` steps the two on one forward kinematics), predicts x a `lead`
-ahead, takes the speed N gives for that predicted error (or the coarticulated pull),
-turns it into joint velocities with C J^T (J C J^T + damping^2)^-1 (`arm_command`) and
-runs the result through L.
+wrist SMS, and `Limb` steps the two on one forward kinematics). A coarticulated sequence
+is eq. (1) on the palm: x predicted a `lead` ahead, the blend's pull turned into joint
+velocities by C J^T (J C J^T + damping^2)^-1 (`arm_command`). A discrete movement goes in
+joint space to the posture that puts the palm on the goal (`arm_posture`), its bell N read
+on the way left along that line (docs/motion-model.md, "Discrete movements"). Both run
+through L.
 """
 
 from __future__ import annotations
@@ -177,10 +179,10 @@ class ArmSms:
         self, goal: list[float], movement: Movement, wrist: Sequence[float], t: float
     ) -> list[float]:
         """The joint velocity command (4) of a discrete movement: a bell in joint space,
-        along the straight line to the posture that puts the palm on the goal (re-solved
-        at every step for the wrist's current angles), ending where the palm enters the
-        target's sphere, over the time the palm's movement takes (`movement_time`). The
-        momentum of a movement cut short fades as the palm's does in task space."""
+        along the straight line to the posture that puts the palm on the goal (following
+        the wrist while it moves the palm), ending where the palm enters the target's
+        sphere, over the time the palm's movement takes (`movement_time`). The momentum of
+        a movement cut short fades as the palm's does in task space."""
         q, v = self.q, self.v
         aim = self._proxy(goal)
         comfortable = self._posture_for(goal)
