@@ -22,10 +22,10 @@ from pathlib import Path
 
 import numpy as np
 
+from reactive_gest.motion import Motion, read_motion
 from reactive_gest.visualizer.camera import preset
 from reactive_gest.visualizer.character import Character
 from reactive_gest.visualizer.frames import FrameOptions, Scene, avatar_for, sample_q
-from reactive_gest.visualizer.motion_file import Motion, read_motion
 from reactive_gest.visualizer.render import render_motion
 
 ROOT = Path(__file__).resolve().parents[1]

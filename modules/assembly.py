@@ -13,6 +13,7 @@ import numpy as np
 from ..avatar import Avatar, metacarpus_direction, palm_normal
 from ..compiler.avatar_geometry import AvatarGeometry
 from ..control.params import WristParams
+from ..motion import Motion
 from ..runtime.clock import VirtualClock
 from ..runtime.engine import Engine
 from ..runtime.module import Module
@@ -25,7 +26,6 @@ from ..score.model import (
     Track,
 )
 from ..score.printer import format_score
-from ..visualizer.motion_file import Motion
 from .pose import PoseModule
 from .recorder import RecorderModule
 from .rtc import RtcModule

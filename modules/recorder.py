@@ -12,10 +12,10 @@ from typing import Any
 import numpy as np
 
 from ..avatar import Avatar, metacarpus_direction, palm_normal
+from ..motion import Motion, MotionEvent
 from ..protocols import topics
 from ..protocols.messages import Event, PoseBlock, PoseFrame
 from ..runtime.module import Module
-from ..visualizer.motion_file import Motion, MotionEvent
 
 
 class RecorderModule(Module):

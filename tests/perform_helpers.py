@@ -9,7 +9,7 @@ from pathlib import Path
 
 from reactive_gest.compiler.pipeline import Prepared, prepare
 from reactive_gest.modules.assembly import simulate
-from reactive_gest.visualizer.motion_file import Motion
+from reactive_gest.motion import Motion
 
 
 @cache

@@ -7,8 +7,8 @@ from numpy.typing import NDArray
 
 from reactive_gest.avatar import Avatar, hand_angles, load_avatar
 from reactive_gest.avatar.arm import metacarpus_direction, palm_normal
+from reactive_gest.motion import Motion, MotionEvent
 from reactive_gest.qsl.ast import Configuration, Modifier
-from reactive_gest.visualizer.motion_file import Motion, MotionEvent
 
 Arr = NDArray[np.float64]
 

@@ -3,7 +3,7 @@
 Public entry points (import them from their modules, so that reading a motion file does
 not load open3d or matplotlib):
 
-- ``motion_file``: ``Motion``, ``MotionEvent``, ``read_motion``, ``write_motion``
+- ``reactive_gest.motion``: ``Motion``, ``MotionEvent``, ``read_motion``, ``write_motion``
 - ``render``: ``render_motion(motion, out, FrameOptions(...), fps)``
 - ``frames``: ``FrameOptions``, ``TargetSphere``, ``Scene``, ``motion_frames``
 - ``targets``: ``motion_targets(motion)``

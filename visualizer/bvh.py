@@ -17,8 +17,8 @@ from numpy.typing import NDArray
 
 from reactive_gest.avatar import Avatar
 
+from ..motion import Motion, MotionFileError
 from .frames import avatar_for
-from .motion_file import Motion, MotionFileError
 
 Arr = NDArray[np.float64]
 #: Avatar frame (x right, y front, z up) to BVH (x left, y up, z front): a proper rotation.

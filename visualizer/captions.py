@@ -14,7 +14,7 @@ import numpy as np
 from numpy.typing import NDArray
 from PIL import Image, ImageDraw, ImageFont
 
-from .motion_file import Motion, MotionEvent
+from ..motion import Motion, MotionEvent
 
 MAX_CAPTION = 80  # characters; longer chains are cut in the middle
 SEPARATOR = " > "

@@ -14,10 +14,10 @@ from numpy.typing import NDArray
 
 from reactive_gest.avatar import Avatar, load_avatar
 
+from ..motion import Motion, MotionFileError
 from .camera import preset
 from .captions import caption_at, draw_caption
 from .character import Character
-from .motion_file import Motion, MotionFileError
 from .renderer import Renderer, shared_renderer
 
 Arr = NDArray[np.float64]

@@ -9,8 +9,8 @@ from __future__ import annotations
 
 from reactive_gest.protocols.messages import Event
 
+from ..motion import MotionEvent
 from .captions import MAX_CAPTION, SEPARATOR, is_named
-from .motion_file import MotionEvent
 
 #: Parts kept open at most; a stream that never ends its parts cannot grow the list.
 MAX_OPEN = 64

@@ -16,8 +16,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 from numpy.typing import NDArray
 
+from ..motion import Motion
 from .captions import named_spans
-from .motion_file import Motion
 
 Arr = NDArray[np.float64]
 COLOURS = {"left": "tab:orange", "right": "tab:red"}

@@ -15,10 +15,10 @@ from typing import Literal
 import numpy as np
 from numpy.typing import NDArray
 
+from ..motion import Motion
 from .captions import active_ids, key_times
 from .contact_sheet import contact_sheet
 from .frames import FrameOptions, frame_times, motion_frames
-from .motion_file import Motion
 
 Kind = Literal["mp4", "gif", "sheet", "frames"]
 MAX_FRAMES = 100_000  # a bound on what one command line can ask for

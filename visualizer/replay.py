@@ -12,9 +12,9 @@ from collections.abc import Callable
 
 import numpy as np
 
+from ..motion import Motion
 from .captions import caption_at
 from .frames import sample_q
-from .motion_file import Motion
 from .viewer import PoseViewer, ViewPose
 
 #: The last pose stays up this long (wall seconds) before the window closes.

@@ -11,8 +11,8 @@ from __future__ import annotations
 from reactive_gest.score.model import SpatialTarget
 from reactive_gest.score.parser import ScoreError, parse_score
 
+from ..motion import Motion
 from .frames import TargetSphere
-from .motion_file import Motion
 
 MAX_TARGETS = 10_000
 

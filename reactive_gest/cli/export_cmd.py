@@ -22,8 +22,8 @@ def register(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from ..motion import MotionFileError
     from ..visualizer.bvh import write_bvh
-    from ..visualizer.motion_file import MotionFileError
 
     if args.output.suffix.lower() != ".bvh":
         return fail(f"{args.output}: the export is written as .bvh")

@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:  # the visualizer is imported only by the commands that use it
-    from ..visualizer.motion_file import Motion
+    from ..motion import Motion
 
 
 def add_motion(parser: argparse.ArgumentParser) -> None:
@@ -17,7 +17,7 @@ def add_motion(parser: argparse.ArgumentParser) -> None:
 
 def load_motion(path: Path) -> Motion | None:
     """The motion, or None after printing why it cannot be read."""
-    from ..visualizer.motion_file import MotionFileError, read_motion
+    from ..motion import MotionFileError, read_motion
 
     try:
         return read_motion(path)

@@ -14,8 +14,8 @@ from .motion_args import fail, load_motion
 from .performing import add_performance_args, prepare_from
 
 if TYPE_CHECKING:
+    from ..motion import Motion
     from ..visualizer.frames import FrameOptions
-    from ..visualizer.motion_file import Motion
 
 
 def _size(text: str) -> tuple[int, int]:
@@ -60,8 +60,8 @@ def register(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from ..motion import MotionFileError
     from ..visualizer.frames import FrameOptions
-    from ..visualizer.motion_file import MotionFileError
     from ..visualizer.render import output_kind, render_motion
     from ..visualizer.targets import motion_targets
 

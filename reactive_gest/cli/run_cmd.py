@@ -16,9 +16,9 @@ from ..modules.pose import PoseModule
 from ..modules.recorder import RecorderModule
 from ..modules.rtc import RtcModule
 from ..modules.sms import ArmModule, HandModule
+from ..motion import write_motion
 from ..runtime.module import Module
 from ..runtime.process import run_module_process
-from ..visualizer.motion_file import write_motion
 
 MODULES = ("rtc", "left-arm", "right-arm", "left-hand", "right-hand", "pose", "recorder", "gateway")
 

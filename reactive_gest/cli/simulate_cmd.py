@@ -38,7 +38,7 @@ def run(args: argparse.Namespace) -> int:
     if prepared is None or prepared.score is None:
         return 1
     from ..modules.assembly import simulate
-    from ..visualizer.motion_file import write_motion
+    from ..motion import write_motion
 
     motion = asyncio.run(simulate(prepared.score, prepared.avatar, args.rate))
     if out.suffix == ".bvh":

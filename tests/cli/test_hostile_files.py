@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 from visualizer_motions import phrase_motion
 
-from reactive_gest.visualizer.motion_file import write_motion
+from reactive_gest.motion import write_motion
 
 MOTION_READERS = (["render", "-o", "out.png"], ["plot", "-o", "out.png"], ["export", "-o", "o.bvh"])
 

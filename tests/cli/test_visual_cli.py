@@ -10,8 +10,8 @@ from visualizer_motions import phrase_motion
 
 from reactive_gest.cli import main
 from reactive_gest.cli.render_cmd import CAMERAS
+from reactive_gest.motion import write_motion
 from reactive_gest.visualizer import camera
-from reactive_gest.visualizer.motion_file import write_motion
 
 
 @pytest.fixture(scope="module")

@@ -11,7 +11,7 @@ import pytest
 from perform_helpers import performed, prepared
 
 from reactive_gest.modules.assembly import simulate
-from reactive_gest.visualizer.motion_file import Motion
+from reactive_gest.motion import Motion
 
 ROOT = Path(__file__).parents[2]
 

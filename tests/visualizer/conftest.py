@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from reactive_gest.visualizer.motion_file import Motion, read_motion
+from reactive_gest.motion import Motion, read_motion
 
 ROOT = Path(__file__).resolve().parents[2]
 

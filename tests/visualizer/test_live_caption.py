@@ -5,10 +5,10 @@ from __future__ import annotations
 from hypothesis import given
 from hypothesis import strategies as st
 
+from reactive_gest.motion import MotionEvent
 from reactive_gest.protocols.messages import Event
 from reactive_gest.visualizer.captions import caption_at
 from reactive_gest.visualizer.live_caption import MAX_OPEN, LiveCaption
-from reactive_gest.visualizer.motion_file import MotionEvent
 
 NAMES = ["Thanks", "Thank you", "You", "Thanks/Thank you/1", "Hello"]
 

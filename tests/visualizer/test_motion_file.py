@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from visualizer_motions import phrase_motion
 
-from reactive_gest.visualizer.motion_file import (
+from reactive_gest.motion import (
     Motion,
     MotionFileError,
     read_motion,

@@ -11,9 +11,9 @@ from numpy.typing import NDArray
 from visualizer_motions import SHAPES, motion_from_q, phrase_motion, raised_q, with_shape
 
 from reactive_gest.avatar import load_avatar
+from reactive_gest.motion import Motion
 from reactive_gest.visualizer.camera import preset
 from reactive_gest.visualizer.frames import FrameOptions, Scene, motion_frames
-from reactive_gest.visualizer.motion_file import Motion
 from reactive_gest.visualizer.render import render_motion
 from reactive_gest.visualizer.renderer import BACKGROUND
 

@@ -6,9 +6,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from reactive_gest.motion import Motion
 from reactive_gest.visualizer.camera import preset
 from reactive_gest.visualizer.frames import FrameOptions, motion_frames
-from reactive_gest.visualizer.motion_file import Motion
 from reactive_gest.visualizer.targets import motion_targets, spatial_tracks
 
 
