@@ -9,8 +9,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from reactive_gest.avatar import load_avatar
-from reactive_gest.control.law_runs import HOME, ArmAlone
 from reactive_gest.control.targets import PositionTarget, SmsEvent
+from reactive_gest.laws.runs import HOME, ArmAlone
 
 Array = NDArray[np.float64]
 

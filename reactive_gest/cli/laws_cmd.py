@@ -21,7 +21,7 @@ def register(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..control.law_report import run_laws
+    from ..laws.report import run_laws
 
     out: Path = args.out
     if out.exists() and not out.is_dir():

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from reactive_gest.cli import main
-from reactive_gest.control.law_measures import fitts_index, line_fit
+from reactive_gest.laws.measures import fitts_index, line_fit
 
 
 @pytest.fixture(scope="module")

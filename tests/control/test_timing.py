@@ -9,8 +9,8 @@ from control_helpers import home_arm, right_arm, target_at, trace
 from reactive_gest.avatar import load_avatar, metacarpus_direction, palm_normal
 from reactive_gest.control import timing
 from reactive_gest.control.avatar_sms import hand_chain
-from reactive_gest.control.law_fitts import pointing
-from reactive_gest.control.law_timing import configuration_time, orientation_time
+from reactive_gest.laws.fitts import pointing
+from reactive_gest.laws.timing import configuration_time, orientation_time
 
 
 @pytest.mark.parametrize(

@@ -8,9 +8,9 @@ from control_helpers import right_arm, target_at
 
 from reactive_gest.avatar import metacarpus_direction, palm_normal
 from reactive_gest.control.errors import ControlError
-from reactive_gest.control.law_runs import HOME
 from reactive_gest.control.limb import Limb
 from reactive_gest.control.targets import OrientationTarget
+from reactive_gest.laws.runs import HOME
 
 
 class _Clocked(Limb):

@@ -12,10 +12,10 @@ from typing import Any
 
 import numpy as np
 
-from .chain import ArmLike
-from .law_measures import path_length, speed, squared_jerk
-from .law_runs import run_arm, settled_arm
-from .targets import PositionTarget
+from ..control.chain import ArmLike
+from ..control.targets import PositionTarget
+from .measures import path_length, speed, squared_jerk
+from .runs import run_arm, settled_arm
 
 #: Offsets (m) of the via points from the HOME palm position; the last one is the end.
 VIA_OFFSETS = (

@@ -6,8 +6,8 @@ from typing import Any
 
 import numpy as np
 
-from .chain import ArmLike
-from .law_fitts import pointing
+from ..control.chain import ArmLike
+from .fitts import pointing
 
 #: (distance m, accuracy m, direction) of the movements compared.
 MOVEMENTS = (

@@ -14,12 +14,12 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from .chain import ArmLike, HandChain, kinematics_floats_of
-from .hand import Hands, HandSms
-from .law_measures import fitts_index, line_fit
-from .law_runs import HOME
-from .targets import ConfigurationTarget, OrientationTarget
-from .wrist import WristSms
+from ..control.chain import ArmLike, HandChain, kinematics_floats_of
+from ..control.hand import Hands, HandSms
+from ..control.targets import ConfigurationTarget, OrientationTarget
+from ..control.wrist import WristSms
+from .measures import fitts_index, line_fit
+from .runs import HOME
 
 Array = npt.NDArray[np.float64]
 DirectionOf = Callable[[Array], Array]

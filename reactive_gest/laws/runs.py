@@ -8,10 +8,10 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from .arm import ArmSms, start_posture
-from .chain import ORIENTATION_JOINTS, ArmLike, kinematics_floats_of
-from .params import ArmParams
-from .targets import PositionTarget, SmsEvent
+from ..control.arm import ArmSms, start_posture
+from ..control.chain import ORIENTATION_JOINTS, ArmLike, kinematics_floats_of
+from ..control.params import ArmParams
+from ..control.targets import PositionTarget, SmsEvent
 
 Array = npt.NDArray[np.float64]
 

@@ -13,11 +13,11 @@ from typing import Any
 
 import numpy as np
 
-from .chain import ArmLike
-from .law_measures import fitts_index, line_fit, profile_metrics, speed
-from .law_runs import run_arm, settled_arm
-from .params import ArmParams
-from .targets import PositionTarget
+from ..control.chain import ArmLike
+from ..control.params import ArmParams
+from ..control.targets import PositionTarget
+from .measures import fitts_index, line_fit, profile_metrics, speed
+from .runs import run_arm, settled_arm
 
 DISTANCES = (0.10, 0.20, 0.30, 0.40)
 ACCURACIES = (0.005, 0.01, 0.02, 0.04)

@@ -9,12 +9,12 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from .avatar_sms import hand_chain
-from .law_coarticulation import coarticulation_experiment
-from .law_fitts import fitts_experiment
-from .law_power import power_law_experiment
-from .law_steps import step_experiment
-from .law_timing import timing_experiment
+from ..control.avatar_sms import hand_chain
+from .coarticulation import coarticulation_experiment
+from .fitts import fitts_experiment
+from .power import power_law_experiment
+from .steps import step_experiment
+from .timing import timing_experiment
 
 
 @dataclass(frozen=True)
@@ -84,7 +84,7 @@ def _verdicts(r: dict[str, Any]) -> dict[str, dict[str, Any]]:
 def run_laws(out: Path, progress: Callable[[str], None] = lambda _: None) -> dict[str, Any]:
     """Run every experiment on the default avatar's right arm; write laws.json and plots."""
     from ..avatar import load_avatar, metacarpus_direction, palm_normal
-    from .law_plots import write_plots
+    from .plots import write_plots
 
     avatar = load_avatar()
     chain = avatar.arm("right")

@@ -11,7 +11,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from .law_measures import curvature_radius, fitts_index, speed
+from .measures import curvature_radius, fitts_index, speed
 
 
 def _fitts(r: dict[str, Any], path: Path) -> None:

@@ -17,10 +17,10 @@ from typing import Any
 
 import numpy as np
 
-from .chain import ArmLike
-from .law_measures import constant_speed_copy, curvature_radius, power_law_fit, speed
-from .law_runs import run_arm, settled_arm
-from .targets import PositionTarget
+from ..control.chain import ArmLike
+from ..control.targets import PositionTarget
+from .measures import constant_speed_copy, curvature_radius, power_law_fit, speed
+from .runs import run_arm, settled_arm
 
 #: Semi-major axis (m) and ratio of the axes of each ellipse.
 ELLIPSES = ((0.06, 0.5), (0.10, 0.5), (0.14, 0.5), (0.10, 0.3), (0.10, 0.8))
