@@ -194,12 +194,7 @@ class ArmSms:
                 target = self._solver.solve(aim, wrist, comfortable)
             self._joint_aim = list(aim)
             self._joint_moving = False
-            self._joint_move = self._joint_plan(q, target, wrist, aim, movement)
-            gap = [g - qk for g, qk in zip(target, q, strict=True)]
-            along = sum(vk * g for vk, g in zip(v, gap, strict=True)) / (
-                sum(g * g for g in gap) or 1.0
-            )
-            carry = [vk - along * g for vk, g in zip(v, gap, strict=True)]
+            self._joint_move, carry = self._joint_plan(q, target, wrist, aim, movement)
             self._joint_carry = carry
             if any(carry):  # a still arm carries nothing: nothing to wait for
                 self._joint_carry_t = t
@@ -236,12 +231,13 @@ class ArmSms:
         wrist: Sequence[float],
         aim: list[float],
         movement: Movement,
-    ) -> Movement:
+    ) -> tuple[Movement, list[float]]:
         """The bell of a joint-space movement from q to `target` for the palm's
         `movement`: in radians along the line, its sphere the part of the line inside the
         palm's (so the bell ends where the palm enters it, as in task space), the speed the
         joints already have along the line carried on. A target already entered is held:
-        the bell then starts from twice its sphere, as the palm's hold does."""
+        the bell then starts from twice its sphere, as the palm's hold does. With it, the
+        momentum to fade: the joints' velocity across the line."""
         gap = [g - qk for g, qk in zip(target, q, strict=True)]
         span = math.sqrt(sum(g * g for g in gap))
         duration, end = self._solver.movement_time(
@@ -259,7 +255,12 @@ class ArmSms:
         start = span if entry > 0.0 else 2.0 * accuracy
         v = self.v
         along = sum(vk * g for vk, g in zip(v, gap, strict=True)) / span if span > 1e-12 else 0.0
-        return self._bell.plan_timed(start, accuracy, duration, max(along, 0.0))
+        across = (
+            [vk - along * g / span for vk, g in zip(v, gap, strict=True)]
+            if span > 1e-12
+            else list(v)
+        )
+        return self._bell.plan_timed(start, accuracy, duration, max(along, 0.0)), across
 
     def planned_time(self, start: Floats, goal: Floats, accuracy: float) -> float:
         """The time scale (s) this loop plans for a discrete movement of the palm from
