@@ -15,24 +15,26 @@ _source_layout.install(__name__, _Path(__file__).resolve().parent)
 
 if TYPE_CHECKING:
     from .agent import (
-        Accepted,
         CommandError,
-        Diagnostic,
         Engine,
-        ErrorReply,
-        Estimate,
-        Event,
         Handle,
         PerformanceCancelled,
         PerformanceError,
         PerformanceFailed,
         PerformanceInterrupted,
+    )
+    from .protocols.messages import (
+        Accepted,
+        Diagnostic,
+        ErrorReply,
+        Estimate,
+        Event,
         StatusReply,
         SystemEvent,
     )
 
-#: The agent API: the engine, a performance's handle and its errors, the replies and
-#: events it hands over.
+#: The agent API: the engine, a performance's handle and errors (`reactive_gest.agent`),
+#: and the replies and events it hands over (`reactive_gest.protocols.messages`).
 __all__ = [
     "Accepted",
     "CommandError",
@@ -49,11 +51,18 @@ __all__ = [
     "StatusReply",
     "SystemEvent",
 ]
+_AGENT = frozenset(
+    n for n in __all__ if n in ("CommandError", "Engine", "Handle") or n.startswith("Performance")
+)
 
 
 def __getattr__(name: str) -> Any:
-    if name in __all__:
+    if name in _AGENT:
         from . import agent
 
         return getattr(agent, name)
+    if name in __all__:
+        from .protocols import messages
+
+        return getattr(messages, name)
     raise AttributeError(f"module 'reactive_gest' has no attribute {name!r}")

@@ -42,23 +42,6 @@ from .protocols.messages import (
 from .qsl.loading import QSL_SUFFIX, lexicon_files
 from .runtime.clock import Clock, RealTimeClock
 
-__all__ = [
-    "Accepted",
-    "CommandError",
-    "Diagnostic",
-    "Engine",
-    "ErrorReply",
-    "Estimate",
-    "Event",
-    "Handle",
-    "PerformanceCancelled",
-    "PerformanceError",
-    "PerformanceFailed",
-    "PerformanceInterrupted",
-    "StatusReply",
-    "SystemEvent",
-]
-
 #: Events an `events()` iterator holds for a slow reader before dropping the oldest.
 EVENT_BUFFER = 10_000
 #: Ticks per second of the engine's real-time clock unless told otherwise.
