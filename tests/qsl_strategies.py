@@ -14,6 +14,7 @@ from reactive_gest.qsl.vocabulary import (
     FINGERS,
     MODIFIERS,
     MOVEMENT_ARITY,
+    SIZES,
 )
 
 _word = st.one_of(
@@ -44,6 +45,8 @@ locations = st.one_of(
         st.sampled_from(BODY_LOCATIONS),
         st.none() | directions(),
     ),
+    st.just(ast.RelativePoint()),
+    st.builds(ast.RelativePoint, directions(), st.sampled_from([None, *SIZES])),
 )
 
 

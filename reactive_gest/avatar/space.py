@@ -7,6 +7,8 @@ lies off the body location's frame along its outward normal (or the given approa
 direction): ``contact`` puts the palm surface on the skin (half a palm thickness out),
 ``near`` leaves one more palm thickness. Paired locations take the acting arm's side
 unless the direction's lateral word names one; arm locations are on the other arm.
+``point(here, direction, size)`` lies one step of ``size`` (a fraction of the reach) from
+where the hand is when its movement starts, which the caller passes as ``here``.
 Every answer says whether the arm can put its palm centre there (reach.py).
 """
 
@@ -17,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from ..qsl.ast import BodyPoint, Direction, Location, SpacePoint
+from ..qsl.ast import BodyPoint, Direction, Location, RelativePoint, SpacePoint
 from ..qsl.formatter import format_location
 from .arm_chain import SIDES, Side
 from .errors import AvatarError
@@ -34,6 +36,11 @@ DISTANCE_FRACTIONS: dict[str, float] = {
     "extended": 0.80,
 }
 DEFAULT_DISTANCE = "medial"
+#: Steps of ``point(here, direction, size)`` as fractions of the acting arm's reach
+#: (about 6, 12 and 22 cm on the default avatar): a small, plain and large movement of
+#: HamNoSys and of everyday signing.
+SIZE_FRACTIONS: dict[str, float] = {"small": 0.09, "medium": 0.18, "large": 0.33}
+DEFAULT_SIZE = "medium"
 PAIRED = ("ear", "eye", "temple", "cheek", "shoulder")
 OTHER_ARM = ("arm", "elbow", "forearm", "wrist", "hand")
 _CACHE_LIMIT = 4096
@@ -108,20 +115,44 @@ class SignSpace:
         gap = thickness / 2.0 + (thickness if location.proximity == "near" else 0.0)
         return np.asarray(pos + approach * gap)
 
-    def target(self, location: Location, side: Side, q: Arr | None = None) -> Arr:
-        """Palm-centre target of any location (body locations at pose q, default rest)."""
+    def step(self, location: RelativePoint, side: Side, here: Arr) -> Arr:
+        """The target of ``point(here[, direction[, size]])`` from the place ``here``."""
+        if location.direction is None:
+            return np.asarray(here, dtype=np.float64)
+        name = location.size or DEFAULT_SIZE
+        if name not in SIZE_FRACTIONS:
+            raise AvatarError(f"{name!r} is not a size ({', '.join(SIZE_FRACTIONS)})")
+        length = SIZE_FRACTIONS[name] * self.avatar.arm(side).reach
+        return np.asarray(here + np.array(location.direction.vector) * length)
+
+    def target(
+        self, location: Location, side: Side, q: Arr | None = None, here: Arr | None = None
+    ) -> Arr:
+        """Palm-centre target of any location (body locations at pose q, default rest;
+        a relative location from the place ``here``)."""
         if side not in SIDES:
             raise AvatarError(f"side {side!r} is not 'left' or 'right'")
         if isinstance(location, SpacePoint):
             return self.point(location.direction, location.distance, side)
+        if isinstance(location, RelativePoint):
+            if here is None:
+                raise AvatarError(f"{location.span}: point(here) needs the place it starts from")
+            return self.step(location, side, np.asarray(here, dtype=np.float64))
         return self.body_target(location, side, q)
 
-    def resolve(self, location: Location, side: Side, q: Arr | None = None) -> ResolvedLocation:
+    def resolve(
+        self, location: Location, side: Side, q: Arr | None = None, here: Arr | None = None
+    ) -> ResolvedLocation:
         """The location's target, whether the arm on ``side`` reaches it, and the nearest."""
-        key = (location, side, None if q is None else np.asarray(q, dtype=np.float64).tobytes())
+        key = (
+            location,
+            side,
+            None if q is None else np.asarray(q, dtype=np.float64).tobytes(),
+            None if here is None else np.asarray(here, dtype=np.float64).tobytes(),
+        )
         found = self._cache.get(key)
         if found is None:
-            position = self.target(location, side, q)
+            position = self.target(location, side, q, here)
             start = None
             if q is not None:
                 start = np.asarray(q, dtype=np.float64)[list(self.avatar.arm_indices(side))]

@@ -32,8 +32,9 @@ class AvatarGeometry:
         self.avatar = avatar
         self.space = SignSpace(avatar)
 
-    def locate(self, location: ast.Location, side: Side) -> Located:
-        found = self.space.resolve(location, side)
+    def locate(self, location: ast.Location, side: Side, here: Vec3 | None = None) -> Located:
+        start = None if here is None else np.asarray(here, dtype=np.float64)
+        found = self.space.resolve(location, side, here=start)
         return Located(
             _vec(found.position), bool(found.reachable), _vec(found.nearest), found.label
         )

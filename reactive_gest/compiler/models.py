@@ -28,7 +28,10 @@ class Located:
 class Geometry(Protocol):
     """QSL words to numbers, for one avatar."""
 
-    def locate(self, location: ast.Location, side: Side) -> Located: ...
+    def locate(self, location: ast.Location, side: Side, here: Vec3 | None = None) -> Located:
+        """Where `location` is for arm `side`; a relative one (`point(here, ...)`) is a
+        step from `here`, where the hand is when its movement starts."""
+        ...
 
     def hand(self, configuration: ast.Configuration, side: Side) -> tuple[float, ...]: ...
 

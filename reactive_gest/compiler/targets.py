@@ -37,6 +37,10 @@ def _unit(v: tuple[float, float, float]) -> tuple[float, float, float]:
     return (x, y, z)
 
 
+def _vec3(v: np.ndarray) -> tuple[float, float, float]:
+    return (float(v[0]), float(v[1]), float(v[2]))
+
+
 def origin_of(span: ast.Span) -> Origin | None:
     if span is ast.NO_SPAN:
         return None
@@ -62,9 +66,11 @@ class TrackBuilder:
     def track(self, items: Sequence[ast.Item], side: Side) -> Track:
         targets: list[Target] = []
         coarticulated = False
+        here: np.ndarray | None = None  # where the previous movement left the hand
         for item in items:
             if isinstance(item, ast.Movement):
-                path, origin = self._path(item, side), origin_of(item.span)
+                path, origin = self._path(item, side, here), origin_of(item.span)
+                here = path.points[-1]
                 targets += self._spatial(path, origin)
                 coarticulated |= path.coarticulated
             elif isinstance(item, ast.Configuration):
@@ -73,8 +79,9 @@ class TrackBuilder:
                 targets.append(self._orientation(item))
         return Track(chain_of(items, side), tuple(targets), coarticulated)
 
-    def _point(self, location: ast.Location, side: Side) -> np.ndarray:
-        found = self.geometry.locate(location, side)
+    def _point(self, location: ast.Location, side: Side, here: np.ndarray | None) -> np.ndarray:
+        start = None if here is None else _vec3(here)
+        found = self.geometry.locate(location, side, start)
         if not found.reachable:
             self.diagnostics.append(
                 warning(
@@ -85,8 +92,8 @@ class TrackBuilder:
             )
         return np.asarray(found.nearest, dtype=np.float64)
 
-    def _path(self, m: ast.Movement, side: Side) -> primitives.Path:
-        p = [self._point(loc, side) for loc in m.locations]
+    def _path(self, m: ast.Movement, side: Side, here: np.ndarray | None) -> primitives.Path:
+        p = [self._point(loc, side, here) for loc in m.locations]
         count = m.count if m.count is not None else 1
         match m.primitive:
             case "pointing":

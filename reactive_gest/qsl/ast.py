@@ -90,7 +90,20 @@ class BodyPoint:
     span: Span = field(default=NO_SPAN, compare=False, repr=False)
 
 
-Location: TypeAlias = SpacePoint | BodyPoint
+Size: TypeAlias = Literal["small", "medium", "large"]
+
+
+@dataclass(frozen=True)
+class RelativePoint:
+    """``point(here[, direction[, size]])``: where the hand is when its movement starts,
+    or one step of ``size`` from there in ``direction``."""
+
+    direction: Direction | None = None
+    size: Size | None = None
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
+
+
+Location: TypeAlias = SpacePoint | BodyPoint | RelativePoint
 
 
 # ---- gestems --------------------------------------------------------------------------

@@ -104,12 +104,29 @@ def _check_seq_gestem(sg: ast.SeqGestem) -> list[Diagnostic]:
                     related=((f"first {kind}", first.span),),
                 )
             )
+    movements = [item for item in sg.items if isinstance(item, ast.Movement)]
+    if movements:
+        out += _check_first_here(movements[0])
     for item in sg.items:
         if isinstance(item, ast.Movement):
             out += _check_count(item)
         elif isinstance(item, ast.Orientation):
             out += _check_orientation(item)
     return out
+
+
+def _check_first_here(m: ast.Movement) -> list[Diagnostic]:
+    """`point(here)` is relative to where the previous movement of its seq-gestem left
+    the hand; the first movement has no such place to start from."""
+    return [
+        error(
+            "point(here) needs a movement before it in its seq-gestem",
+            loc.span,
+            hint="start the seq-gestem with a movement to a place: pointing(point(near, chest))",
+        )
+        for loc in m.locations
+        if isinstance(loc, ast.RelativePoint)
+    ]
 
 
 def _check_count(m: ast.Movement) -> list[Diagnostic]:

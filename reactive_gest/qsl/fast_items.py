@@ -22,6 +22,7 @@ from .vocabulary import (
     MOVEMENT_ARITY,
     ORIENTATION_KINDS,
     PROXIMITIES,
+    SIZES,
 )
 
 _DISTANCES = frozenset(DISTANCES)
@@ -31,6 +32,7 @@ _BASICS = frozenset(BASIC_CONFIGURATIONS)
 _MODIFIERS = frozenset(MODIFIERS) | {m[2:] for m in MODIFIERS}
 _FINGERS = frozenset(FINGERS)
 _KINDS = frozenset(ORIENTATION_KINDS)
+_SIZES = frozenset(SIZES)
 _AXIS = "(left|right|forward|backward|up|down)"
 _DIRECTION = re.compile(f"{_AXIS}(-{_AXIS})*")
 
@@ -93,6 +95,8 @@ class ItemReader(Cursor):
             last = self.expect(")")
             proximity: Any = word
             return ast.BodyPoint(proximity, body, direction, self.span(start, last))
+        if word == "here":
+            return self.relative(start)
         space = self.direction()
         distance: Any = None
         if self.skip() == ",":
@@ -100,6 +104,18 @@ class ItemReader(Cursor):
             distance = self.t[self.one_of(_DISTANCES)]
         last = self.expect(")")
         return ast.SpacePoint(space, distance, self.span(start, last))
+
+    def relative(self, start: int) -> ast.RelativePoint:
+        self.i += 1
+        direction, size = None, None
+        if self.skip() == ",":
+            self.i += 1
+            direction = self.direction()
+            if self.skip() == ",":
+                self.i += 1
+                size = self.t[self.one_of(_SIZES)]
+        last = self.expect(")")
+        return ast.RelativePoint(direction, size, self.span(start, last))  # type: ignore[arg-type]
 
     def configuration(self) -> ast.Configuration:
         start = self.i

@@ -88,6 +88,9 @@ def format_number(value: float) -> str:
 def format_location(loc: ast.Location) -> str:
     if isinstance(loc, ast.SpacePoint):
         parts = [loc.direction.name] + ([loc.distance] if loc.distance else [])
+    elif isinstance(loc, ast.RelativePoint):
+        parts = ["here"] + ([loc.direction.name] if loc.direction else [])
+        parts += [loc.size] if loc.size else []
     else:
         parts = [loc.proximity, loc.body_location]
         parts += [loc.direction.name] if loc.direction else []

@@ -90,6 +90,11 @@ class ToAst(Transformer[Token, list[ast.Description]]):
             self._meta_span(meta),
         )
 
+    def relative_point(self, meta: Meta, children: list[Token]) -> ast.RelativePoint:
+        direction = self.direction(children[1]) if len(children) > 1 else None
+        size = cast(ast.Size, str(children[2])) if len(children) > 2 else None
+        return ast.RelativePoint(direction, size, self._meta_span(meta))
+
     # ---- movements ----------------------------------------------------------------
 
     def _movement(self, primitive: str, meta: Meta, children: list[Any]) -> ast.Movement:

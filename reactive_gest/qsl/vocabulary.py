@@ -19,6 +19,12 @@ DEFAULT_DISTANCE: Final = "medial"
 
 PROXIMITIES: Final = ("near", "contact")
 
+#: ``point(here[, direction[, size]])``: a place relative to where the hand is when its
+#: movement starts; sizes are steps of that length (fractions of the arm's reach).
+HERE: Final = "here"
+SIZES: Final = ("small", "medium", "large")
+DEFAULT_SIZE: Final = "medium"
+
 BODY_LOCATIONS: Final = (
     "head", "ear", "eye", "nose", "mouth", "chin", "forehead", "temple", "top-head",
     "cheek", "shoulder", "chest", "arm", "elbow", "forearm", "wrist", "hand",
@@ -76,6 +82,7 @@ KEYWORDS: Final = frozenset(
         "elementary-gesture", "seq-gestem", "point", "configuration", "orientation",
         "synchro1", "synchro2", "synchro-abs", "repeat", "at", "from", "after", "ms", "sec",
         "left-arm", "right-arm", *MOVEMENT_ARITY, *DIRECTION_WORDS, *DISTANCES, *PROXIMITIES,
+        HERE, *SIZES,
         *BODY_LOCATIONS, *BASIC_CONFIGURATIONS, *MODIFIERS, *(m[2:] for m in MODIFIERS),
         *FINGERS, *ORIENTATION_KINDS,
     }
