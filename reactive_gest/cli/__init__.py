@@ -12,7 +12,7 @@ from collections.abc import Sequence
 #: `run`. Only the one named on the command line is imported: `check` need not load
 #: the avatar, ZeroMQ and the service to read a file.
 COMMANDS = (
-    "check", "fmt", "parse", "score", "compile", "estimate", "simulate", "render", "plot",
+    "check", "fmt", "parse", "import", "score", "compile", "estimate", "simulate", "render", "plot",
     "export", "serve", "send", "play", "view", "broker", "run", "keys", "avatar", "space",
     "laws",
 )  # fmt: skip

@@ -16,14 +16,14 @@ def add_sources(parser: argparse.ArgumentParser, many: bool = True) -> None:
         "files",
         nargs="+" if many else None,
         metavar="FILE",
-        help="QSL source file" + ("s" if many else ""),
+        help="QSL or SiGML source file" + ("s" if many else ""),
     )
     parser.add_argument(
         "--lexicon",
         action="append",
         default=[],
         metavar="DIR",
-        help="a folder of QSL files whose descriptions the files may name "
+        help="a folder of QSL (and SiGML) files whose descriptions the files may name "
         "(may be given more than once)",
     )
 

@@ -14,6 +14,9 @@ from .parser import ParseResult, parse_source
 from .sources import SourceText, read_source
 
 QSL_SUFFIX = ".qsl"
+#: Gestural SiGML is read wherever QSL is: each sign is one gesture (docs/sigml.md).
+SIGML_SUFFIX = ".sigml"
+SOURCE_SUFFIXES = (QSL_SUFFIX, SIGML_SUFFIX)
 
 
 @dataclass
@@ -38,12 +41,23 @@ class Loaded:
 
 
 def lexicon_files(folder: str | Path) -> list[Path]:
-    """The QSL files of a lexicon folder, sub-folders included, in a stable order."""
-    return sorted(p for p in Path(folder).rglob(f"*{QSL_SUFFIX}") if p.is_file())
+    """The QSL and SiGML files of a lexicon folder, sub-folders included, in a stable order."""
+    found = (p for p in Path(folder).rglob("*") if p.suffix in SOURCE_SUFFIXES)
+    return sorted(p for p in found if p.is_file())
+
+
+def parse_any(text: str, source: str) -> ParseResult:
+    """QSL, or SiGML by its file name's suffix, to a document and its diagnostics."""
+    if not source.endswith(SIGML_SUFFIX):
+        return parse_source(text, source)
+    from ..sigml.importing import sigml_document  # SiGML's reader only when one is read
+
+    read = sigml_document(text, source)
+    return ParseResult(read.document, tuple(read.diagnostics))
 
 
 def load_texts(
-    sources: Iterable[SourceText], parse: Callable[[str, str], ParseResult] = parse_source
+    sources: Iterable[SourceText], parse: Callable[[str, str], ParseResult] = parse_any
 ) -> Loaded:
     """Parse and check sources that are already in memory (``parse`` picks the reader:
     the benchmark passes the lark route alone to compare)."""
