@@ -81,12 +81,22 @@ def load_texts(
     return loaded
 
 
+def _lexicon_folder(name: str | Path) -> str | Path:
+    if Path(name).is_dir():
+        return name
+    from ..dictionaries import dictionary_folder
+
+    return dictionary_folder(str(name)) or name
+
+
 def load_files(files: Sequence[str | Path], lexicon_dirs: Sequence[str | Path] = ()) -> Loaded:
-    """Read the lexicon folders, then the files; a file given twice is read once."""
+    """Read the lexicon folders, then the files; a file given twice is read once.
+
+    A lexicon that is no folder may name a dictionary that ships with the engine
+    (``ngt``)."""
+    lexicon_dirs = [_lexicon_folder(d) for d in lexicon_dirs]
     missing = [
-        SourceText(str(d), None, (error("no such lexicon folder", point_span(str(d), 1, 1)),))
-        for d in lexicon_dirs
-        if not Path(d).is_dir()
+        SourceText(str(d), None, (_no_lexicon(d),)) for d in lexicon_dirs if not Path(d).is_dir()
     ]
     paths: list[Path] = [p for d in lexicon_dirs for p in lexicon_files(d)]
     paths += [Path(f) for f in files]
@@ -98,3 +108,10 @@ def load_files(files: Sequence[str | Path], lexicon_dirs: Sequence[str | Path] =
             seen.add(key)
             unique.append(p)
     return load_texts([*missing, *(read_source(p) for p in unique)])
+
+
+def _no_lexicon(name: str | Path) -> Diagnostic:
+    from ..dictionaries import DICTIONARIES
+
+    hint = f"give a folder, or the name of a dictionary that ships: {', '.join(DICTIONARIES)}"
+    return error("no such lexicon folder", point_span(str(name), 1, 1), hint=hint)

@@ -209,7 +209,8 @@ def palm_vector(extfidir: np.ndarray, palmor: np.ndarray) -> np.ndarray:
     palm = rotation @ palmor
     palm = palm - (palm @ extfidir) * extfidir
     norm = float(np.linalg.norm(palm))
-    return palm / norm if norm > 1e-9 else palm
+    out_palm: np.ndarray = palm / norm if norm > 1e-9 else palm
+    return out_palm
 
 
 def orientation_words(
@@ -223,18 +224,23 @@ def orientation_words(
     """
     palm_word = nearest_direction(palm)
     p = np.array(palm_word.vector)
-    best: tuple[float, ast.Direction] | None = None
-    for d in ALL_DIRECTIONS:
+
+    def squared_up(d: np.ndarray) -> float:
         m = d - (d @ p) * p
-        if np.linalg.norm(m) < 1e-6:
-            continue
-        m = m / np.linalg.norm(m)
-        score = float(m @ extfidir)
-        if best is None or score > best[0] + 1e-12:
-            word = direction_word(d)
-            assert word is not None
-            best = (score, word)
-    assert best is not None
+        norm = float(np.linalg.norm(m))
+        return -2.0 if norm < 1e-6 else float(m @ extfidir) / norm
+
+    # among words that square up equally well, the finger direction's own, else the
+    # shortest: the file then reads as HamNoSys wrote it
+    own = direction_word(extfidir)
+    candidates = ([np.array(own.vector)] if own is not None else []) + sorted(
+        ALL_DIRECTIONS, key=lambda d: int(np.count_nonzero(np.abs(d) > 1e-9))
+    )
+    top = max(squared_up(d) for d in candidates)
+    chosen = next(d for d in candidates if squared_up(d) > top - 1e-9)
+    word = direction_word(chosen)
+    assert word is not None
+    best = (top, word)
     m_word = best[1]
     m = np.array(m_word.vector)
     m = m - (m @ p) * p

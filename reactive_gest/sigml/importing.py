@@ -72,7 +72,9 @@ def import_read(read: SigmlRead, name: str, taken: dict[str, int] | None = None)
     if gestures:
         out.document = ast.Document(tuple(gestures), name)
     elif not out.diagnostics or not any(d.is_error for d in out.diagnostics):
-        out.diagnostics.append(error("no sign of the file can be performed", point_span(name, 1, 1)))
+        out.diagnostics.append(
+            error("no sign of the file can be performed", point_span(name, 1, 1))
+        )
     return out
 
 

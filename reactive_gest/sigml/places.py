@@ -110,8 +110,8 @@ def body_place(attrs: dict[str, str], span: ast.Span) -> Place:
     if "approx_location" in attrs:
         lost.append("approx_location")
     if contact == "armextended":
-        direction = ast.Direction(lateral, "forward")  # type: ignore[arg-type]
-        return Place(ast.SpacePoint(direction, "extended", span), tuple(lost))
+        out = ast.Direction(lateral, "forward")  # type: ignore[arg-type]
+        return Place(ast.SpacePoint(out, "extended", span), tuple(lost))
     if contact not in (None, "touch", "close"):
         lost.append(f"contact={contact}")
     if name not in BODY:
@@ -124,7 +124,7 @@ def body_place(attrs: dict[str, str], span: ast.Span) -> Place:
         if body == "shoulder" and lateral is None:
             body, approach = "chest", "up"  # the shoulder line at the middle
         words = (lateral if body in PAIRED else None, None, approach)
-        direction = None
+        direction: ast.Direction | None = None
         if any(words):
             direction = ast.Direction(*words)  # type: ignore[arg-type]
         if lateral is not None and body not in PAIRED:

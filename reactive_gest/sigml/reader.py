@@ -132,10 +132,10 @@ def parse_sigml(data: bytes | str, source: str) -> SigmlRead:
     builder.parser = parser
     try:
         parser.feed(data)
-        root = parser.close()
+        root: Element | None = parser.close()
     except (ParseError, expat.ExpatError) as exc:
-        line, column = getattr(exc, "position", (exc.lineno, exc.offset))
-        at = point_span(source, line, column + 1)
+        line, column = getattr(exc, "position", None) or (exc.lineno or 1, exc.offset or 0)
+        at = point_span(source, int(line), int(column) + 1)
         code = getattr(exc, "code", 0)
         message = expat.ErrorString(code) if code else str(exc)
         return SigmlRead(text, None, (error(f"not well-formed XML: {message}", at),))
@@ -145,9 +145,13 @@ def parse_sigml(data: bytes | str, source: str) -> SigmlRead:
         reason = str(exc) if isinstance(exc, _TooBig) else _forbidden(exc)
         return SigmlRead(text, None, (error(f"refused: {reason}", at),))
     except (ValueError, LookupError) as exc:  # an encoding Python does not know, say
-        return SigmlRead(text, None, (error(f"cannot read the XML: {exc}", point_span(source, 1, 1)),))
+        return SigmlRead(
+            text, None, (error(f"cannot read the XML: {exc}", point_span(source, 1, 1)),)
+        )
     if root is None:
-        return SigmlRead(text, None, (error("the file holds no XML element", point_span(source, 1, 1)),))
+        return SigmlRead(
+            text, None, (error("the file holds no XML element", point_span(source, 1, 1)),)
+        )
     return SigmlRead(text, *_document(root, source))
 
 
@@ -173,7 +177,11 @@ def _document(root: Element, source: str) -> tuple[SigmlDocument | None, tuple[D
     for element in elements:
         if element.tag != "hamgestural_sign":
             what = "HamNoSys notation" if element.tag == "hns_sign" else f"<{element.tag}>"
-            notes.append(error(f"{what} is not read: only gestural SiGML (<hamgestural_sign>) is", element.span))
+            notes.append(
+                error(
+                    f"{what} is not read: only gestural SiGML (<hamgestural_sign>) is", element.span
+                )
+            )
             continue
         manual = next((c for c in element.children if c.tag == "sign_manual"), None)
         nonmanual = next((c for c in element.children if c.tag == "sign_nonmanual"), None)
