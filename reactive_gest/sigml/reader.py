@@ -132,7 +132,7 @@ def parse_sigml(data: bytes | str, source: str) -> SigmlRead:
     builder.parser = parser
     try:
         parser.feed(data)
-        root: Element | None = parser.close()
+        parser.close()
     except (ParseError, expat.ExpatError) as exc:
         line, column = getattr(exc, "position", None) or (exc.lineno or 1, exc.offset or 0)
         at = point_span(source, int(line), int(column) + 1)
