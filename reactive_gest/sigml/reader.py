@@ -148,6 +148,7 @@ def parse_sigml(data: bytes | str, source: str) -> SigmlRead:
         return SigmlRead(
             text, None, (error(f"cannot read the XML: {exc}", point_span(source, 1, 1)),)
         )
+    root = builder.root
     if root is None:
         return SigmlRead(
             text, None, (error("the file holds no XML element", point_span(source, 1, 1)),)
