@@ -6,6 +6,7 @@ say is named by the caller's ``lost`` list, so the import can warn at its elemen
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 from dataclasses import dataclass
@@ -249,3 +250,17 @@ def orientation_words(
     got = np.column_stack([m, np.cross(p, m), p])
     cos = (float(np.trace(wanted.T @ got)) - 1.0) / 2.0
     return palm_word, m_word, math.degrees(math.acos(max(-1.0, min(1.0, cos))))
+
+
+@functools.lru_cache(maxsize=4096)
+def hand_orientation(
+    extfidir: tuple[float, float, float], palmor: tuple[float, float, float]
+) -> tuple[ast.Direction, ast.Direction, float] | None:
+    """QSL words for a finger direction and a palm dial value (unit vectors), and how far
+    off they are (degrees); None when the palm lies along the fingers. A dictionary has
+    a few dozen such pairs: each is worked out once."""
+    e = np.array(extfidir)
+    palm = palm_vector(e, np.array(palmor))
+    if float(np.linalg.norm(palm)) < 0.5:
+        return None
+    return orientation_words(e, palm)

@@ -234,11 +234,11 @@ class SignMapper:
                 hand.palmor = v
         if hand.extfidir is None or hand.palmor is None:
             return  # the other half follows in the next handconfig
-        palm = hs.palm_vector(hand.extfidir, hand.palmor)
-        if float(np.linalg.norm(palm)) < 0.5:
+        found = hs.hand_orientation(_key(hand.extfidir), _key(hand.palmor))
+        if found is None:
             lost.append("palmor along the finger direction")
             return
-        palm_word, meta_word, error_deg = hs.orientation_words(hand.extfidir, palm)
+        palm_word, meta_word, error_deg = found
         if error_deg > 1.0:
             lost.append(f"orientation (drawn {error_deg:.0f} degrees off)")
         o = ast.Orientation(palm_word, meta_word, "absolute", element.span)
@@ -420,6 +420,10 @@ _LENGTHS = SIZE_FRACTIONS
 
 def _length(size: str) -> float:
     return _LENGTHS[size]
+
+
+def _key(v: np.ndarray) -> tuple[float, float, float]:
+    return (float(v[0]), float(v[1]), float(v[2]))
 
 
 def _descendants(element: Element) -> Iterable[Element]:
