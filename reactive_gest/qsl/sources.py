@@ -34,17 +34,24 @@ def decode(data: bytes, name: str) -> SourceText:
         return SourceText(name, None, (error(message, point_span(name, line, column)),))
 
 
-def read_text_file(path: str | Path, limit: int) -> SourceText:
-    """A file's UTF-8 text, or the diagnostic that says why it could not be read."""
+def read_file_bytes(path: str | Path, limit: int) -> bytes | Diagnostic:
+    """A file's bytes (at most ``limit``), or the diagnostic that says why it could not
+    be read."""
     name = str(path)
     try:
-        data = read_bounded(path, limit)
+        return read_bounded(path, limit)
     except UnreadableFile as exc:
-        return SourceText(name, None, (error(str(exc), point_span(name, 1, 1)),))
+        return error(str(exc), point_span(name, 1, 1))
     except OSError as exc:
-        message = f"cannot read the file: {exc.strerror or exc}"
-        return SourceText(name, None, (error(message, point_span(name, 1, 1)),))
-    return decode(data, name)
+        return error(f"cannot read the file: {exc.strerror or exc}", point_span(name, 1, 1))
+
+
+def read_text_file(path: str | Path, limit: int) -> SourceText:
+    """A file's UTF-8 text, or the diagnostic that says why it could not be read."""
+    data = read_file_bytes(path, limit)
+    if isinstance(data, Diagnostic):
+        return SourceText(str(path), None, (data,))
+    return decode(data, str(path))
 
 
 def read_source(path: str | Path) -> SourceText:

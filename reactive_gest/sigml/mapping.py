@@ -90,6 +90,11 @@ class SignMapper:
             how = how.rstrip(")") if how else "not in QSL, left out"
             self.diagnostics.append(warning(f"<{element.tag}> {what}: {how}", element.span))
 
+    def _lose_once(self, element: Element, hand: Hand, lost: list[str]) -> None:
+        """Warn about one element once: a mirrored hand loses what the dominant one did."""
+        if hand.side == "right" or not hand.mirror:
+            self.lose(element, lost)
+
     def _manner(self, element: Element) -> None:
         lost = [f"{a}={element.attributes[a]}" for a in MANNER if a in element.attributes]
         if lost:
@@ -183,7 +188,7 @@ class SignMapper:
             self.lose(element, [tag])
 
     def _split(self, element: Element, hands: list[Hand]) -> None:
-        parts = [c for c in element.children]
+        parts = list(element.children)
         if len(hands) < 2:
             if parts:
                 self._element(parts[0], hands[:1])
@@ -215,8 +220,7 @@ class SignMapper:
         for key in ("abs_palmor", "rel_palmor"):
             if key in attrs:
                 lost.append(key)
-        if hand.side == "right" or not hand.mirror:
-            self.lose(element, lost)
+        self._lose_once(element, hand, lost)
 
     def _orientation(self, element: Element, hand: Hand, lost: list[str]) -> None:
         attrs = element.attributes
@@ -254,8 +258,7 @@ class SignMapper:
             lost.append("location_hand (the palm centre is placed, not the hand part)")
         location = _mirrored(place.location) if hand.mirror else place.location
         hand.movements.append(ast.Movement("pointing", (location,), None, element.span))
-        if hand.side == "right" or not hand.mirror:
-            self.lose(element, lost)
+        self._lose_once(element, hand, lost)
 
     def _hand_location(self, element: Element, hands: list[Hand]) -> None:
         """The dominant hand at a part of the other hand."""
@@ -317,8 +320,7 @@ class SignMapper:
             if key in attrs:
                 lost.append(key)
         hand.movements.append(item)
-        if hand.side == "right" or not hand.mirror:
-            self.lose(element, lost)
+        self._lose_once(element, hand, lost)
 
     def _circular(self, element: Element, hand: Hand) -> None:
         """A circle about an axis, the hand on it: the ellipse inscribed in a kite whose
@@ -345,8 +347,7 @@ class SignMapper:
             if key in attrs:
                 lost.append(f"{key} (a whole circle is drawn)")
         hand.movements.append(ast.Movement("ellipse", tuple(places), None, element.span))
-        if hand.side == "right" or not hand.mirror:
-            self.lose(element, lost)
+        self._lose_once(element, hand, lost)
 
     def _relative(
         self, direction: np.ndarray, size: str, span: ast.Span, lost: list[str]

@@ -17,10 +17,9 @@ from xml.parsers import expat
 import defusedxml.ElementTree as defused
 from defusedxml import DefusedXmlException
 
-from ..files import UnreadableFile, read_bounded
 from ..qsl.ast import Position, Span
 from ..qsl.diagnostics import Diagnostic, error, point_span
-from ..qsl.sources import MAX_SOURCE_BYTES
+from ..qsl.sources import MAX_SOURCE_BYTES, read_file_bytes
 
 SIGML_SUFFIX = ".sigml"
 #: Deeper trees are refused: the dictionary's deepest sign is 7 levels deep.
@@ -194,12 +193,7 @@ def _document(root: Element, source: str) -> tuple[SigmlDocument | None, tuple[D
 
 def read_sigml(path: str | Path) -> SigmlRead:
     """Read one SiGML file, turning every way of failing into a diagnostic."""
-    name = str(path)
-    try:
-        data = read_bounded(path, MAX_SOURCE_BYTES)
-    except UnreadableFile as exc:
-        return SigmlRead(None, None, (error(str(exc), point_span(name, 1, 1)),))
-    except OSError as exc:
-        message = f"cannot read the file: {exc.strerror or exc}"
-        return SigmlRead(None, None, (error(message, point_span(name, 1, 1)),))
-    return parse_sigml(data, name)
+    data = read_file_bytes(path, MAX_SOURCE_BYTES)
+    if isinstance(data, Diagnostic):
+        return SigmlRead(None, None, (data,))
+    return parse_sigml(data, str(path))
