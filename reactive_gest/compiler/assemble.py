@@ -78,7 +78,7 @@ class Assembler:
         node = Node(key, level, arm, name, origin_of(span), parent)
         self.nodes[key] = node
         if isinstance(desc, ast.SeqGestem):
-            node.track = self.tracks.track(desc.items, arm)
+            node.track = self.tracks.track(desc.items, arm, key)
             return node
         children = self._children(desc, arm)
         labels = _labels([name for _, name, _, _ in children])

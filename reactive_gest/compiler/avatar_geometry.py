@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from functools import cached_property
 
 import numpy as np
@@ -15,6 +16,7 @@ from ..avatar import (
     palm_normal,
 )
 from ..avatar.hand import REST_HAND
+from ..avatar.space import OTHER_ARM
 from ..qsl import ast
 from ..score.model import Side, Vec3
 from .models import Located
@@ -32,12 +34,26 @@ class AvatarGeometry:
         self.avatar = avatar
         self.space = SignSpace(avatar)
 
-    def locate(self, location: ast.Location, side: Side, here: Vec3 | None = None) -> Located:
+    def locate(
+        self,
+        location: ast.Location,
+        side: Side,
+        here: Vec3 | None = None,
+        other_arm: Sequence[float] | None = None,
+    ) -> Located:
         start = None if here is None else np.asarray(here, dtype=np.float64)
-        found = self.space.resolve(location, side, here=start)
+        posture = None
+        if other_arm is not None and self.on_other_arm(location):
+            posture = np.array(self.avatar.rest_q, dtype=np.float64)
+            other: Side = "left" if side == "right" else "right"
+            posture[list(self.avatar.arm_indices(other))] = other_arm
+        found = self.space.resolve(location, side, q=posture, here=start)
         return Located(
             _vec(found.position), bool(found.reachable), _vec(found.nearest), found.label
         )
+
+    def on_other_arm(self, location: ast.Location) -> bool:
+        return isinstance(location, ast.BodyPoint) and location.body_location in OTHER_ARM
 
     def hand(self, configuration: ast.Configuration, side: Side) -> tuple[float, ...]:
         return tuple(float(a) for a in hand_angles(configuration, side))

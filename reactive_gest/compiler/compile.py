@@ -13,7 +13,8 @@ from .assemble import Assembler
 from .defaults import DEFAULTS, TargetDefaults
 from .estimate import estimate
 from .models import Geometry, TimingModel
-from .targets import TrackBuilder
+from .other_arm import MAX_PASSES, other_arm_postures
+from .targets import ItemKey, TrackBuilder
 
 
 @dataclass(frozen=True)
@@ -32,15 +33,24 @@ def compile_description(
     dominant: Side = "right",
     defaults: TargetDefaults = DEFAULTS,
 ) -> Compiled:
-    """Compile one checked description (the lexicon resolves its references)."""
-    tracks = TrackBuilder(geometry, defaults)
-    assembler = Assembler(lexicon, tracks, dominant)
-    root = assembler.build(desc)
-    nodes = assembler.nodes
-    try:
-        times = estimate(nodes, root, timing, geometry)
-    except ValueError as exc:  # rules and sequences that wait on each other
-        return Compiled(None, [*tracks.diagnostics, error(str(exc), desc.span)])
+    """Compile one checked description (the lexicon resolves its references); places on
+    the other arm are planned in passes (`other_arm.py`)."""
+    postures: dict[ItemKey, tuple[float, ...]] = {}
+    for _ in range(MAX_PASSES):
+        tracks = TrackBuilder(geometry, defaults, postures)
+        assembler = Assembler(lexicon, tracks, dominant)
+        root = assembler.build(desc)
+        nodes = assembler.nodes
+        try:
+            times = estimate(nodes, root, timing, geometry)
+        except ValueError as exc:  # rules and sequences that wait on each other
+            return Compiled(None, [*tracks.diagnostics, error(str(exc), desc.span)])
+        if not tracks.on_other_arm:
+            break
+        planned = other_arm_postures(nodes, times, tracks, timing, geometry)
+        if planned == postures:
+            break
+        postures = planned
     parts = tuple(
         Part(
             key=n.key,

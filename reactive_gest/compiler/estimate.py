@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -19,11 +20,11 @@ from ..score.model import (
     AfterStart,
     AtProgress,
     AtTime,
-    ConfigurationTarget,
     Estimate,
     OrientationTarget,
     Side,
     SpatialTarget,
+    Target,
     Track,
     Vec3,
 )
@@ -80,30 +81,75 @@ def _leaf_durations(
 
 
 def _track_time(track: Track, state: ChainState, timing: TimingModel, geo: Geometry) -> float:
+    return sum(_target_times(track, state, timing, geo))
+
+
+def _target_times(
+    track: Track, state: ChainState, timing: TimingModel, geo: Geometry
+) -> list[float]:
+    """How long each target of the track takes, from where the chain was (`state`, which
+    is updated to where the track leaves it)."""
     side: Side = "left" if track.chain.startswith("left") else "right"
-    total = 0.0
+    out: list[float] = []
     for target in track.targets:
         if isinstance(target, SpatialTarget):
             before = state.get(track.chain) or geo.rest_hand_position(side)
             if target.window > 0:
-                total += timing.via_time(_distance(before, target.position), target.accuracy)
+                out.append(timing.via_time(_distance(before, target.position), target.accuracy))
             else:
                 start = (before[0], before[1], before[2])
-                total += timing.movement_time(side, start, target.position, target.accuracy)
+                out.append(timing.movement_time(side, start, target.position, target.accuracy))
             state[track.chain] = target.position
         elif isinstance(target, OrientationTarget):
             held = state.get(track.chain)
             if held is None:
                 palm, metacarpus = geo.rest_orientation(side)
                 held = (*palm, *metacarpus)
-            total += timing.orientation_time(_turn(held, target), target.accuracy)
+            out.append(timing.orientation_time(_turn(held, target), target.accuracy))
             state[track.chain] = (*target.palm, *target.metacarpus)
-        elif isinstance(target, ConfigurationTarget):
+        else:
             old = np.asarray(state.get(track.chain) or geo.rest_hand())
             change = float(np.max(np.abs(np.asarray(target.angles) - old)))
-            total += timing.configuration_time(change, target.accuracy)
+            out.append(timing.configuration_time(change, target.accuracy))
             state[track.chain] = target.angles
-    return total
+    return out
+
+
+@dataclass(frozen=True)
+class TimedTarget:
+    """One run of a target on the expected timeline: when the chain takes it, when it
+    gets there."""
+
+    chain: str
+    key: str
+    index: int
+    start: float
+    end: float
+    target: Target
+
+
+def timeline(
+    nodes: Mapping[str, Node],
+    times: Mapping[str, Estimate],
+    timing: TimingModel,
+    geometry: Geometry,
+) -> list[TimedTarget]:
+    """Every target run of every leaf at its expected time, in the order they start."""
+    leaves = sorted(
+        (k for k, n in nodes.items() if n.track is not None), key=lambda k: times[k].start
+    )
+    state: ChainState = {}
+    out: list[TimedTarget] = []
+    for key in leaves:
+        track = nodes[key].track
+        assert track is not None
+        t = times[key].start
+        for _ in range(nodes[key].repeat):
+            for index, took in enumerate(_target_times(track, state, timing, geometry)):
+                out.append(TimedTarget(track.chain, key, index, t, t + took, track.targets[index]))
+                t += took
+    out.sort(key=lambda x: x.start)
+    return out
 
 
 def _distance(a: tuple[float, ...], b: Vec3) -> float:

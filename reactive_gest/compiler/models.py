@@ -7,6 +7,7 @@ the calibrated Fitts fit of the control loops (see `defaults.py`).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -28,9 +29,21 @@ class Located:
 class Geometry(Protocol):
     """QSL words to numbers, for one avatar."""
 
-    def locate(self, location: ast.Location, side: Side, here: Vec3 | None = None) -> Located:
+    def locate(
+        self,
+        location: ast.Location,
+        side: Side,
+        here: Vec3 | None = None,
+        other_arm: Sequence[float] | None = None,
+    ) -> Located:
         """Where `location` is for arm `side`; a relative one (`point(here, ...)`) is a
-        step from `here`, where the hand is when its movement starts."""
+        step from `here`, where the hand is when its movement starts; one on the other
+        arm (`on_other_arm`) is found with that arm in posture `other_arm` (its 7 angles;
+        at rest by default)."""
+        ...
+
+    def on_other_arm(self, location: ast.Location) -> bool:
+        """Whether `location` lies on the other arm (its hand, wrist, forearm, ...)."""
         ...
 
     def hand(self, configuration: ast.Configuration, side: Side) -> tuple[float, ...]: ...
@@ -50,6 +63,13 @@ class TimingModel(Protocol):
     def movement_time(self, side: Side, start: Vec3, goal: Vec3, accuracy: float) -> float:
         """A discrete movement of the palm of arm `side` from `start` into the sphere of
         radius `accuracy` around `goal`."""
+        ...
+
+    def goal_posture(
+        self, side: Side, goal: Vec3, orientation: tuple[Vec3, Vec3] | None = None
+    ) -> tuple[float, ...]:
+        """The 7 arm angles a discrete movement of the palm of arm `side` to `goal` ends
+        on, the hand turned to `orientation` (palm, metacarpus) if given."""
         ...
 
     def via_time(self, distance: float, accuracy: float) -> float: ...

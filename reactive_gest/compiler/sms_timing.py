@@ -5,7 +5,10 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from ..avatar import Avatar
+from ..avatar.orientation import wrist_angles_for
 from ..control import timing
 from ..control.arm import ArmSms
 from ..control.bell import Bell
@@ -22,6 +25,7 @@ class SmsTiming:
 
     def __init__(self, avatar: Avatar, params: ArmParams | None = None) -> None:
         p = params or ArmParams()
+        self._avatar = avatar
         self._arms = {side: ArmSms(avatar.arm(side), p) for side in ("left", "right")}
         self._bell = Bell(p.loop.bell)
         self._planned: dict[tuple[Side, Vec3, Vec3, float], float] = {}
@@ -38,6 +42,20 @@ class SmsTiming:
             if len(self._planned) < _KEPT:
                 self._planned[key] = lengthening
         return timing.movement_time(distance, accuracy, lengthening)
+
+    def goal_posture(
+        self, side: Side, goal: Vec3, orientation: tuple[Vec3, Vec3] | None = None
+    ) -> tuple[float, ...]:
+        chain = self._avatar.arm(side)
+        wrist = [float(a) for a in np.asarray(chain.rest)[4:7]]
+        arm = self._arms[side]
+        joints = arm.goal_posture(goal, wrist)
+        if orientation is not None:
+            palm, metacarpus = (np.asarray(v, dtype=np.float64) for v in orientation)
+            turned = wrist_angles_for(chain, np.array([*joints, *wrist]), palm, metacarpus)
+            wrist = [float(a) for a in turned.q[4:7]]
+            joints = arm.goal_posture(goal, wrist)  # the palm moved with the wrist
+        return (*joints, *wrist)
 
     def via_time(self, distance: float, accuracy: float) -> float:
         return timing.via_time(distance, accuracy)

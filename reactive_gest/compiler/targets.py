@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 
@@ -56,32 +56,62 @@ def chain_of(items: Sequence[ast.Item], side: Side) -> Chain:
     return "left-arm" if side == "left" else "right-arm"
 
 
+#: A movement of a leaf: its key and the item's index in the seq-gestem.
+ItemKey = tuple[str, int]
+
+
 class TrackBuilder:
-    """Turns items into targets, collecting out-of-reach warnings."""
+    """Turns items into targets, collecting out-of-reach warnings.
 
-    def __init__(self, geometry: Geometry, defaults: TargetDefaults) -> None:
+    A place on the other arm is found with that arm where the plan has it when the
+    movement ends (`other_arm`, by item; at rest when not given): the builder records
+    which items need it (`on_other_arm`) and which item each target comes from
+    (`items`), for the compiler to plan those postures (`other_arm.py`)."""
+
+    def __init__(
+        self,
+        geometry: Geometry,
+        defaults: TargetDefaults,
+        other_arm: Mapping[ItemKey, Sequence[float]] | None = None,
+    ) -> None:
         self.geometry, self.defaults = geometry, defaults
+        self.other_arm = other_arm or {}
         self.diagnostics: list[Diagnostic] = []
+        self.on_other_arm: set[ItemKey] = set()
+        self.items: dict[str, list[int]] = {}
 
-    def track(self, items: Sequence[ast.Item], side: Side) -> Track:
+    def track(self, items: Sequence[ast.Item], side: Side, key: str = "") -> Track:
         targets: list[Target] = []
         coarticulated = False
         here: np.ndarray | None = None  # where the previous movement left the hand
-        for item in items:
+        item_of: list[int] = []
+        for i, item in enumerate(items):
             if isinstance(item, ast.Movement):
-                path, origin = self._path(item, side, here), origin_of(item.span)
+                if any(self.geometry.on_other_arm(loc) for loc in item.locations):
+                    self.on_other_arm.add((key, i))
+                other = self.other_arm.get((key, i))
+                path, origin = self._path(item, side, here, other), origin_of(item.span)
                 here = path.points[-1]
-                targets += self._spatial(path, origin)
+                made = self._spatial(path, origin)
                 coarticulated |= path.coarticulated
             elif isinstance(item, ast.Configuration):
-                targets.append(self._configuration(item, side))
+                made = [self._configuration(item, side)]
             else:
-                targets.append(self._orientation(item))
+                made = [self._orientation(item)]
+            targets += made
+            item_of += [i] * len(made)
+        self.items[key] = item_of
         return Track(chain_of(items, side), tuple(targets), coarticulated)
 
-    def _point(self, location: ast.Location, side: Side, here: np.ndarray | None) -> np.ndarray:
+    def _point(
+        self,
+        location: ast.Location,
+        side: Side,
+        here: np.ndarray | None,
+        other: Sequence[float] | None,
+    ) -> np.ndarray:
         start = None if here is None else _vec3(here)
-        found = self.geometry.locate(location, side, start)
+        found = self.geometry.locate(location, side, start, other)
         if not found.reachable:
             self.diagnostics.append(
                 warning(
@@ -92,8 +122,14 @@ class TrackBuilder:
             )
         return np.asarray(found.nearest, dtype=np.float64)
 
-    def _path(self, m: ast.Movement, side: Side, here: np.ndarray | None) -> primitives.Path:
-        p = [self._point(loc, side, here) for loc in m.locations]
+    def _path(
+        self,
+        m: ast.Movement,
+        side: Side,
+        here: np.ndarray | None,
+        other: Sequence[float] | None,
+    ) -> primitives.Path:
+        p = [self._point(loc, side, here, other) for loc in m.locations]
         count = m.count if m.count is not None else 1
         match m.primitive:
             case "pointing":

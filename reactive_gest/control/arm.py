@@ -274,6 +274,13 @@ class ArmSms:
         duration, _ = self._solver.movement_time(here, there, wrist, distance, accuracy)
         return duration
 
+    def goal_posture(self, goal: Floats, wrist: Sequence[float] | None = None) -> list[float]:
+        """The joint goal (joints 0-3) that a discrete movement of the palm to `goal` ends
+        on, the forearm and wrist at `wrist` (3; their rest angles by default): the same
+        whatever the arm did before."""
+        held = self._rest_wrist if wrist is None else list(wrist)
+        return self._solver.solve(self._proxy(list(goal)), held, self._posture_for(list(goal)))
+
     def _palm_velocity(self) -> Array:
         """The palm's velocity from joints 0-3 (J v)."""
         j4 = np.array([row[:4] for row in self._jp], dtype=np.float64)
