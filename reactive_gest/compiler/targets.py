@@ -60,6 +60,14 @@ def chain_of(items: Sequence[ast.Item], side: Side) -> Chain:
 ItemKey = tuple[str, int]
 
 
+def _ends_in_contact(m: ast.Movement) -> bool:
+    """Whether the movement's path ends at a contact with the body (its last place, for
+    the primitives whose path ends there)."""
+    end = m.locations[-1]
+    touches = isinstance(end, ast.BodyPoint) and end.proximity == "contact"
+    return touches and m.primitive in ("pointing", "straight-line", "curve", "spiral")
+
+
 class TrackBuilder:
     """Turns items into targets, collecting out-of-reach warnings.
 
@@ -92,7 +100,7 @@ class TrackBuilder:
                 other = self.other_arm.get((key, i))
                 path, origin = self._path(item, side, here, other), origin_of(item.span)
                 here = path.points[-1]
-                made = self._spatial(path, origin)
+                made = self._spatial(path, origin, _ends_in_contact(item))
                 coarticulated |= path.coarticulated
             elif isinstance(item, ast.Configuration):
                 made = [self._configuration(item, side)]
@@ -147,7 +155,11 @@ class TrackBuilder:
             case _:
                 return primitives.spiral(p[0], p[1], p[2], count, side)
 
-    def _spatial(self, path: primitives.Path, origin: Origin | None) -> list[Target]:
+    def _spatial(
+        self, path: primitives.Path, origin: Origin | None, contact: bool = False
+    ) -> list[Target]:
+        """The path's targets; its last one held to the contact accuracy when the
+        movement ends on the skin (`contact`)."""
         d = self.defaults
         points = path.points
         out: list[Target] = []
@@ -159,6 +171,8 @@ class TrackBuilder:
                 accuracy, window = d.end_accuracy, 0.0
             else:
                 accuracy, window = d.sharp_accuracy, 0.0
+            if last and contact:
+                accuracy = d.contact_accuracy
             xyz = (_mm(point[0]), _mm(point[1]), _mm(point[2]))
             out.append(SpatialTarget(xyz, accuracy, window, origin))
         return out
