@@ -78,6 +78,7 @@ class Avatar(ReadOnly):
             j.name: j.mimic for j in self.tree.joints if j.mimic is not None
         }
         self.boxes = {name: size * self.scale for name, size in model.boxes.items()}
+        self.spheres = {name: radius * self.scale for name, radius in model.spheres.items()}
         missing = [n for n in location_frame_names() if n not in self.tree.index]
         if missing:
             raise AvatarError(f"{model.source}: the avatar has no link {missing[0]!r}")

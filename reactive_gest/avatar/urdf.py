@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 import xml.etree.ElementTree as ET
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -50,13 +50,15 @@ class JointSpec:
 
 @dataclass(frozen=True)
 class UrdfModel:
-    """A parsed description: link names, joints, and the boxes links carry."""
+    """A parsed description: link names, joints, and the collision boxes (sizes) and
+    spheres (radii) links carry, centred on their link."""
 
     source: str
     name: str
     links: tuple[str, ...]
     joints: tuple[JointSpec, ...]
     boxes: dict[str, Vec]
+    spheres: dict[str, float] = field(default_factory=dict)
 
 
 def rpy_matrix(roll: float, pitch: float, yaw: float) -> Mat:
@@ -138,6 +140,7 @@ def parse_urdf(text: str, source: str) -> UrdfModel:
         raise AvatarError(f"{source}: more than {MAX_ELEMENTS} elements")
     links: list[str] = []
     boxes: dict[str, Vec] = {}
+    spheres: dict[str, float] = {}
     for el in root.findall("link"):
         name = el.get("name")
         if not name:
@@ -148,9 +151,12 @@ def parse_urdf(text: str, source: str) -> UrdfModel:
         box = el.find("collision/geometry/box")
         if box is not None:
             boxes[name] = np.array(_floats(box.get("size"), 3, f"{source}: link {name!r}", ""))
+        sphere = el.find("collision/geometry/sphere")
+        if sphere is not None:
+            (spheres[name],) = _floats(sphere.get("radius"), 1, f"{source}: link {name!r}", "")
     joints = tuple(_joint(el, source) for el in root.findall("joint"))
     _check_tree(source, links, joints)
-    return UrdfModel(source, root.get("name", ""), tuple(links), joints, boxes)
+    return UrdfModel(source, root.get("name", ""), tuple(links), joints, boxes, spheres)
 
 
 def _check_tree(source: str, links: list[str], joints: tuple[JointSpec, ...]) -> None:

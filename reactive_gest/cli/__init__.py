@@ -14,7 +14,7 @@ from collections.abc import Sequence
 COMMANDS = (
     "check", "fmt", "parse", "import", "score", "compile", "estimate", "simulate", "render", "plot",
     "export", "serve", "send", "play", "view", "broker", "run", "keys", "avatar", "space",
-    "laws",
+    "laws", "verify",
 )  # fmt: skip
 
 

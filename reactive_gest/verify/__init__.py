@@ -1,0 +1,1 @@
+"""`verify`: the engine checks its own performance against the QSL (docs/verify.md)."""

@@ -1,0 +1,114 @@
+"""A performance as `verify` reads it: the motion, the Score it played, and the QSL items
+each target came from.
+
+A target's *hold* is the stretch of frames from the moment its chain reports it reached
+to the chain's next report (at most `MAX_HOLD`): what the QSL asks of the target is
+measured there, at its best frame.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Iterator
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..motion import Motion, MotionEvent
+from ..qsl import ast
+from ..score.model import Origin, Score
+
+Arr = NDArray[np.float64]
+#: The longest hold measured after a target is reached (s).
+MAX_HOLD = 0.5
+ItemAt = tuple[str, int, int]
+
+
+def _walk(node: object) -> Iterator[object]:
+    yield node
+    if isinstance(node, tuple):
+        for x in node:
+            yield from _walk(x)
+    elif dataclasses.is_dataclass(node) and not isinstance(node, type):
+        for f in dataclasses.fields(node):
+            if f.name != "span":
+                yield from _walk(getattr(node, f.name))
+
+
+def items_by_place(documents: object) -> dict[ItemAt, ast.Item]:
+    """Every movement, hand shape and orientation of the documents, by where it starts."""
+    out: dict[ItemAt, ast.Item] = {}
+    for node in _walk(documents):
+        if isinstance(node, ast.Movement | ast.Configuration | ast.Orientation):
+            s = node.span
+            out[(s.source, s.start.line, s.start.column)] = node
+    return out
+
+
+@dataclass(frozen=True)
+class Reached:
+    """One report that a target was reached: the frames of its hold."""
+
+    index: int
+    t: float
+    first: int  # frame index where the hold starts
+    stop: int  # one past its last frame
+
+
+class Performance:
+    """The motion of one Score with the items its targets came from."""
+
+    def __init__(self, motion: Motion, score: Score, items: dict[ItemAt, ast.Item]) -> None:
+        self.motion, self.score, self.items = motion, score, items
+        self._names = {name: i for i, name in enumerate(motion.point_names)}
+        self._by_chain: dict[str, list[MotionEvent]] = {}
+        for e in motion.events:
+            if e.kind in ("reached", "unreachable") and e.chain is not None:
+                self._by_chain.setdefault(e.chain, []).append(e)
+
+    def point(self, name: str) -> Arr:
+        """Positions (N, 3) of frame `name` over the performance."""
+        return self.motion.points[:, self._names[name]]
+
+    def item(self, origin: Origin | None) -> ast.Item | None:
+        if origin is None:
+            return None
+        return self.items.get((origin.path, origin.line, origin.column))
+
+    def frame_at(self, t: float) -> int:
+        i = int(np.searchsorted(self.motion.t, t - 1e-9))
+        return min(i, len(self.motion.t) - 1)
+
+    def reached(self, key: str, chain: str, index: int) -> list[Reached]:
+        """The holds of target `index` of part `key` on `chain` (one per run), empty when
+        it was never reached."""
+        events = self._by_chain.get(chain, [])
+        out = []
+        for k, e in enumerate(events):
+            if e.key != key or e.index != index or e.kind != "reached":
+                continue
+            until = events[k + 1].t if k + 1 < len(events) else self.motion.t[-1]
+            end = min(until, e.t + MAX_HOLD)
+            first = self.frame_at(e.t)
+            out.append(Reached(index, e.t, first, max(self.frame_at(end), first + 1)))
+        return out
+
+    def previous_report(self, chain: str, t: float) -> float:
+        """When `chain` last reported a target before time t (0 if never)."""
+        before = [e.t for e in self._by_chain.get(chain, []) if e.t < t - 1e-9]
+        return before[-1] if before else 0.0
+
+    def unreachable(self, key: str, chain: str, index: int) -> bool:
+        return any(
+            e.key == key and e.index == index and e.kind == "unreachable"
+            for e in self._by_chain.get(chain, [])
+        )
+
+    def times(self, kind: str) -> dict[str, float]:
+        """The first `started` or `ended` time of each part, by key."""
+        out: dict[str, float] = {}
+        for e in self.motion.events:
+            if e.kind == kind and e.key is not None:
+                out.setdefault(e.key, e.t)
+        return out

@@ -1,0 +1,98 @@
+"""`verify`: perform descriptions and check the motion against what their QSL says.
+
+Which descriptions: the one `--play` names, else every description at the top of the
+given files that no other description of those files names (a dictionary's signs, an
+example's gestures; the seq-gestems a gesture is made of are checked inside it).
+Each is compiled and performed as `simulate` does, under the virtual clock, then checked
+(`targets.py`, `motion_checks.py`).
+"""
+
+from __future__ import annotations
+
+import asyncio
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+from ..avatar import Avatar, Side, load_avatar
+from ..compiler.avatar_geometry import AvatarGeometry
+from ..compiler.compile import compile_description
+from ..compiler.sms_timing import SmsTiming
+from ..qsl import ast
+from ..qsl.diagnostics import Diagnostic
+from ..qsl.loading import Loaded, load_files
+from ..score.validate import validate_score
+from .checks import Check, Verified
+from .motion_checks import body_check, profile_checks, synchro_checks
+from .performance import Performance, _walk, items_by_place
+from .targets import TargetChecks
+
+
+@dataclass
+class Verification:
+    """The verified descriptions, and the diagnostics of reading the files."""
+
+    results: list[Verified] = field(default_factory=list)
+    diagnostics: list[Diagnostic] = field(default_factory=list)
+    texts: dict[str, str] = field(default_factory=dict)
+
+    @property
+    def ok(self) -> bool:
+        return bool(self.results) and all(r.ok for r in self.results)
+
+
+def chosen(loaded: Loaded, files: Sequence[str], play: str | None) -> list[ast.Description]:
+    """The descriptions to verify (module docstring)."""
+    if play is not None:
+        found = loaded.lexicon.get(play)
+        return [] if found is None else [found]
+    documents = [loaded.documents[f] for f in files if f in loaded.documents]
+    named = {n.id for n in _walk(tuple(documents)) if isinstance(n, ast.Reference)}
+    return [d for doc in documents for d in doc.descriptions if d.id is None or d.id not in named]
+
+
+def verify_description(
+    desc: ast.Description, loaded: Loaded, avatar: Avatar, rate: float = 100.0
+) -> Verified:
+    """Perform one description and check it."""
+    from ..modules.assembly import simulate
+
+    name = desc.id or "performance"
+    geometry, timing = AvatarGeometry(avatar), SmsTiming(avatar)
+    compiled = compile_description(desc, loaded.lexicon, geometry, timing, avatar.dominant)
+    problems = [] if compiled.score is None else validate_score(compiled.score)
+    errors = [d for d in [*compiled.diagnostics, *problems] if d.is_error]
+    if compiled.score is None or errors:
+        return Verified(name, (), errors[0].message if errors else "not compiled")
+    far = {
+        f"{d.span.source}:{d.span.start.line}:{d.span.start.column}"
+        for d in compiled.diagnostics
+        if "out of reach" in d.message
+    }
+    motion = asyncio.run(simulate(compiled.score, avatar, rate))
+    performance = Performance(
+        motion, compiled.score, items_by_place(tuple(loaded.documents.values()))
+    )
+    checks: list[Check] = list(TargetChecks(performance, avatar, far).all())
+    checks += synchro_checks(performance)
+    checks.append(body_check(performance, avatar))
+    checks += profile_checks(performance)
+    return Verified(name, tuple(checks))
+
+
+def verify_files(
+    files: Sequence[str],
+    lexicon_dirs: Sequence[str] = (),
+    play: str | None = None,
+    height: float = 1.75,
+    dominant: Side = "right",
+    rate: float = 100.0,
+) -> Verification:
+    """Read the files and verify what they hold (or `play`)."""
+    loaded = load_files(list(files), list(lexicon_dirs))
+    out = Verification(diagnostics=list(loaded.diagnostics), texts=dict(loaded.texts))
+    if not loaded.ok:
+        return out
+    avatar = load_avatar(height, dominant)
+    for desc in chosen(loaded, files, play):
+        out.results.append(verify_description(desc, loaded, avatar, rate))
+    return out
