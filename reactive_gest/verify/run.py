@@ -12,6 +12,7 @@ from __future__ import annotations
 import asyncio
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
 
 from ..avatar import Avatar, Side, load_avatar
 from ..compiler.avatar_geometry import AvatarGeometry
@@ -45,7 +46,12 @@ def chosen(loaded: Loaded, files: Sequence[str], play: str | None) -> list[ast.D
     if play is not None:
         found = loaded.lexicon.get(play)
         return [] if found is None else [found]
-    documents = [loaded.documents[f] for f in files if f in loaded.documents]
+    resolved = {str(Path(name).resolve()): doc for name, doc in loaded.documents.items()}
+    documents = []
+    for f in files:  # a file that is also in a lexicon folder is keyed by its full path
+        doc = loaded.documents.get(f) or resolved.get(str(Path(f).resolve()))
+        if doc is not None:
+            documents.append(doc)
     named = {n.id for n in _walk(tuple(documents)) if isinstance(n, ast.Reference)}
     return [d for doc in documents for d in doc.descriptions if d.id is None or d.id not in named]
 

@@ -194,7 +194,9 @@ def test_the_command_refuses_bad_files_with_their_position(
     assert main(["verify", str(bad.with_name("missing.qsl"))]) == 1
 
 
-def test_only_the_descriptions_nothing_else_names_are_verified(tmp_path: Path) -> None:
+def test_only_the_descriptions_nothing_else_names_are_verified(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
     text = """begin seq-gestem Part
   pointing(point(forward, medial))
 end seq-gestem
@@ -209,3 +211,5 @@ end gesture
     path.write_text(text)
     assert [r.description for r in verify_files([str(path)]).results] == ["Whole"]
     assert [r.description for r in verify_files([str(path)], play="Part").results] == ["Part"]
+    monkeypatch.chdir(tmp_path)  # a file of the lexicon folder too, named relative to it
+    assert [r.description for r in verify_files(["two.qsl"], ["."]).results] == ["Whole"]
