@@ -22,7 +22,7 @@ from collections.abc import Iterator
 import numpy as np
 
 from ..avatar import Avatar
-from ..avatar.hand import FINGERS
+from ..avatar.body import Body, hand_point_names
 from ..laws.measures import profile_metrics
 from ..score.model import AfterStart, AtProgress, AtTime, SpatialTarget
 from .checks import Check
@@ -40,7 +40,6 @@ MAX_ACCELERATION_RATIO = 2.0
 _MJ_PEAK_ACCELERATION = 10.0 * math.sqrt(3.0) / 3.0
 #: A movement starts and ends where the palm's speed is under this share of its peak.
 _ONSET = 0.05
-_FINGER_FRAMES = ("knuckle", "proximal", "middle", "distal", "tip")
 
 
 def synchro_checks(p: Performance) -> Iterator[Check]:
@@ -84,32 +83,16 @@ def synchro_checks(p: Performance) -> Iterator[Check]:
 
 def body_check(p: Performance, avatar: Avatar) -> Check:
     """The deepest any hand point goes into the torso or the head, over every frame."""
-    names = [f"{side}_palm" for side in ("left", "right")]
-    names += [
-        f"{side}_{f}_{k}" for side in ("left", "right") for f in FINGERS for k in _FINGER_FRAMES
-    ]
+    names = [*hand_point_names("left"), *hand_point_names("right")]
     hand = np.stack([p.point(n) for n in names], axis=1)  # (N, H, 3)
-    half = np.asarray(avatar.boxes["torso"]) / 2.0
-    torso = p.point("torso")[:, None, :]
-    into_box = np.min(half - np.abs(hand - torso), axis=2)  # > 0 inside, by that much
-    head = p.point("cranium")[:, None, :]
-    into_head = avatar.spheres["cranium"] - np.linalg.norm(hand - head, axis=2)
-    depth = np.maximum(into_box, into_head)
+    depth, _, head = Body(avatar).depth(hand)
     frame, point = np.unravel_index(int(np.argmax(depth)), depth.shape)
     deepest = max(float(depth[frame, point]), 0.0) * 100.0
-    where = "the torso" if into_box[frame, point] >= into_head[frame, point] else "the head"
+    where = "the head" if head[frame, point] else "the torso"
     detail = f"{names[point]} into {where} at {p.motion.t[frame]:.2f} s" if deepest > 0 else ""
     limit = f"<= {INSIDE_CM:g} cm inside"
-    return Check(
-        "body",
-        "the hands stay out of the body",
-        deepest,
-        "cm",
-        limit,
-        deepest <= INSIDE_CM,
-        None,
-        detail,
-    )
+    ok = deepest <= INSIDE_CM
+    return Check("body", "the hands stay out of the body", deepest, "cm", limit, ok, None, detail)
 
 
 def profile_checks(p: Performance) -> Iterator[Check]:
