@@ -94,8 +94,9 @@ class SignSpace:
             return f"{name}_{lateral or side}"
         return name
 
-    def body_target(self, location: BodyPoint, side: Side, q: Arr | None = None) -> Arr:
-        """Palm-centre target of ``point(near|contact, body-location[, direction])``."""
+    def approach(self, location: BodyPoint, side: Side, q: Arr | None = None) -> tuple[Arr, Arr]:
+        """Where a body location is (its frame at pose q, default rest) and the direction
+        the hand comes to it from: the frame's outward normal, or the direction given."""
         frame = self.avatar.frame_index(self.body_frame(location, side))
         if q is None:
             rot, pos = self._rest_rot[frame], self._rest_pos[frame]
@@ -109,6 +110,11 @@ class SignSpace:
             words = Direction(None if paired else d.lateral, d.sagittal, d.vertical)
             if words.words:
                 approach = np.array(words.vector)
+        return np.asarray(pos), np.asarray(approach)
+
+    def body_target(self, location: BodyPoint, side: Side, q: Arr | None = None) -> Arr:
+        """Palm-centre target of ``point(near|contact, body-location[, direction])``."""
+        pos, approach = self.approach(location, side, q)
         thickness = float(self.avatar.boxes.get(f"{side}_palm", np.zeros(3))[2])
         if location.proximity not in ("near", "contact"):
             raise AvatarError(f"{location.span}: {location.proximity!r} is not near or contact")

@@ -15,11 +15,12 @@ from ..avatar import (
     orientation_target,
     palm_normal,
 )
+from ..avatar.body import Body, hand_point_names
 from ..avatar.hand import REST_HAND
 from ..avatar.space import OTHER_ARM
 from ..qsl import ast
 from ..score.model import Side, Vec3
-from .models import Located
+from .models import HandInBody, Located
 
 
 def _vec(a: object) -> Vec3:
@@ -48,15 +49,40 @@ class AvatarGeometry:
             other: Side = "left" if side == "right" else "right"
             posture[list(self.avatar.arm_indices(other))] = other_arm
         found = self.space.resolve(location, side, q=posture, here=start)
+        approach = surface = None
+        if isinstance(location, ast.BodyPoint):
+            at, towards = self.space.approach(location, side, posture)
+            approach, surface = _vec(towards), _vec(at)
         return Located(
-            _vec(found.position), bool(found.reachable), _vec(found.nearest), found.label
+            _vec(found.position),
+            bool(found.reachable),
+            _vec(found.nearest),
+            found.label,
+            approach,
+            surface,
         )
+
+    def reaches(self, side: Side, position: Vec3) -> bool:
+        return self.space.is_reachable(side, np.asarray(position, dtype=np.float64))
 
     def on_other_arm(self, location: ast.Location) -> bool:
         return isinstance(location, ast.BodyPoint) and location.body_location in OTHER_ARM
 
     def hand(self, configuration: ast.Configuration, side: Side) -> tuple[float, ...]:
         return tuple(float(a) for a in hand_angles(configuration, side))
+
+    def hand_in_body(self, side: Side, arm: Sequence[float], hand: Sequence[float]) -> HandInBody:
+        q = np.array(self.avatar.rest_q, dtype=np.float64)
+        q[list(self.avatar.arm_indices(side))] = arm
+        q[list(self.avatar.hand_indices(side))] = hand
+        rotations, positions = self.avatar.frame_poses(self.avatar.apply_mimic(q)[None])
+        points = positions[0, self._hand_points[side]]
+        centre = points[0].copy()
+        palm = self._hand_points[side][0]
+        half = float(self.avatar.boxes[f"{side}_palm"][2]) / 2.0
+        points[0] = centre + rotations[0, palm][:, 2] * half  # the palm's own surface
+        depth, out, _ = self._body.depth(points)
+        return HandInBody(centre, points, depth, out)
 
     def orient(self, orientation: ast.Orientation) -> tuple[Vec3, Vec3]:
         palm, metacarpus = orientation_target(orientation)
@@ -72,6 +98,17 @@ class AvatarGeometry:
         arm = self.avatar.arm(side)
         rotation = arm.fk(arm.rest).rotation
         return _vec(palm_normal(rotation)), _vec(metacarpus_direction(rotation))
+
+    @cached_property
+    def _body(self) -> Body:
+        return Body(self.avatar)
+
+    @cached_property
+    def _hand_points(self) -> dict[Side, list[int]]:
+        return {
+            side: [self.avatar.frame_index(n) for n in hand_point_names(side)]
+            for side in ("left", "right")
+        }
 
     @cached_property
     def _rest_palms(self) -> dict[Side, Vec3]:

@@ -13,8 +13,7 @@ from .assemble import Assembler
 from .defaults import DEFAULTS, TargetDefaults
 from .estimate import estimate
 from .models import Geometry, TimingModel
-from .other_arm import MAX_PASSES, other_arm_postures
-from .targets import ItemKey, TrackBuilder
+from .plan import MAX_PASSES, Plan, make_plan
 
 
 @dataclass(frozen=True)
@@ -33,11 +32,11 @@ def compile_description(
     dominant: Side = "right",
     defaults: TargetDefaults = DEFAULTS,
 ) -> Compiled:
-    """Compile one checked description (the lexicon resolves its references); places on
-    the other arm are planned in passes (`other_arm.py`)."""
-    postures: dict[ItemKey, tuple[float, ...]] = {}
+    """Compile one checked description (the lexicon resolves its references), planning
+    in passes what depends on the expected timeline (`plan.py`)."""
+    plan = Plan()
     for _ in range(MAX_PASSES):
-        tracks = TrackBuilder(geometry, defaults, postures)
+        tracks = plan.builder(geometry, defaults)
         assembler = Assembler(lexicon, tracks, dominant)
         root = assembler.build(desc)
         nodes = assembler.nodes
@@ -45,12 +44,10 @@ def compile_description(
             times = estimate(nodes, root, timing, geometry)
         except ValueError as exc:  # rules and sequences that wait on each other
             return Compiled(None, [*tracks.diagnostics, error(str(exc), desc.span)])
-        if not tracks.on_other_arm:
+        planned = make_plan(nodes, times, tracks, timing, geometry)
+        if planned == plan:
             break
-        planned = other_arm_postures(nodes, times, tracks, timing, geometry)
-        if planned == postures:
-            break
-        postures = planned
+        plan = planned
     parts = tuple(
         Part(
             key=n.key,

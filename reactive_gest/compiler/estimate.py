@@ -128,6 +128,17 @@ class TimedTarget:
     target: Target
 
 
+def latest(runs: list[TimedTarget], chain: str, before: float) -> TimedTarget | None:
+    """The last run of a target of `chain` begun before `before` (runs in start order)."""
+    found = None
+    for run in runs:
+        if run.start >= before:
+            break
+        if run.chain == chain:
+            found = run
+    return found
+
+
 def timeline(
     nodes: Mapping[str, Node],
     times: Mapping[str, Estimate],

@@ -11,6 +11,9 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Protocol
 
+import numpy as np
+from numpy.typing import NDArray
+
 from ..qsl import ast
 from ..score.model import Side, Vec3
 
@@ -18,12 +21,27 @@ from ..score.model import Side, Vec3
 @dataclass(frozen=True)
 class Located:
     """A QSL location as a hand target: where, whether the arm reaches it, and the
-    reachable point nearest to it (equal to `position` when reachable)."""
+    reachable point nearest to it (equal to `position` when reachable); at the body, the
+    direction the hand comes from (outwards)."""
 
     position: Vec3
     reachable: bool
     nearest: Vec3
     label: str
+    approach: Vec3 | None = None
+    surface: Vec3 | None = None  # the body location itself (where the skin is)
+
+
+@dataclass(frozen=True)
+class HandInBody:
+    """A hand against the body: the palm centre (3), the hand's solid points (H, 3; the
+    palm's surface on its palm side first, then the finger joints and tips), how deep
+    each is inside the torso or the head (H; m, <= 0 outside) and its way out (H, 3)."""
+
+    palm: NDArray[np.float64]
+    points: NDArray[np.float64]
+    depth: NDArray[np.float64]
+    way_out: NDArray[np.float64]
 
 
 class Geometry(Protocol):
@@ -42,11 +60,20 @@ class Geometry(Protocol):
         at rest by default)."""
         ...
 
+    def reaches(self, side: Side, position: Vec3) -> bool:
+        """Whether arm `side` can put its palm centre at `position`."""
+        ...
+
     def on_other_arm(self, location: ast.Location) -> bool:
         """Whether `location` lies on the other arm (its hand, wrist, forearm, ...)."""
         ...
 
     def hand(self, configuration: ast.Configuration, side: Side) -> tuple[float, ...]: ...
+
+    def hand_in_body(self, side: Side, arm: Sequence[float], hand: Sequence[float]) -> HandInBody:
+        """The hand of arm `side` in posture `arm` (7 angles), shaped `hand` (20), against
+        the body."""
+        ...
 
     def orient(self, orientation: ast.Orientation) -> tuple[Vec3, Vec3]: ...
 
@@ -66,10 +93,15 @@ class TimingModel(Protocol):
         ...
 
     def goal_posture(
-        self, side: Side, goal: Vec3, orientation: tuple[Vec3, Vec3] | None = None
+        self,
+        side: Side,
+        goal: Vec3,
+        orientation: tuple[Vec3, Vec3] | None = None,
+        frame: str = "absolute",
     ) -> tuple[float, ...]:
         """The 7 arm angles a discrete movement of the palm of arm `side` to `goal` ends
-        on, the hand turned to `orientation` (palm, metacarpus) if given."""
+        on, the hand turned to `orientation` (palm, metacarpus) if given, in the body
+        (`absolute`) or in the forearm's frame (`relative`)."""
         ...
 
     def via_time(self, distance: float, accuracy: float) -> float: ...

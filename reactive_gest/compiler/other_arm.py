@@ -14,37 +14,22 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
-from ..score.model import Estimate, OrientationTarget, Side, SpatialTarget, Vec3
+from ..score.model import OrientationTarget, Side, SpatialTarget, Vec3
 from .assemble import Node
-from .estimate import TimedTarget, timeline
+from .estimate import TimedTarget, latest
 from .models import Geometry, TimingModel
 from .targets import ItemKey, TrackBuilder
-
-#: Compile passes at most (the first takes the other arm at rest).
-MAX_PASSES = 4
-
-
-def _latest(runs: list[TimedTarget], chain: str, before: float) -> TimedTarget | None:
-    """The last target run of `chain` begun before `before`."""
-    found = None
-    for run in runs:
-        if run.start >= before:
-            break
-        if run.chain == chain:
-            found = run
-    return found
 
 
 def other_arm_postures(
     nodes: Mapping[str, Node],
-    times: Mapping[str, Estimate],
+    runs: list[TimedTarget],
     tracks: TrackBuilder,
     timing: TimingModel,
     geometry: Geometry,
 ) -> dict[ItemKey, tuple[float, ...]]:
     """For each movement aimed at the other arm, that arm's 7 angles when it ends (none
-    when the other arm is then still at rest)."""
-    runs = timeline(nodes, times, timing, geometry)
+    when the other arm is then still at rest), to a ten-thousandth of a radian."""
     out: dict[ItemKey, tuple[float, ...]] = {}
     for key, item in sorted(tracks.on_other_arm):
         node = nodes[key]
@@ -53,15 +38,16 @@ def other_arm_postures(
         if end is None:
             continue
         other: Side = "left" if node.arm == "right" else "right"
-        place = _latest(runs, f"{other}-arm", end)
-        turn = _latest(runs, f"{other}-wrist", end)
+        place = latest(runs, f"{other}-arm", end)
+        turn = latest(runs, f"{other}-wrist", end)
         if place is None and turn is None:
             continue
         goal: Vec3 = geometry.rest_hand_position(other)
         if place is not None and isinstance(place.target, SpatialTarget):
             goal = place.target.position
-        orientation = None
+        orientation, frame = None, "absolute"
         if turn is not None and isinstance(turn.target, OrientationTarget):
-            orientation = (turn.target.palm, turn.target.metacarpus)
-        out[(key, item)] = timing.goal_posture(other, goal, orientation)
+            orientation, frame = (turn.target.palm, turn.target.metacarpus), turn.target.frame
+        posture = timing.goal_posture(other, goal, orientation, frame)
+        out[(key, item)] = tuple(round(a, 4) + 0.0 for a in posture)
     return out

@@ -12,7 +12,7 @@ from ..avatar.orientation import wrist_angles_for
 from ..control import timing
 from ..control.arm import ArmSms
 from ..control.bell import Bell
-from ..control.params import ArmParams
+from ..control.params import ArmParams, WristParams
 from ..score.model import Side, Vec3
 
 #: Planned movements kept per side (a lexicon's signs go between the same places).
@@ -26,6 +26,7 @@ class SmsTiming:
     def __init__(self, avatar: Avatar, params: ArmParams | None = None) -> None:
         p = params or ArmParams()
         self._avatar = avatar
+        self._reference = list(WristParams().reference_posture)
         self._arms = {side: ArmSms(avatar.arm(side), p) for side in ("left", "right")}
         self._bell = Bell(p.loop.bell)
         self._planned: dict[tuple[Side, Vec3, Vec3, float], float] = {}
@@ -44,7 +45,11 @@ class SmsTiming:
         return timing.movement_time(distance, accuracy, lengthening)
 
     def goal_posture(
-        self, side: Side, goal: Vec3, orientation: tuple[Vec3, Vec3] | None = None
+        self,
+        side: Side,
+        goal: Vec3,
+        orientation: tuple[Vec3, Vec3] | None = None,
+        frame: str = "absolute",
     ) -> tuple[float, ...]:
         chain = self._avatar.arm(side)
         wrist = [float(a) for a in np.asarray(chain.rest)[4:7]]
@@ -52,7 +57,10 @@ class SmsTiming:
         joints = arm.goal_posture(goal, wrist)
         if orientation is not None:
             palm, metacarpus = (np.asarray(v, dtype=np.float64) for v in orientation)
-            turned = wrist_angles_for(chain, np.array([*joints, *wrist]), palm, metacarpus)
+            # a relative orientation is solved with the forearm in its reference pose
+            # (control/wrist.py), an absolute one where the arm is
+            at = self._reference if frame == "relative" else joints
+            turned = wrist_angles_for(chain, np.array([*at, *wrist]), palm, metacarpus)
             wrist = [float(a) for a in turned.q[4:7]]
             joints = arm.goal_posture(goal, wrist)  # the palm moved with the wrist
         return (*joints, *wrist)

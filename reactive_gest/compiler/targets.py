@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -17,6 +18,7 @@ from ..score.model import (
     SpatialTarget,
     Target,
     Track,
+    Vec3,
 )
 from . import primitives
 from .defaults import TargetDefaults
@@ -56,8 +58,30 @@ def chain_of(items: Sequence[ast.Item], side: Side) -> Chain:
     return "left-arm" if side == "left" else "right-arm"
 
 
+@dataclass(frozen=True)
+class BodyPlace:
+    """A place at the body as the hand reaches it: the skin there, the direction the
+    hand comes from (outwards), and whether it touches or stays near."""
+
+    surface: Vec3
+    approach: Vec3
+    proximity: str
+
+
+@dataclass(frozen=True)
+class Settled:
+    """A target the hand settles on, as the QSL gives it: its place (before any offset),
+    its accuracy, and the place at the body it is for (the last place of a movement)."""
+
+    position: Vec3
+    accuracy: float
+    body: BodyPlace | None
+
+
 #: A movement of a leaf: its key and the item's index in the seq-gestem.
 ItemKey = tuple[str, int]
+#: A target of a leaf: its key and the target's index in the track.
+TargetKey = tuple[str, int]
 
 
 def _ends_in_contact(m: ast.Movement) -> bool:
@@ -72,21 +96,28 @@ class TrackBuilder:
     """Turns items into targets, collecting out-of-reach warnings.
 
     A place on the other arm is found with that arm where the plan has it when the
-    movement ends (`other_arm`, by item; at rest when not given): the builder records
-    which items need it (`on_other_arm`) and which item each target comes from
-    (`items`), for the compiler to plan those postures (`other_arm.py`)."""
+    movement ends (`other_arm`, by item; at rest when not given), and a target the hand
+    settles on is moved by the plan's `clear` offset (by target) that keeps the hand out
+    of the body. The builder records what the plan is made from (`plan.py`): the items
+    aimed at the other arm (`on_other_arm`), the item each target comes from (`items`),
+    and the settled targets' places before any offset (`settled`)."""
 
     def __init__(
         self,
         geometry: Geometry,
         defaults: TargetDefaults,
         other_arm: Mapping[ItemKey, Sequence[float]] | None = None,
+        clear: Mapping[TargetKey, tuple[float, float, float]] | None = None,
     ) -> None:
         self.geometry, self.defaults = geometry, defaults
         self.other_arm = other_arm or {}
+        self.clear = clear or {}
         self.diagnostics: list[Diagnostic] = []
         self.on_other_arm: set[ItemKey] = set()
         self.items: dict[str, list[int]] = {}
+        #: every target the hand settles on, before any offset (`Settled`)
+        self.settled: dict[TargetKey, Settled] = {}
+        self._at_body: BodyPlace | None = None  # that of the last place located
 
     def track(self, items: Sequence[ast.Item], side: Side, key: str = "") -> Track:
         targets: list[Target] = []
@@ -99,8 +130,9 @@ class TrackBuilder:
                     self.on_other_arm.add((key, i))
                 other = self.other_arm.get((key, i))
                 path, origin = self._path(item, side, here, other), origin_of(item.span)
-                here = path.points[-1]
-                made = self._spatial(path, origin, _ends_in_contact(item))
+                made = self._spatial(path, origin, _ends_in_contact(item), key, len(targets))
+                last = self.clear.get((key, len(targets) + len(made) - 1), (0.0, 0.0, 0.0))
+                here = path.points[-1] + np.asarray(last)  # where the hand is left
                 coarticulated |= path.coarticulated
             elif isinstance(item, ast.Configuration):
                 made = [self._configuration(item, side)]
@@ -120,6 +152,10 @@ class TrackBuilder:
     ) -> np.ndarray:
         start = None if here is None else _vec3(here)
         found = self.geometry.locate(location, side, start, other)
+        self._at_body = None
+        if found.approach is not None and found.surface is not None:
+            assert isinstance(location, ast.BodyPoint)
+            self._at_body = BodyPlace(found.surface, found.approach, location.proximity)
         if not found.reachable:
             self.diagnostics.append(
                 warning(
@@ -156,10 +192,10 @@ class TrackBuilder:
                 return primitives.spiral(p[0], p[1], p[2], count, side)
 
     def _spatial(
-        self, path: primitives.Path, origin: Origin | None, contact: bool = False
+        self, path: primitives.Path, origin: Origin | None, contact: bool, key: str, first: int
     ) -> list[Target]:
-        """The path's targets; its last one held to the contact accuracy when the
-        movement ends on the skin (`contact`)."""
+        """The path's targets (the first is target `first` of leaf `key`'s track); its last
+        one held to the contact accuracy when the movement ends on the skin (`contact`)."""
         d = self.defaults
         points = path.points
         out: list[Target] = []
@@ -173,6 +209,11 @@ class TrackBuilder:
                 accuracy, window = d.sharp_accuracy, 0.0
             if last and contact:
                 accuracy = d.contact_accuracy
+            at = (key, first + i)
+            if window == 0.0:
+                self.settled[at] = Settled(_vec3(point), accuracy, self._at_body if last else None)
+                if at in self.clear:
+                    point = point + np.asarray(self.clear[at])
             xyz = (_mm(point[0]), _mm(point[1]), _mm(point[2]))
             out.append(SpatialTarget(xyz, accuracy, window, origin))
         return out

@@ -73,22 +73,3 @@ def test_a_contact_on_the_other_hand_is_not_reported_out_of_reach() -> None:
         "right-arm", ["pointing(point(forward, medial))"], "pointing(point(contact, hand))"
     )
     assert not [d for d in prepared(text).diagnostics if "out of reach" in d.message]
-
-
-def test_the_other_arm_at_rest_keeps_its_rest_place() -> None:
-    """With the other arm not moving, the place is found on the resting arm, as before."""
-    from reactive_gest.avatar import load_avatar
-    from reactive_gest.compiler.avatar_geometry import AvatarGeometry
-    from reactive_gest.qsl import ast
-
-    text = """begin seq-gestem Lone
-  pointing(point(contact, wrist))
-end seq-gestem
-"""
-    score = prepared(text).score
-    assert score is not None
-    (leaf,) = [p for p in score.parts if p.track is not None]
-    (target,) = leaf.track.targets  # type: ignore[union-attr]
-    wrist = ast.BodyPoint("contact", "wrist", None, ast.NO_SPAN)
-    at_rest = AvatarGeometry(load_avatar()).locate(wrist, "right")
-    assert np.allclose(target.position, at_rest.nearest, atol=1e-4)  # type: ignore[union-attr]

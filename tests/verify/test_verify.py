@@ -57,6 +57,9 @@ def folder(tmp_path_factory: pytest.TempPathFactory) -> Path:
     out = tmp_path_factory.mktemp("verify")
     (out / "touch.qsl").write_text(TOUCH)
     (out / "synchro.qsl").write_text(SYNCHRO)
+    (out / "reach.qsl").write_text(
+        "begin seq-gestem Reach\n  pointing(point(left-backward, extended))\nend seq-gestem\n"
+    )
     (out / "forehead.qsl").write_text(
         "begin seq-gestem Forehead\n  pointing(point(contact, forehead))\nend seq-gestem\n"
     )
@@ -83,11 +86,12 @@ def test_a_sign_performed_as_written_passes_every_requirement(folder: Path) -> N
     assert contacts[0].where.endswith("touch.qsl:12:7")
 
 
-def test_fingers_in_the_head_fail_the_body_check(folder: Path) -> None:
+def test_the_hand_at_the_forehead_touches_it_with_no_finger_inside(folder: Path) -> None:
     (result,) = verify_files([str(folder / "forehead.qsl")]).results
     (body,) = _by(result.checks, "body")
-    assert not body.ok and body.measured > 0.5 and "into the head" in body.detail
-    assert not result.ok
+    assert body.ok, body.detail
+    (contact,) = _by(result.checks, "contact")
+    assert contact.measured < 2.0
 
 
 def test_a_contact_fails_when_the_hand_stops_short(folder: Path) -> None:
@@ -177,10 +181,11 @@ def test_the_command_prints_a_table_and_exits_1_on_a_failure(
     out = capsys.readouterr().out
     assert "Touch: ok" in out and "point(contact, chin)" in out
     assert "1 of 1 description performed as written" in out
-    assert main(["verify", str(folder / "forehead.qsl"), "--json"]) == 1
+    assert main(["verify", str(folder / "reach.qsl"), "--json"]) == 1
     (entry,) = json.loads(capsys.readouterr().out)
-    assert entry["description"] == "Forehead" and not entry["ok"]
-    assert any(c["what"] == "body" and not c["ok"] for c in entry["checks"])
+    assert entry["description"] == "Reach" and not entry["ok"]
+    (place,) = [c for c in entry["checks"] if c["what"] == "place"]
+    assert not place["ok"] and "out of reach" in place["detail"]
 
 
 def test_the_command_refuses_bad_files_with_their_position(

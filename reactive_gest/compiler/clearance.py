@@ -1,0 +1,151 @@
+"""The hand kept out of the body where it settles (issue: fingertips 5-6 cm inside the head
+at the forehead, the fist in the chest, fingers into the torso by the chest).
+
+A place is a target for the palm centre, but the fingers reach beyond it: at the forehead,
+with the fingers pointing back, they go into the skull. For every target the hand settles
+on, the compiler predicts the hand there (the arm's joint goal for it, the hand turned as
+the wrist's latest target begun before then asks, shaped as the hand's latest
+configuration asks) and, when a point of it would be inside the torso or the head, moves
+the target out until the hand only touches: back along the direction the hand comes from
+for a place at the body (so it stays over that place), along that point's way out for a
+place of the sign space. A contact is then made by the part of the hand nearest the body,
+as a signer's is: the palm where the palm faces it, the fingertips where they point at
+it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from functools import partial
+
+import numpy as np
+
+from ..score.model import ConfigurationTarget, OrientationTarget, Side, Vec3
+from .assemble import Node
+from .estimate import TimedTarget, latest
+from .models import Geometry, HandInBody, TimingModel
+from .targets import BodyPlace, TargetKey, TrackBuilder
+
+#: How far outside the body the deepest point is put (m): touching, not inside.
+MARGIN = 0.002
+#: Moves of one target at most (the arm's posture changes a little with each).
+_STEPS = 4
+#: How far back along its approach a place at the body may move (m), and the bisections
+#: that find the least move (0.2 m / 2^11: a tenth of a millimetre).
+_REACH_BACK = 0.2
+_BISECTIONS = 11
+#: Offsets are kept to a tenth of a millimetre, so that passes agree.
+_DIGITS = 4
+#: How far from the skin a near place leaves the hand's leading part (m): a palm's
+#: thickness, as `avatar/space.py` leaves the palm.
+NEAR_GAP = 0.028
+HandAt = Callable[[np.ndarray], HandInBody]
+
+
+def clearances(
+    nodes: Mapping[str, Node],
+    runs: list[TimedTarget],
+    tracks: TrackBuilder,
+    timing: TimingModel,
+    geometry: Geometry,
+) -> dict[TargetKey, Vec3]:
+    """The offset of every settled target whose hand would be inside the body, or whose
+    contact would be made by a part other than the palm."""
+    out: dict[TargetKey, Vec3] = {}
+    ends = {(r.key, r.index): r.end for r in reversed(runs)}  # each target's first run
+    for (key, index), settled in tracks.settled.items():
+        base, place = settled.position, settled.body
+        end = ends.get((key, index))
+        if end is None:
+            continue
+        side: Side = nodes[key].arm
+        turn = latest(runs, f"{side}-wrist", end)
+        shape = latest(runs, f"{side}-hand", end)
+        orientation, frame = None, "absolute"
+        if turn is not None and isinstance(turn.target, OrientationTarget):
+            orientation, frame = (turn.target.palm, turn.target.metacarpus), turn.target.frame
+        hand = geometry.rest_hand()
+        if shape is not None and isinstance(shape.target, ConfigurationTarget):
+            hand = shape.target.angles
+        at = partial(_hand_at, timing, geometry, side, orientation, frame, hand)
+        start = np.asarray(base, dtype=np.float64)
+        if place is None:
+            goal = _clear(start, None, at)
+        else:  # the leading part onto the place, or the palm's place moved out: whichever
+            # the arm reaches and leaves the hand nearest the place
+            tries = [_clear(_onto(start, place, at), place, at), _clear(start, place, at)]
+            goal = min(tries, key=lambda g: _miss(g, place, at, settled.accuracy))
+        offset = np.round(goal - np.asarray(base), _DIGITS)
+        if np.any(offset != 0.0):
+            out[(key, index)] = (float(offset[0]), float(offset[1]), float(offset[2]))
+    return out
+
+
+def _clear(goal: np.ndarray, place: BodyPlace | None, at: HandAt) -> np.ndarray:
+    """The palm target moved out until no point of the hand is inside the body: the
+    least way back along the approach of a place at the body (so the hand stays over
+    it), else, or where that does not free it within `_REACH_BACK`, along the deepest
+    point's own way out."""
+    if place is not None:
+        along = np.asarray(place.approach)
+
+        def inside(s: float) -> bool:
+            return bool(np.max(at(goal + along * s).depth) + MARGIN > 1e-4)
+
+        if not inside(0.0):
+            return goal
+        if not inside(_REACH_BACK):
+            low, high = 0.0, _REACH_BACK
+            for _ in range(_BISECTIONS):
+                mid = (low + high) / 2.0
+                low, high = (mid, high) if inside(mid) else (low, mid)
+            return np.asarray(goal + along * high)
+    for _ in range(_STEPS):
+        found = at(goal)
+        k = int(np.argmax(found.depth))
+        if found.depth[k] + MARGIN <= 1e-4:
+            break
+        goal = goal + found.way_out[k] * (found.depth[k] + MARGIN)
+    return goal
+
+
+def _miss(goal: np.ndarray, place: BodyPlace, at: HandAt, accuracy: float) -> tuple[bool, float]:
+    """How a palm target does for a place at the body: whether the arm misses it (its
+    joint goal leaves the palm outside the accuracy sphere), then how far the hand's
+    nearest part is from the place (lower is better)."""
+    found = at(goal)
+    missed = bool(np.linalg.norm(found.palm - goal) > accuracy)
+    gap = float(np.min(np.linalg.norm(found.points - np.asarray(place.surface), axis=1)))
+    return missed, gap
+
+
+def _hand_at(
+    timing: TimingModel,
+    geometry: Geometry,
+    side: Side,
+    orientation: tuple[Vec3, Vec3] | None,
+    frame: str,
+    hand: tuple[float, ...],
+    goal: np.ndarray,
+) -> HandInBody:
+    """The hand against the body with the arm on its joint goal for `goal`."""
+    g = (float(goal[0]), float(goal[1]), float(goal[2]))
+    return geometry.hand_in_body(side, timing.goal_posture(side, g, orientation, frame), hand)
+
+
+def _onto(goal: np.ndarray, place: BodyPlace, at: HandAt) -> np.ndarray:
+    """The palm target that brings the hand's leading part (the one furthest along the
+    approach, towards the skin) onto the place: the palm's surface where the palm faces
+    it, a fingertip or a knuckle where the hand points at it; `near` leaves a palm's
+    thickness more."""
+    skin = np.asarray(place.surface)
+    along = np.asarray(place.approach)
+    for _ in range(_STEPS):
+        points = at(goal).points
+        lead = points[int(np.argmin((points - skin) @ along))]
+        target = skin + along * (0.0 if place.proximity == "contact" else NEAR_GAP)
+        step = target - lead
+        goal = goal + step
+        if float(np.linalg.norm(step)) < 1e-4:
+            break
+    return goal
