@@ -132,3 +132,11 @@ def wrist_angles_for(arm: ArmChain, q: Arr, palm: Arr, metacarpus: Arr) -> Wrist
             break
     assert best is not None
     return WristSolution(best[0], best[1], best[1] < REACHED_RAD)
+
+
+def wrist_angles_from(arm: ArmChain, q: Arr, palm: Arr, metacarpus: Arr) -> WristSolution:
+    """`wrist_angles_for` searched from the posture q alone: for a posture near one whose
+    answer is known (q holding it), at a sixth of the cost."""
+    q = arm.clip(np.asarray(q, dtype=np.float64).copy())
+    found, error = _solve_from(arm, q, target_rotation(palm, metacarpus))
+    return WristSolution(found, error, error < REACHED_RAD)

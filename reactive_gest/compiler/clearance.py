@@ -24,7 +24,7 @@ from ..score.model import ConfigurationTarget, OrientationTarget, Side, Vec3
 from .assemble import Node
 from .estimate import TimedTarget, latest
 from .models import Geometry, HandInBody, TimingModel
-from .targets import BodyPlace, TargetKey, TrackBuilder
+from .targets import BodyPlace, Settled, TargetKey, TrackBuilder
 
 #: How far outside the body the deepest point is put (m): touching, not inside.
 MARGIN = 0.002
@@ -42,19 +42,26 @@ NEAR_GAP = 0.028
 HandAt = Callable[[np.ndarray], HandInBody]
 
 
+#: A settled target's hand as the plan has it: the target, and the hand's turn, its
+#: frame and its shape there.
+HandPlan = tuple[Side, Settled, tuple[Vec3, Vec3] | None, str, tuple[float, ...]]
+
+
 def clearances(
     nodes: Mapping[str, Node],
     runs: list[TimedTarget],
     tracks: TrackBuilder,
     timing: TimingModel,
     geometry: Geometry,
+    known: dict[HandPlan, Vec3] | None = None,
 ) -> dict[TargetKey, Vec3]:
     """The offset of every settled target whose hand would be inside the body, or whose
-    contact would be made by a part other than the palm."""
+    contact would be made by a part other than the palm; `known` keeps them between
+    the passes of one compile (most targets and their hands do not change)."""
+    memo = {} if known is None else known
     out: dict[TargetKey, Vec3] = {}
     ends = {(r.key, r.index): r.end for r in reversed(runs)}  # each target's first run
     for (key, index), settled in tracks.settled.items():
-        base, place = settled.position, settled.body
         end = ends.get((key, index))
         if end is None:
             continue
@@ -67,18 +74,32 @@ def clearances(
         hand = geometry.rest_hand()
         if shape is not None and isinstance(shape.target, ConfigurationTarget):
             hand = shape.target.angles
-        at = partial(_hand_at, timing, geometry, side, orientation, frame, hand)
-        start = np.asarray(base, dtype=np.float64)
-        if place is None:
-            goal = _clear(start, None, at)
-        else:  # the leading part onto the place, or the palm's place moved out: whichever
-            # the arm reaches and leaves the hand nearest the place
-            tries = [_clear(_onto(start, place, at), place, at), _clear(start, place, at)]
-            goal = min(tries, key=lambda g: _miss(g, place, at, settled.accuracy))
-        offset = np.round(goal - np.asarray(base), _DIGITS)
-        if np.any(offset != 0.0):
-            out[(key, index)] = (float(offset[0]), float(offset[1]), float(offset[2]))
+        plan: HandPlan = (side, settled, orientation, frame, hand)
+        if plan not in memo:
+            memo[plan] = _offset(plan, timing, geometry)
+        if any(memo[plan]):
+            out[(key, index)] = memo[plan]
     return out
+
+
+def _offset(plan: HandPlan, timing: TimingModel, geometry: Geometry) -> Vec3:
+    """The move of one settled target that keeps its hand out of the body (zero when
+    nothing needs moving)."""
+    side, settled, orientation, frame, hand = plan
+    at = partial(_hand_at, timing, geometry, side, orientation, frame, hand)
+    start = np.asarray(settled.position, dtype=np.float64)
+    place = settled.body
+    if place is None:
+        goal = _clear(start, None, at)
+    else:  # the leading part onto the place, or the palm's place moved out: whichever
+        # the arm reaches and leaves the hand nearest the place
+        tries = [
+            _clear(_onto(start, place, at), place, at),
+            _clear(start, place, at),
+        ]
+        goal = min(tries, key=lambda g: _miss(g, place, at, settled.accuracy))
+    offset = np.round(goal - start, _DIGITS) + 0.0
+    return (float(offset[0]), float(offset[1]), float(offset[2]))
 
 
 def _clear(goal: np.ndarray, place: BodyPlace | None, at: HandAt) -> np.ndarray:

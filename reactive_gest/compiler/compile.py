@@ -8,8 +8,9 @@ from ..qsl import ast
 from ..qsl.diagnostics import Diagnostic, error, point_span
 from ..qsl.lexicon import Lexicon, performed
 from ..qsl.loading import Loaded
-from ..score.model import Estimate, Part, Score, Side
+from ..score.model import Estimate, Part, Score, Side, Vec3
 from .assemble import Assembler
+from .clearance import HandPlan
 from .defaults import DEFAULTS, TargetDefaults
 from .estimate import estimate
 from .models import Geometry, TimingModel
@@ -35,6 +36,7 @@ def compile_description(
     """Compile one checked description (the lexicon resolves its references), planning
     in passes what depends on the expected timeline (`plan.py`)."""
     plan = Plan()
+    known: dict[HandPlan, Vec3] = {}
     for _ in range(MAX_PASSES):
         tracks = plan.builder(geometry, defaults)
         assembler = Assembler(lexicon, tracks, dominant)
@@ -44,7 +46,7 @@ def compile_description(
             times = estimate(nodes, root, timing, geometry)
         except ValueError as exc:  # rules and sequences that wait on each other
             return Compiled(None, [*tracks.diagnostics, error(str(exc), desc.span)])
-        planned = make_plan(nodes, times, tracks, timing, geometry)
+        planned = make_plan(nodes, times, tracks, timing, geometry, known)
         if planned == plan:
             break
         plan = planned

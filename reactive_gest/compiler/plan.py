@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 
 from ..score.model import Estimate, Vec3
 from .assemble import Node
-from .clearance import clearances
+from .clearance import HandPlan, clearances
 from .defaults import TargetDefaults
 from .estimate import timeline
 from .models import Geometry, TimingModel
@@ -42,9 +42,11 @@ def make_plan(
     tracks: TrackBuilder,
     timing: TimingModel,
     geometry: Geometry,
+    known: dict[HandPlan, Vec3] | None = None,
 ) -> Plan:
+    """The plan from one pass's tracks and times (`known`: what earlier passes found)."""
     runs = timeline(nodes, times, timing, geometry)
     return Plan(
         other_arm_postures(nodes, runs, tracks, timing, geometry),
-        clearances(nodes, runs, tracks, timing, geometry),
+        clearances(nodes, runs, tracks, timing, geometry, known),
     )

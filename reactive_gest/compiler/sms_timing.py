@@ -8,7 +8,7 @@ import math
 import numpy as np
 
 from ..avatar import Avatar
-from ..avatar.orientation import wrist_angles_for
+from ..avatar.orientation import wrist_angles_for, wrist_angles_from
 from ..control import timing
 from ..control.arm import ArmSms
 from ..control.bell import Bell
@@ -17,6 +17,9 @@ from ..score.model import Side, Vec3
 
 #: Planned movements kept per side (a lexicon's signs go between the same places).
 _KEPT = 4096
+#: The grid (rad) of arm postures on which the hand's turn is solved for the compiler's
+#: plans: 0.02 rad of the arm moves a fingertip about 3 mm.
+_POSTURE_STEP = 0.02
 
 
 class SmsTiming:
@@ -30,6 +33,8 @@ class SmsTiming:
         self._arms = {side: ArmSms(avatar.arm(side), p) for side in ("left", "right")}
         self._bell = Bell(p.loop.bell)
         self._planned: dict[tuple[Side, Vec3, Vec3, float], float] = {}
+        self._wrists: dict[tuple[Side, tuple[float, ...], tuple[Vec3, Vec3]], list[float]] = {}
+        self._last_wrist: dict[tuple[Side, tuple[Vec3, Vec3]], list[float]] = {}
 
     def movement_time(self, side: Side, start: Vec3, goal: Vec3, accuracy: float) -> float:
         distance = math.dist(start, goal)
@@ -56,14 +61,38 @@ class SmsTiming:
         arm = self._arms[side]
         joints = arm.goal_posture(goal, wrist)
         if orientation is not None:
-            palm, metacarpus = (np.asarray(v, dtype=np.float64) for v in orientation)
             # a relative orientation is solved with the forearm in its reference pose
             # (control/wrist.py), an absolute one where the arm is
             at = self._reference if frame == "relative" else joints
-            turned = wrist_angles_for(chain, np.array([*at, *wrist]), palm, metacarpus)
-            wrist = [float(a) for a in turned.q[4:7]]
+            step = _POSTURE_STEP
+            key = tuple(round(a / step) * step for a in at)
+            wrist = self._wrist_for(side, key, orientation)
             joints = arm.goal_posture(goal, wrist)  # the palm moved with the wrist
         return (*joints, *wrist)
+
+    def _wrist_for(
+        self, side: Side, at: tuple[float, ...], orientation: tuple[Vec3, Vec3]
+    ) -> list[float]:
+        """The wrist angles that turn the hand to `orientation` with the arm's joints 0-3
+        at `at` (on a grid of `_POSTURE_STEP`: a lexicon turns the hand to the same few
+        orientations from nearly the same postures, and the solve is the compiler's
+        dearest step)."""
+        key = (side, at, orientation)
+        found = self._wrists.get(key)
+        if found is None:
+            chain = self._avatar.arm(side)
+            palm, metacarpus = (np.asarray(v, dtype=np.float64) for v in orientation)
+            near = self._last_wrist.get((side, orientation))
+            if near is None:  # the first time: from every start
+                rest = np.asarray(chain.rest, dtype=np.float64)[4:7]
+                turned = wrist_angles_for(chain, np.array([*at, *rest]), palm, metacarpus)
+            else:  # from the answer for a nearby posture
+                turned = wrist_angles_from(chain, np.array([*at, *near]), palm, metacarpus)
+            found = [float(a) for a in turned.q[4:7]]
+            self._last_wrist[(side, orientation)] = found
+            if len(self._wrists) < _KEPT:
+                self._wrists[key] = found
+        return list(found)
 
     def via_time(self, distance: float, accuracy: float) -> float:
         return timing.via_time(distance, accuracy)
