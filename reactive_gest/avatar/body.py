@@ -61,3 +61,13 @@ class Body:
         depth = np.where(head, into_head, into_box)
         out = np.where(head[..., None], head_out, box_out)
         return np.asarray(depth), np.asarray(out), np.asarray(head)
+
+
+def hand_surface(points: Arr, palm_normal: Arr, half_thickness: float) -> Arr:
+    """The hand's solid points (..., 1 + H, 3) from the frames of `hand_point_names`
+    (..., H, 3) and the palm normal (..., 3): the palm's centre replaced by its two
+    faces, palm side and back, then the finger joints and tips."""
+    p = np.asarray(points, dtype=np.float64)
+    n = np.asarray(palm_normal, dtype=np.float64)[..., None, :] * half_thickness
+    centre = p[..., :1, :]
+    return np.concatenate([centre + n, centre - n, p[..., 1:, :]], axis=-2)

@@ -15,7 +15,7 @@ from ..avatar import (
     orientation_target,
     palm_normal,
 )
-from ..avatar.body import Body, hand_point_names
+from ..avatar.body import Body, hand_point_names, hand_surface
 from ..avatar.hand import REST_HAND
 from ..avatar.space import OTHER_ARM
 from ..qsl import ast
@@ -76,11 +76,11 @@ class AvatarGeometry:
         q[list(self.avatar.arm_indices(side))] = arm
         q[list(self.avatar.hand_indices(side))] = hand
         rotations, positions = self.avatar.frame_poses(self.avatar.apply_mimic(q)[None])
-        points = positions[0, self._hand_points[side]]
-        centre = points[0].copy()
-        palm = self._hand_points[side][0]
+        frames = positions[0, self._hand_points[side]]
+        normal = rotations[0, self._hand_points[side][0]][:, 2]
         half = float(self.avatar.boxes[f"{side}_palm"][2]) / 2.0
-        points[0] = centre + rotations[0, palm][:, 2] * half  # the palm's own surface
+        points = hand_surface(frames, normal, half)
+        centre = frames[0]
         depth, out, _ = self._body.depth(points)
         return HandInBody(centre, points, depth, out)
 

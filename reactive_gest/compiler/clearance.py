@@ -5,12 +5,15 @@ A place is a target for the palm centre, but the fingers reach beyond it: at the
 with the fingers pointing back, they go into the skull. For every target the hand settles
 on, the compiler predicts the hand there (the arm's joint goal for it, the hand turned as
 the wrist's latest target begun before then asks, shaped as the hand's latest
-configuration asks) and, when a point of it would be inside the torso or the head, moves
-the target out until the hand only touches: back along the direction the hand comes from
-for a place at the body (so it stays over that place), along that point's way out for a
-place of the sign space. A contact is then made by the part of the hand nearest the body,
-as a signer's is: the palm where the palm faces it, the fingertips where they point at
-it.
+configuration asks). Where no point of it is inside the torso or the head, the target is
+left as the QSL gives it. Where one is, at a place at the body, the hand's leading part
+(the one furthest towards the skin along the approach) is brought onto the place and the
+target then moves back along the approach until the hand only touches; of that and the
+place only moved back, the one the arm reaches with the hand nearest the place is kept.
+A contact is then made by the part of the hand nearest the body, as a signer's is: the
+fingertips or the knuckles where they point at the place. A place on the other arm (where
+the plan has that arm) or of the sign space is only moved out (along the approach, or
+the deepest point's way out).
 """
 
 from __future__ import annotations
@@ -88,9 +91,13 @@ def _offset(plan: HandPlan, timing: TimingModel, geometry: Geometry) -> Vec3:
     side, settled, orientation, frame, hand = plan
     at = partial(_hand_at, timing, geometry, side, orientation, frame, hand)
     start = np.asarray(settled.position, dtype=np.float64)
+    if np.max(at(start).depth) + MARGIN <= 1e-4:
+        return (0.0, 0.0, 0.0)  # the hand is out of the body where the QSL puts it
     place = settled.body
     if place is None:
         goal = _clear(start, None, at)
+    elif place.on_other_arm:  # the other hand is where the plan has it: only moved out
+        goal = _clear(start, place, at)
     else:  # the leading part onto the place, or the palm's place moved out: whichever
         # the arm reaches and leaves the hand nearest the place
         tries = [

@@ -35,7 +35,8 @@ class Located:
 @dataclass(frozen=True)
 class HandInBody:
     """A hand against the body: the palm centre (3), the hand's solid points (H, 3; the
-    palm's surface on its palm side first, then the finger joints and tips), how deep
+    palm's two faces first, then the finger joints and tips: `avatar.body.hand_surface`),
+    how deep
     each is inside the torso or the head (H; m, <= 0 outside) and its way out (H, 3)."""
 
     palm: NDArray[np.float64]

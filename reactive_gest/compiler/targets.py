@@ -66,6 +66,7 @@ class BodyPlace:
     surface: Vec3
     approach: Vec3
     proximity: str
+    on_other_arm: bool = False
 
 
 @dataclass(frozen=True)
@@ -155,7 +156,8 @@ class TrackBuilder:
         self._at_body = None
         if found.approach is not None and found.surface is not None:
             assert isinstance(location, ast.BodyPoint)
-            self._at_body = BodyPlace(found.surface, found.approach, location.proximity)
+            moving = self.geometry.on_other_arm(location)
+            self._at_body = BodyPlace(found.surface, found.approach, location.proximity, moving)
         if not found.reachable:
             self.diagnostics.append(
                 warning(

@@ -3,8 +3,8 @@ human speed profiles.
 
 - A **synchro** rule holds when its part starts within `SYNC_MS` of when the rule says,
   reckoned on what was performed (synchro1's p % of the reference's measured duration).
-- The **body** holds when no point of either hand (the palm centre, every finger joint
-  and fingertip) goes more than `INSIDE_CM` into the torso's box or the cranium's sphere
+- The **body** holds when no point of either hand (the palm's two faces, every finger
+  joint and fingertip) goes more than `INSIDE_CM` into the torso's box or the cranium's sphere
   (the avatar's collision shapes) in any frame, the return to rest included.
 - A **profile** holds for every discrete movement of the palm over `MIN_MOVE_CM` (to a
   target that the hand settles on, not along a smooth path's via points): its
@@ -83,8 +83,16 @@ def synchro_checks(p: Performance) -> Iterator[Check]:
 
 def body_check(p: Performance, avatar: Avatar) -> Check:
     """The deepest any hand point goes into the torso or the head, over every frame."""
-    names = [*hand_point_names("left"), *hand_point_names("right")]
-    hand = np.stack([p.point(n) for n in names], axis=1)  # (N, H, 3)
+    names = [
+        f"{side}_{part}"
+        for side in ("left", "right")
+        for part in (
+            "palm",
+            "palm_back",
+            *(n.partition("_")[2] for n in hand_point_names(side)[1:]),
+        )
+    ]
+    hand = np.concatenate([p.hand("left", avatar), p.hand("right", avatar)], axis=1)
     depth, _, head = Body(avatar).depth(hand)
     frame, point = np.unravel_index(int(np.argmax(depth)), depth.shape)
     deepest = max(float(depth[frame, point]), 0.0) * 100.0

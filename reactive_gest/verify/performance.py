@@ -15,6 +15,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from ..avatar import Avatar
+from ..avatar.body import hand_point_names, hand_surface
 from ..motion import Motion, MotionEvent
 from ..qsl import ast
 from ..score.model import Origin, Score
@@ -70,6 +72,14 @@ class Performance:
     def point(self, name: str) -> Arr:
         """Positions (N, 3) of frame `name` over the performance."""
         return self.motion.points[:, self._names[name]]
+
+    def hand(self, side: str, avatar: Avatar) -> Arr:
+        """The solid points (N, H, 3) of one hand over the performance: the palm's two
+        faces, the finger joints and tips (`avatar.body.hand_surface`)."""
+        frames = np.stack([self.point(n) for n in hand_point_names(side)], axis=1)  # type: ignore[arg-type]
+        normal = self.motion.palm_normal[:, 0 if side == "left" else 1]
+        half = float(avatar.boxes[f"{side}_palm"][2]) / 2.0
+        return hand_surface(frames, normal, half)
 
     def item(self, origin: Origin | None) -> ast.Item | None:
         if origin is None:

@@ -1,9 +1,9 @@
 """The checks of every target: places and contacts, hand shapes, orientations.
 
 - A **contact** (`point(contact, L)`) holds when some part of the hand touches L: the
-  nearest of the palm's surface (half the palm's thickness out of its centre, on the palm
-  side), the finger joints and the fingertips comes within `CONTACT_CM` of L's frame, as
-  it is in that frame (a place on the other arm moves with it).
+  nearest of the palm's two faces (half the palm's thickness either side of its centre),
+  the finger joints and the fingertips comes within `CONTACT_CM` of L's frame, as it is
+  in that frame (a place on the other arm moves with it).
 - A **near** place (`point(near, L)`) keeps that nearest part `NEAR_CM` from L: close,
   not touching.
 - A **place** of the sign space (`point(direction, distance)`, `point(here, ...)`) holds
@@ -26,7 +26,6 @@ from collections.abc import Iterator
 import numpy as np
 
 from ..avatar import Avatar, Side
-from ..avatar.body import hand_point_names
 from ..avatar.hand import FINGERS
 from ..avatar.space import SignSpace
 from ..control.params import WristParams
@@ -128,15 +127,11 @@ class TargetChecks:
         )
 
     def _gap(self, side: Side, frame: str, hold: Reached) -> float:
-        """The least distance (cm) from the hand to `frame` over the hold: from the palm's
-        surface (on its palm side) or any finger joint or fingertip."""
+        """The least distance (cm) from the hand to `frame` over the hold: from either face
+        of the palm or any finger joint or fingertip."""
         span = slice(hold.first, hold.stop)
         at = self.p.point(frame)[span][:, None, :]
-        names = hand_point_names(side)
-        points = np.stack([self.p.point(n)[span] for n in names], axis=1)  # (F, H, 3)
-        half = float(self.avatar.boxes[f"{side}_palm"][2]) / 2.0
-        normal = self.p.motion.palm_normal[span, 0 if side == "left" else 1]
-        points[:, 0] = points[:, 0] + normal * half
+        points = self.p.hand(side, self.avatar)[span]
         return float(np.min(np.linalg.norm(points - at, axis=2))) * 100.0
 
     # ---- hand shapes -------------------------------------------------------------------

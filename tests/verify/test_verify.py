@@ -95,7 +95,7 @@ def test_the_hand_at_the_forehead_touches_it_with_no_finger_inside(folder: Path)
 
 
 def test_a_contact_fails_when_the_hand_stops_short(folder: Path) -> None:
-    """The same checks on the motion with the right hand moved 3 cm off: they fail."""
+    """The same checks on the motion with the right hand moved 8 cm up: they fail."""
     import asyncio
 
     from reactive_gest.compiler.pipeline import prepare
@@ -117,7 +117,7 @@ def test_a_contact_fails_when_the_hand_stops_short(folder: Path) -> None:
     assert all(c.ok for c in checks(motion))
     right = [i for i, n in enumerate(motion.point_names) if n.startswith("right_")]
     points = motion.points.copy()
-    points[:, right, 0] += 0.03
+    points[:, right, 2] += 0.08
     moved = dataclasses.replace(motion, points=points)
     failed = {c.label for c in checks(moved) if not c.ok}
     assert {"point(contact, chin)", "point(contact, hand)"} <= failed
