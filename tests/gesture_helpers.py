@@ -46,8 +46,25 @@ begin gesture Both
 end gesture
 """
 
+#: Contacts with the body, where the hand stops close to the skin and comes back from
+#: there (a held arm crept back to rest for seconds).
+TOUCH = """
+begin gesture Touch
+  parbegin elementary-gesture {arm}
+    begin seq-gestem
+      pointing(point(contact, chest))
+    end seq-gestem
+    begin seq-gestem
+      configuration(fist, f-spread(index))
+    end seq-gestem
+  parend elementary-gesture
+end gesture
+"""
+
 CASES = {
     "right arm": ONE_ARM.format(arm="right-arm"),
     "left arm": ONE_ARM.format(arm="left-arm"),
     "both arms": BOTH,
+    "right contacts": TOUCH.format(arm="right-arm"),
+    "left contacts": TOUCH.format(arm="left-arm"),
 }

@@ -36,6 +36,11 @@ Array = npt.NDArray[np.float64]
 #: rotation, elbow flexion; rad): upper arm forward and out, elbow bent, below the
 #: shoulder-hand line.
 NATURAL_POSTURE = (0.45, 0.45, 0.0, 1.4)
+#: How long (s) the hold of a sequence's last target, entered, goes on at the movement's
+#: own time scale before it settles at `Bell.hold_time`'s (a hold on the movement's time
+#: scale has a gain of 0.25 /s: a held arm crept for seconds, and rest was not still).
+#: Shorter holds are the steps between the segments of a track, left as they were.
+HOLD_DELAY = 0.05
 #: Distance (m) of a hand goal from the rest hand position over which the redundancy's
 #: posture goes from the rest posture to the natural one.
 _REST_BLEND = 0.25
@@ -97,6 +102,8 @@ class ArmSms:
         self._joint_move = Movement(1.0, 1.0, 1.0)
         self._joint_carry: list[float] = [0.0] * 4
         self._joint_carry_t = -1e9
+        self._entered = False  # whether the movement planned last began inside its sphere
+        self._hold_from: float | None = None  # when a lasting hold of the last target began
         self._still = False
         self._settled = False
         self._seq.load(np.zeros((0, 3)), [], [], False, np.array(self._x), self._dist, 0.0)
@@ -195,6 +202,7 @@ class ArmSms:
             self._joint_aim = list(aim)
             self._joint_moving = False
             self._joint_move, carry = self._joint_plan(q, target, wrist, aim, movement)
+            self._hold_from = t if self._entered and self._seq.done else None
             self._joint_carry = carry
             if any(carry):  # a still arm carries nothing: nothing to wait for
                 self._joint_carry_t = t
@@ -206,6 +214,10 @@ class ArmSms:
             self._joint_moving = False
         else:
             target = self._joint_goal
+        if self._hold_from is not None and t - self._hold_from >= HOLD_DELAY:
+            # a hold that lasts (nothing follows): at the settling gain from now on
+            self._joint_move = dataclasses.replace(self._joint_move, duration=self._bell.hold_time)
+            self._hold_from = None
         self._joint_goal = target
         self._joint_wrist = list(wrist)
         lead = self._p.loop.lead
@@ -245,6 +257,7 @@ class ArmSms:
         )
         duration = max(duration, movement.duration)
         entry = self._solver.entry(q, target, wrist, aim, movement.accuracy)
+        self._entered = entry <= 0.0
         if entry < 1.0:
             accuracy = (1.0 - entry) * span
         else:  # the line's end is outside (the goal beyond reach, or the solve not yet

@@ -95,9 +95,12 @@ class BellParams:
     floor: float = 0.08
     min_time: float = 0.15
     settle_gain: float = 12.0
+    hold_gain: float = 4.0
 
     def __post_init__(self) -> None:
-        for name in ("t0", "capacity", "floor", "min_time", "start_time", "settle_gain"):
+        for name in (
+            "t0", "capacity", "floor", "min_time", "start_time", "settle_gain", "hold_gain"
+        ):
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0.0):
                 raise ControlError(f"bell parameter {name} must be finite and >= 0, got {value}")
@@ -149,6 +152,13 @@ class Bell:
         """
         d = max(distance, accuracy * (1.0 + 1e-9))
         return self.plan_timed(d, accuracy, self.time_scale(d, accuracy), speed)
+
+    @property
+    def hold_time(self) -> float:
+        """The time scale of a lasting hold of a target already entered: the one whose
+        gain inside the sphere is `hold_gain` (on the movement's own time scale it is
+        `floor` over the shortest time, 0.25 /s, and a held arm crept for seconds)."""
+        return self._floor / self._params.hold_gain
 
     def plan_timed(
         self, distance: float, accuracy: float, duration: float, speed: float = 0.0

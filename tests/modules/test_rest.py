@@ -27,6 +27,9 @@ def test_the_avatar_ends_in_its_start_posture_and_still(text: str) -> None:
     settled_from = t[np.nonzero(~back)[0][-1] + 1]
     assert settled_from - end <= 1.5
     assert back[-1]
+    # and `rest` is published soon after: the way back takes about a second (its own
+    # movement time) and settling well under one more (a held arm crept 3-4 s to stillness)
+    assert rest[0] - end <= 2.0
     # still once `rest` is published
     speed = np.abs(np.gradient(q, t, axis=0)).max(axis=1)
     assert speed[t >= rest[0]].max() < 2e-3
