@@ -98,9 +98,8 @@ class BellParams:
     hold_gain: float = 4.0
 
     def __post_init__(self) -> None:
-        for name in (
-            "t0", "capacity", "floor", "min_time", "start_time", "settle_gain", "hold_gain"
-        ):
+        names = ("t0", "capacity", "floor", "min_time", "start_time", "settle_gain", "hold_gain")
+        for name in names:
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0.0):
                 raise ControlError(f"bell parameter {name} must be finite and >= 0, got {value}")
