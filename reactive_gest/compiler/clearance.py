@@ -11,9 +11,9 @@ left as the QSL gives it. Where one is, at a place at the body, the hand's leadi
 target then moves back along the approach until the hand only touches; of that and the
 place only moved back, the one the arm reaches with the hand nearest the place is kept.
 A contact is then made by the part of the hand nearest the body, as a signer's is: the
-fingertips or the knuckles where they point at the place. A place on the other arm (where
-the plan has that arm) or of the sign space is only moved out (along the approach, or
-the deepest point's way out).
+fingertips or the knuckles where they point at the place. A place of the sign space is
+only moved out (along the deepest point's way out); a place on the other arm is left
+where the plan has that arm (which keeps its own hand out of the body).
 """
 
 from __future__ import annotations
@@ -91,13 +91,13 @@ def _offset(plan: HandPlan, timing: TimingModel, geometry: Geometry) -> Vec3:
     side, settled, orientation, frame, hand = plan
     at = partial(_hand_at, timing, geometry, side, orientation, frame, hand)
     start = np.asarray(settled.position, dtype=np.float64)
+    place = settled.body
+    if place is not None and place.on_other_arm:
+        return (0.0, 0.0, 0.0)  # the other arm keeps its own hand out of the body
     if np.max(at(start).depth) + MARGIN <= 1e-4:
         return (0.0, 0.0, 0.0)  # the hand is out of the body where the QSL puts it
-    place = settled.body
     if place is None:
         goal = _clear(start, None, at)
-    elif place.on_other_arm:  # the other hand is where the plan has it: only moved out
-        goal = _clear(start, place, at)
     else:  # the leading part onto the place, or the palm's place moved out: whichever
         # the arm reaches and leaves the hand nearest the place
         tries = [

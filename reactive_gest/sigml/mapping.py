@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..avatar.space import SIZE_FRACTIONS
+from ..avatar.space import OTHER_ARM, SIZE_FRACTIONS
 from ..qsl import ast
 from ..qsl.diagnostics import Diagnostic, warning
 from . import handshapes as hs
@@ -410,7 +410,29 @@ class SignMapper:
         if not egs:
             self.diagnostics.append(warning("the sign says nothing QSL can perform", manual.span))
             return None
+        if len(hands) == 1 and _touches_the_other_arm(hands[0]):
+            egs.append(self._passive_hand(manual))
         return ast.Gesture(self.id, tuple(egs), None, (), self.sign.element.span)
+
+    def _passive_hand(self, manual: Element) -> ast.ElementaryGesture:
+        """The other hand of a one-handed sign placed on it: flat, in front of the body
+        (HamNoSys leaves the passive hand unwritten; at rest it hangs out of reach)."""
+        self.diagnostics.append(
+            warning(
+                "the sign touches the other hand, which it does not place: it is held flat "
+                "in front of the body",
+                manual.span,
+            )
+        )
+        self.features.add("passive_hand")
+        span = manual.span
+        shape = ast.Configuration("stretched", (), span)
+        place = ast.Movement("pointing", (_at(PASSIVE, span),), None, span)
+        children = (
+            ast.SeqGestem(None, (shape,), None, (), span),
+            ast.SeqGestem(None, (place,), None, (), span),
+        )
+        return ast.ElementaryGesture(None, children, "left-arm", (), span)
 
 
 # ---- helpers ----------------------------------------------------------------------------
@@ -436,6 +458,20 @@ def _descendants(element: Element) -> Iterable[Element]:
 def _share(to: Hand, source: Hand) -> None:
     to.shapes, to.orientations, to.movements = source.shapes, source.orientations, source.movements
     to.extfidir, to.palmor = source.extfidir, source.palmor
+
+
+#: Where the passive hand of a one-handed sign on the other hand is held.
+PASSIVE = ast.SpacePoint(ast.Direction(sagittal="forward", vertical="down"), "proximal")
+
+
+def _touches_the_other_arm(hand: Hand) -> bool:
+    """Whether a movement of the hand goes to the other arm (its hand, wrist, ...)."""
+    return any(
+        isinstance(loc, ast.BodyPoint) and loc.body_location in OTHER_ARM
+        for item in hand.movements
+        if isinstance(item, ast.Movement)
+        for loc in item.locations
+    )
 
 
 def _start(hand: Hand, span: ast.Span) -> None:

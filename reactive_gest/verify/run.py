@@ -75,14 +75,18 @@ def verify_description(
         if "out of reach" in d.message
     }
     motion = asyncio.run(simulate(compiled.score, avatar, rate))
-    performance = Performance(
-        motion, compiled.score, items_by_place(tuple(loaded.documents.values()))
-    )
-    checks: list[Check] = list(TargetChecks(performance, avatar, far).all())
+    items = items_by_place(tuple(loaded.documents.values()))
+    return Verified(name, tuple(checks_of(Performance(motion, compiled.score, items), avatar, far)))
+
+
+def checks_of(performance: Performance, avatar: Avatar, out_of_reach: set[str]) -> list[Check]:
+    """Every check of one performance (`out_of_reach`: the places the compiler warned
+    about, as ``source:line:column``)."""
+    checks: list[Check] = list(TargetChecks(performance, avatar, out_of_reach).all())
     checks += synchro_checks(performance)
     checks.append(body_check(performance, avatar))
     checks += profile_checks(performance)
-    return Verified(name, tuple(checks))
+    return checks
 
 
 def verify_files(

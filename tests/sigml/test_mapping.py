@@ -171,6 +171,24 @@ def test_a_hand_constellation_puts_the_other_hand_at_the_place_and_this_one_at_i
     assert arms["right-arm"][1] == ["pointing(point(contact, hand))"]
 
 
+def test_a_one_handed_sign_on_the_other_hand_holds_that_hand_in_front(tmp_path: Path) -> None:
+    text = _sign(
+        '<handconfig handshape="finger2"/>'
+        '<location_hand contact="touch" location="palm"/>'
+        '<directedmotion direction="o" size="small"/>'
+    )
+    arms = _arms(text)
+    assert arms["right-arm"][-1][0] == "pointing(point(contact, hand))"
+    assert arms["left-arm"] == [["configuration(stretched)"], ["pointing(point(forward-down, proximal))"]]
+    assert any("does not place" in w for w in _warnings(text))
+    # the contact is then made where that hand is (at rest it was out of reach)
+    path = tmp_path / "t.sigml"
+    path.write_text(text)
+    prepared = prepare([str(path)])
+    assert prepared.score is not None
+    assert not [d for d in prepared.diagnostics if "out of reach" in d.message]
+
+
 def test_what_qsl_cannot_say_is_warned_at_its_element() -> None:
     text = _sign(
         '<handconfig handshape="flat" second_handshape="fist"/>\n'
