@@ -1,8 +1,10 @@
 """How fast QSL becomes a Score: the latency of a live command and lexicon throughput.
 
 Times, in one run: check + compile of the paper's four-sign phrase (what every live
-`perform` pays; goal under 5 ms), and check + compile of every phrase of a generated
-10,000-line lexicon. Prints the figures and writes benchmarks/results/compile.json.
+`perform` pays; goal under 5 ms), with the compiler's plans kept from earlier
+compiles as in a running service, and the first time (every plan made); then check +
+compile of every phrase of a generated 10,000-line lexicon. Prints the figures and
+writes benchmarks/results/compile.json.
 """
 
 from __future__ import annotations
@@ -19,7 +21,7 @@ from parse import lexicon_text  # type: ignore[import-not-found]
 
 from reactive_gest.avatar import load_avatar
 from reactive_gest.compiler.avatar_geometry import AvatarGeometry
-from reactive_gest.compiler.compile import compile_description, compile_loaded
+from reactive_gest.compiler.compile import Models, compile_description, compile_loaded
 from reactive_gest.compiler.sms_timing import SmsTiming
 from reactive_gest.qsl import ast
 from reactive_gest.qsl.loading import load_texts
@@ -46,15 +48,21 @@ def main() -> None:
 
     avatar = load_avatar()
     geometry, timing = AvatarGeometry(avatar), SmsTiming(avatar)
+    models = Models(geometry, timing)
     phrase = (ROOT / "examples" / "thanks.qsl").read_text()
 
-    def live_command() -> None:
+    def live_command(kept: Models) -> None:
         loaded = load_texts([SourceText("thanks.qsl", phrase)])
-        result = compile_loaded(loaded, ["thanks.qsl"], None, geometry, timing)
+        result = compile_loaded(loaded, ["thanks.qsl"], None, kept)
         assert result.score is not None
 
-    live_command()  # grammar built, avatar loaded: a running service has paid these
-    best, median = timed(args.repeats, live_command)
+    live_command(models)  # grammar built, avatar loaded: a running service has paid these
+    best, median = timed(args.repeats, lambda: live_command(models))
+    # the first compile of a text: the plans (the hands kept out of the body) all made
+    first_best, first_median = timed(
+        max(args.repeats // 5, 3),
+        lambda: live_command(Models(AvatarGeometry(avatar), SmsTiming(avatar))),
+    )
 
     text = lexicon_text(args.lines)
     lines = text.count("\n")
@@ -65,7 +73,7 @@ def main() -> None:
     start = time.perf_counter()
     parts = 0
     for p in phrases:
-        score = compile_description(p, loaded.lexicon, geometry, timing).score
+        score = compile_description(p, loaded.lexicon, geometry, timing, known=models.known).score
         parts += len(score.parts) if score else 0
     compiled = time.perf_counter() - start
 
@@ -73,6 +81,7 @@ def main() -> None:
         "machine": platform.platform(),
         "python": platform.python_version(),
         "phrase_check_compile_ms": {"best": best * 1e3, "median": median * 1e3},
+        "phrase_first_compile_ms": {"best": first_best * 1e3, "median": first_median * 1e3},
         "lexicon_lines": lines,
         "lexicon_check_s": checked,
         "lexicon_phrases": len(phrases),
@@ -81,6 +90,7 @@ def main() -> None:
         "lexicon_lines_per_s": lines / (checked + compiled),
     }
     print(f"four-sign phrase, check + compile: {median * 1e3:.2f} ms median, {best * 1e3:.2f} best")
+    print(f"  the first time: {first_median * 1e3:.1f} ms median, {first_best * 1e3:.1f} best")
     print(
         f"{lines}-line lexicon: check {checked * 1e3:.0f} ms, compile {len(phrases)} phrases "
         f"({parts} parts) {compiled * 1e3:.0f} ms, {figures['lexicon_lines_per_s']:.0f} lines/s"

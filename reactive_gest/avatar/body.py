@@ -41,6 +41,14 @@ class Body:
         self.head_centre: Arr = positions[0, cranium]
         self.head_radius = float(avatar.spheres["cranium"])
 
+    def distance(self, points: Arr) -> Arr:
+        """How far points (..., 3) are from the body (m; 0 inside)."""
+        p = np.asarray(points, dtype=np.float64)
+        local = (p - self.torso_centre) @ self.torso_rotation
+        to_box = np.linalg.norm(np.maximum(np.abs(local) - self.torso_half, 0.0), axis=-1)
+        to_head = np.maximum(np.linalg.norm(p - self.head_centre, axis=-1) - self.head_radius, 0.0)
+        return np.asarray(np.minimum(to_box, to_head))
+
     def depth(self, points: Arr) -> tuple[Arr, Arr, Arr]:
         """For points (..., 3): how deep each is inside the body (m, negative outside),
         the outward direction (..., 3) that takes it out fastest, and whether that is the

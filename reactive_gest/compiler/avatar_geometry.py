@@ -71,6 +71,10 @@ class AvatarGeometry:
     def hand(self, configuration: ast.Configuration, side: Side) -> tuple[float, ...]:
         return tuple(float(a) for a in hand_angles(configuration, side))
 
+    def far_from_body(self, side: Side, palm: Vec3) -> bool:
+        away = float(self._body.distance(np.asarray(palm, dtype=np.float64)))
+        return away > self._hand_extent[side]
+
     def hand_in_body(self, side: Side, arm: Sequence[float], hand: Sequence[float]) -> HandInBody:
         q = np.array(self.avatar.rest_q, dtype=np.float64)
         q[list(self.avatar.arm_indices(side))] = arm
@@ -102,6 +106,21 @@ class AvatarGeometry:
     @cached_property
     def _body(self) -> Body:
         return Body(self.avatar)
+
+    @cached_property
+    def _hand_extent(self) -> dict[Side, float]:
+        """How far from its palm centre a point of the hand can be (m): the stretched
+        hand's farthest point, and a centimetre for the fingers' flesh."""
+        q = np.array(self.avatar.rest_q, dtype=np.float64)
+        out: dict[Side, float] = {}
+        sides: tuple[Side, Side] = ("left", "right")
+        for side in sides:
+            q[list(self.avatar.hand_indices(side))] = 0.0
+        positions = self.avatar.frame_poses(self.avatar.apply_mimic(q)[None])[1][0]
+        for side in sides:
+            points = positions[self._hand_points[side]]
+            out[side] = float(np.max(np.linalg.norm(points - points[0], axis=1))) + 0.01
+        return out
 
     @cached_property
     def _hand_points(self) -> dict[Side, list[int]]:

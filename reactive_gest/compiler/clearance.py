@@ -33,10 +33,10 @@ from .targets import BodyPlace, Settled, TargetKey, TrackBuilder
 MARGIN = 0.002
 #: Moves of one target at most (the arm's posture changes a little with each).
 _STEPS = 4
-#: How far back along its approach a place at the body may move (m), and the bisections
-#: that find the least move (0.2 m / 2^11: a tenth of a millimetre).
+#: How far back along its approach a place at the body may move (m), and to what the
+#: least move is found.
 _REACH_BACK = 0.2
-_BISECTIONS = 11
+_RESOLUTION = 0.001  # 0.2 m halved 8 times: under a millimetre
 #: Offsets are kept to a tenth of a millimetre, so that passes agree.
 _DIGITS = 4
 #: How far from the skin a near place leaves the hand's leading part (m): a palm's
@@ -94,6 +94,8 @@ def _offset(plan: HandPlan, timing: TimingModel, geometry: Geometry) -> Vec3:
     place = settled.body
     if place is not None and place.on_other_arm:
         return (0.0, 0.0, 0.0)  # the other arm keeps its own hand out of the body
+    if geometry.far_from_body(side, settled.position):
+        return (0.0, 0.0, 0.0)  # no finger reaches the body from there
     if np.max(at(start).depth) + MARGIN <= 1e-4:
         return (0.0, 0.0, 0.0)  # the hand is out of the body where the QSL puts it
     if place is None:
@@ -124,7 +126,7 @@ def _clear(goal: np.ndarray, place: BodyPlace | None, at: HandAt) -> np.ndarray:
             return goal
         if not inside(_REACH_BACK):
             low, high = 0.0, _REACH_BACK
-            for _ in range(_BISECTIONS):
+            while high - low > _RESOLUTION:
                 mid = (low + high) / 2.0
                 low, high = (mid, high) if inside(mid) else (low, mid)
             return np.asarray(goal + along * high)

@@ -16,6 +16,19 @@ from .estimate import estimate
 from .models import Geometry, TimingModel
 from .plan import MAX_PASSES, Plan, make_plan
 
+#: Plans kept between compiles at most (a lexicon's signs, many times over).
+_KNOWN_KEPT = 65536
+
+
+@dataclass(frozen=True)
+class Models:
+    """What the compiler works with for one avatar: its geometry and the motion model's
+    timing, and what the plans found so far (`clearance.py`), kept between compiles."""
+
+    geometry: Geometry
+    timing: TimingModel
+    known: dict[HandPlan, Vec3] = field(default_factory=dict)
+
 
 @dataclass(frozen=True)
 class Compiled:
@@ -32,11 +45,15 @@ def compile_description(
     timing: TimingModel,
     dominant: Side = "right",
     defaults: TargetDefaults = DEFAULTS,
+    known: dict[HandPlan, Vec3] | None = None,
 ) -> Compiled:
     """Compile one checked description (the lexicon resolves its references), planning
     in passes what depends on the expected timeline (`plan.py`)."""
     plan = Plan()
-    known: dict[HandPlan, Vec3] = {}
+    if known is None:
+        known = {}
+    elif len(known) > _KNOWN_KEPT:
+        known.clear()
     for _ in range(MAX_PASSES):
         tracks = plan.builder(geometry, defaults)
         assembler = Assembler(lexicon, tracks, dominant)
@@ -93,8 +110,7 @@ def compile_loaded(
     loaded: Loaded,
     files: list[str],
     play: str | None,
-    geometry: Geometry,
-    timing: TimingModel,
+    models: Models,
     dominant: Side = "right",
 ) -> Compiled:
     """Compile what `files` perform (or `play`), after the QSL checks passed."""
@@ -103,5 +119,7 @@ def compile_loaded(
     chosen = choose(loaded, files, play)
     if isinstance(chosen, Diagnostic):
         return Compiled(None, [*loaded.diagnostics, chosen])
-    result = compile_description(chosen, loaded.lexicon, geometry, timing, dominant)
+    result = compile_description(
+        chosen, loaded.lexicon, models.geometry, models.timing, dominant, known=models.known
+    )
     return Compiled(result.score, [*loaded.diagnostics, *result.diagnostics])

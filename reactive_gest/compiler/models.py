@@ -71,6 +71,11 @@ class Geometry(Protocol):
 
     def hand(self, configuration: ast.Configuration, side: Side) -> tuple[float, ...]: ...
 
+    def far_from_body(self, side: Side, palm: Vec3) -> bool:
+        """Whether the hand of arm `side`, its palm centre at `palm`, is too far from the
+        body for any shape or turn of it to reach inside."""
+        ...
+
     def hand_in_body(self, side: Side, arm: Sequence[float], hand: Sequence[float]) -> HandInBody:
         """The hand of arm `side` in posture `arm` (7 angles), shaped `hand` (20), against
         the body."""

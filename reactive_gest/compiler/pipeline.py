@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from functools import cache
 from pathlib import Path
 
 from ..avatar import Avatar, Side, load_avatar
@@ -18,7 +19,7 @@ from ..score.loading import read_score_file
 from ..score.model import Score
 from ..score.validate import validate_score
 from .avatar_geometry import AvatarGeometry
-from .compile import compile_loaded
+from .compile import Models, compile_loaded
 from .sms_timing import SmsTiming
 
 SCORE_SUFFIX = ".score"
@@ -41,6 +42,14 @@ class Prepared:
         return render(diagnostic, self.texts.get(diagnostic.span.source))
 
 
+@cache
+def planning_models(avatar: Avatar) -> Models:
+    """The compiler's models of one avatar, kept for every compile against it: their
+    caches (the sign space's places, the arm's plans, the hands kept out of the body)
+    then serve a service's every perform, not only one."""
+    return Models(AvatarGeometry(avatar), SmsTiming(avatar))
+
+
 def prepare(
     files: Sequence[str],
     lexicon_dirs: Sequence[str] = (),
@@ -54,8 +63,8 @@ def prepare(
     if scores:
         return _from_score_file(files, scores, lexicon_dirs, play, avatar)
     loaded = load_files(list(files), list(lexicon_dirs))
-    geometry, timing = AvatarGeometry(avatar), SmsTiming(avatar)
-    compiled = compile_loaded(loaded, list(files), play, geometry, timing, dominant)
+    models = planning_models(avatar)
+    compiled = compile_loaded(loaded, list(files), play, models, dominant)
     return _checked(Prepared(compiled.score, avatar, compiled.diagnostics, dict(loaded.texts)))
 
 
@@ -79,8 +88,7 @@ def prepare_text(
 def prepare_loaded(loaded: Loaded, files: list[str], play: str | None, avatar: Avatar) -> Prepared:
     """The checked Score of an already loaded lexicon: what ``files`` perform, or ``play``
     (only that description is compiled)."""
-    geometry, timing = AvatarGeometry(avatar), SmsTiming(avatar)
-    compiled = compile_loaded(loaded, files, play, geometry, timing, avatar.dominant)
+    compiled = compile_loaded(loaded, files, play, planning_models(avatar), avatar.dominant)
     return _checked(Prepared(compiled.score, avatar, compiled.diagnostics, dict(loaded.texts)))
 
 

@@ -34,7 +34,6 @@ class SmsTiming:
         self._bell = Bell(p.loop.bell)
         self._planned: dict[tuple[Side, Vec3, Vec3, float], float] = {}
         self._wrists: dict[tuple[Side, tuple[float, ...], tuple[Vec3, Vec3]], list[float]] = {}
-        self._last_wrist: dict[tuple[Side, tuple[Vec3, Vec3]], list[float]] = {}
 
     def movement_time(self, side: Side, start: Vec3, goal: Vec3, accuracy: float) -> float:
         distance = math.dist(start, goal)
@@ -63,10 +62,11 @@ class SmsTiming:
         if orientation is not None:
             # a relative orientation is solved with the forearm in its reference pose
             # (control/wrist.py), an absolute one where the arm is
-            at = self._reference if frame == "relative" else joints
-            step = _POSTURE_STEP
-            key = tuple(round(a / step) * step for a in at)
-            wrist = self._wrist_for(side, key, orientation)
+            if frame == "relative":
+                at = tuple(self._reference)
+            else:
+                at = tuple(round(a / _POSTURE_STEP) * _POSTURE_STEP for a in joints)
+            wrist = self._wrist_for(side, at, orientation)
             joints = arm.goal_posture(goal, wrist)  # the palm moved with the wrist
         return (*joints, *wrist)
 
@@ -74,22 +74,24 @@ class SmsTiming:
         self, side: Side, at: tuple[float, ...], orientation: tuple[Vec3, Vec3]
     ) -> list[float]:
         """The wrist angles that turn the hand to `orientation` with the arm's joints 0-3
-        at `at` (on a grid of `_POSTURE_STEP`: a lexicon turns the hand to the same few
-        orientations from nearly the same postures, and the solve is the compiler's
-        dearest step)."""
+        at `at` (the forearm's reference pose, or a posture on a grid of `_POSTURE_STEP`:
+        a lexicon turns the hand to the same few orientations from nearly the same
+        postures, and the solve is the compiler's dearest step). Away from the reference
+        pose the search starts from the answer there: the same answer whatever was
+        solved before."""
         key = (side, at, orientation)
         found = self._wrists.get(key)
         if found is None:
             chain = self._avatar.arm(side)
             palm, metacarpus = (np.asarray(v, dtype=np.float64) for v in orientation)
-            near = self._last_wrist.get((side, orientation))
-            if near is None:  # the first time: from every start
+            reference = tuple(self._reference)
+            if at == reference:  # from every start
                 rest = np.asarray(chain.rest, dtype=np.float64)[4:7]
                 turned = wrist_angles_for(chain, np.array([*at, *rest]), palm, metacarpus)
-            else:  # from the answer for a nearby posture
+            else:  # from the answer with the forearm in its reference pose
+                near = self._wrist_for(side, reference, orientation)
                 turned = wrist_angles_from(chain, np.array([*at, *near]), palm, metacarpus)
             found = [float(a) for a in turned.q[4:7]]
-            self._last_wrist[(side, orientation)] = found
             if len(self._wrists) < _KEPT:
                 self._wrists[key] = found
         return list(found)

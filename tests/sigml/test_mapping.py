@@ -179,7 +179,10 @@ def test_a_one_handed_sign_on_the_other_hand_holds_that_hand_in_front(tmp_path: 
     )
     arms = _arms(text)
     assert arms["right-arm"][-1][0] == "pointing(point(contact, hand))"
-    assert arms["left-arm"] == [["configuration(stretched)"], ["pointing(point(forward-down, proximal))"]]
+    assert arms["left-arm"] == [
+        ["configuration(stretched)"],
+        ["pointing(point(forward-down, proximal))"],
+    ]
     assert any("does not place" in w for w in _warnings(text))
     # the contact is then made where that hand is (at rest it was out of reach)
     path = tmp_path / "t.sigml"
