@@ -15,7 +15,9 @@ orientation (paper section 4.1):
   with the forearm wherever the arm goes.
 
 Reached: absolute when palm and metacarpus are each within `accuracy` rad of the
-target's; relative when every wrist angle is within `accuracy` of its goal.
+target's; relative when every wrist angle is within `accuracy` of its goal, and reported
+out of reach instead where the limits stop those angles short of the orientation asked
+for by more than `accuracy` (the sequence goes on as when reached).
 """
 
 from __future__ import annotations
@@ -91,9 +93,10 @@ class WristSms:
         self._picks = signed_permutation(self._axes_list)
         self._rot: Rows = np.asarray(chain.fk(full).rotation, dtype=np.float64).tolist()
         self._hand = self._frame(self._rot)
-        self._seq.load(np.zeros((0, 10)), [], [], False, self._goal_now(), self._dist, 0.0)
+        self._seq.load(np.zeros((0, 11)), [], [], False, self._goal_now(), self._dist, 0.0)
         self._still = False
-        self._solved: dict[bytes, Array] = {}
+        self._solved: dict[bytes, tuple[Array, float]] = {}
+        self._short: dict[int, float] = {}
         #: the angles the loop drives to, while it drives to angles (a relative frame)
         self.heading: list[float] | None = list(self.q)
 
@@ -124,8 +127,16 @@ class WristSms:
         self._rot = np.asarray(self._chain.fk(full).rotation, dtype=np.float64).tolist()
         self._hand = self._frame(self._rot)
         goals = [self._goal_of(target) for target in targets]
+        #: per target, the rotation its angles leave short of the orientation when that is
+        #: more than its accuracy (a relative target the limits stop short): reported out
+        #: of reach when its angles are reached
+        self._short = {
+            k: float(g[10])
+            for k, (g, target) in enumerate(zip(goals, targets, strict=True))
+            if g[10] > target.accuracy
+        }
         self._seq.load(
-            np.array(goals).reshape(-1, 10),
+            np.array(goals).reshape(-1, 11),
             [target.accuracy for target in targets],
             [target.window for target in targets],
             coarticulated,
@@ -144,6 +155,8 @@ class WristSms:
         self._hand = self._frame(rotation)
         before = (self.q, self.v, self.a) if self._seq.done else None
         events = self._seq.update(t, self._dist)
+        if events and self._short:
+            events = [self._honest(e) for e in events]
         leg = self._seq.leg(t)
         loop = self._p.loop
         n0, n1, n2, n3 = arm
@@ -177,6 +190,14 @@ class WristSms:
         return events
 
     # -- internals ------------------------------------------------------------------
+    def _honest(self, event: SmsEvent) -> SmsEvent:
+        """A relative target whose angles are reached but leave the hand short of the
+        orientation: out of reach, by that much."""
+        short = self._short.get(event.index)
+        if event.kind != "reached" or short is None:
+            return event
+        return SmsEvent("unreachable", event.index, event.t, short)
+
     def _frame(self, rotation: Rows) -> Mat:
         """The hand's axes in the world, for `_dist` and the frame error."""
         if self._picks is not None:
@@ -202,18 +223,23 @@ class WristSms:
     def _goal_now(self) -> Array:
         """The goal that holds the hand as it is: its directions and this loop's angles."""
         r = np.array(self._rot, dtype=np.float64) @ self._axes
-        return np.concatenate((r[:, 0], r[:, 1], self.q, [0.0]))
+        return np.concatenate((r[:, 0], r[:, 1], self.q, [0.0, 0.0]))
 
     def _goal_of(self, target: OrientationTarget) -> Array:
         """Goal vector of a target: palm (3), metacarpus (3), the relative frame's wrist
-        angles (3), and 1 for an absolute frame (0: relative)."""
+        angles (3), 1 for an absolute frame (0: relative), and how far (rad) those angles
+        leave the hand from the orientation asked for (the limits can stop them short)."""
         palm = np.array(target.palm, dtype=np.float64)
         meta = np.array(target.metacarpus, dtype=np.float64)
-        joints = self._solve(target_rotation(palm, meta, self._axes))
-        return np.concatenate((palm, meta, joints, [1.0 if target.frame == "absolute" else 0.0]))
+        joints, short = self._solve(target_rotation(palm, meta, self._axes))
+        absolute = target.frame == "absolute"
+        return np.concatenate(
+            (palm, meta, joints, [1.0 if absolute else 0.0, 0.0 if absolute else short])
+        )
 
-    def _solve(self, goal: Array) -> Array:
-        """Wrist angles nearest to the frame `goal` at the reference forearm, in limits.
+    def _solve(self, goal: Array) -> tuple[Array, float]:
+        """Wrist angles nearest to the frame `goal` at the reference forearm, in limits,
+        and the rotation (rad) they leave between the hand and the goal.
 
         A function of the goal alone (the iteration starts from the reference posture
         every time), so each goal is solved once: a millisecond of work per target."""
@@ -223,9 +249,9 @@ class WristSms:
             known = self._iterate(goal)
             if len(self._solved) < _SOLVED_KEPT:
                 self._solved[key] = known
-        return known.copy()
+        return known[0].copy(), known[1]
 
-    def _iterate(self, goal: Array) -> Array:
+    def _iterate(self, goal: Array) -> tuple[Array, float]:
         """The best of damped Gauss-Newton solves from a few forearm rotations: one start
         can stall on a limit (a goal half a turn of the forearm away, its nearer way
         blocked by the stop), and which start wins must not depend on rounding (the two
@@ -236,7 +262,7 @@ class WristSms:
             q, error = self._descend(goal, start)
             if error < best_error - _SAME_ERROR:
                 best, best_error = q, error
-        return best
+        return best, best_error
 
     def _descend(self, goal: Array, q: Array) -> tuple[Array, float]:
         """Damped Gauss-Newton from q towards the frame `goal` at the reference forearm;

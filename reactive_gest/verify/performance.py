@@ -56,6 +56,7 @@ class Reached:
     t: float
     first: int  # frame index where the hold starts
     stop: int  # one past its last frame
+    out_of_reach: bool = False  # reported out of reach: the chain went as near as it could
 
 
 class Performance:
@@ -91,29 +92,25 @@ class Performance:
         return min(i, len(self.motion.t) - 1)
 
     def reached(self, key: str, chain: str, index: int) -> list[Reached]:
-        """The holds of target `index` of part `key` on `chain` (one per run), empty when
-        it was never reached."""
+        """The holds of target `index` of part `key` on `chain` (one per run), from its
+        report, reached or out of reach (the chain then holds the nearest it could); empty
+        when it was never reported."""
         events = self._by_chain.get(chain, [])
         out = []
         for k, e in enumerate(events):
-            if e.key != key or e.index != index or e.kind != "reached":
+            if e.key != key or e.index != index:
                 continue
             until = events[k + 1].t if k + 1 < len(events) else self.motion.t[-1]
             end = min(until, e.t + MAX_HOLD)
             first = self.frame_at(e.t)
-            out.append(Reached(index, e.t, first, max(self.frame_at(end), first + 1)))
+            stop = max(self.frame_at(end), first + 1)
+            out.append(Reached(index, e.t, first, stop, e.kind == "unreachable"))
         return out
 
     def previous_report(self, chain: str, t: float) -> float:
         """When `chain` last reported a target before time t (0 if never)."""
         before = [e.t for e in self._by_chain.get(chain, []) if e.t < t - 1e-9]
         return before[-1] if before else 0.0
-
-    def unreachable(self, key: str, chain: str, index: int) -> bool:
-        return any(
-            e.key == key and e.index == index and e.kind == "unreachable"
-            for e in self._by_chain.get(chain, [])
-        )
 
     def times(self, kind: str) -> dict[str, float]:
         """The first `started` or `ended` time of each part, by key."""

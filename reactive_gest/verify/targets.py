@@ -104,16 +104,15 @@ class TargetChecks:
         else:
             limit = f"<= {target.accuracy * 100:g} cm"
         if not holds:
-            why = "reported out of reach" if self.p.unreachable(part.key, chain, index) else ""
-            return Check(
-                what, label, math.inf, "cm", limit, False, target.origin, why or "never reached"
-            )
+            return Check(what, label, math.inf, "cm", limit, False, target.origin, "never reached")
+        far_note = "reported out of reach" if any(h.out_of_reach for h in holds) else ""
         if isinstance(location, ast.BodyPoint):
             frame = self.space.body_frame(location, side)
             gaps = [self._gap(side, frame, h) for h in holds]
             gap = max(gaps)  # the worst run of a repeated part
             ok = gap <= CONTACT_CM if what == "contact" else NEAR_CM[0] <= gap <= NEAR_CM[1]
-            return Check(what, label, gap, "cm", limit, ok, target.origin, f"to {frame}")
+            detail = ", ".join(x for x in (f"to {frame}", far_note) if x)
+            return Check(what, label, gap, "cm", limit, ok, target.origin, detail)
         palm = self.p.point(f"{side}_palm")
         goal = np.asarray(target.position)
         miss = max(
@@ -181,16 +180,9 @@ class TargetChecks:
             limit = f"<= {math.degrees(target.accuracy):.1f} deg"
             holds = self.p.reached(part.key, chain, index)
             if not holds:
-                why = "reported out of reach" if self.p.unreachable(part.key, chain, index) else ""
+                never = "never reached"
                 yield Check(
-                    "orientation",
-                    label,
-                    math.inf,
-                    "deg",
-                    limit,
-                    False,
-                    target.origin,
-                    why or "never reached",
+                    "orientation", label, math.inf, "deg", limit, False, target.origin, never
                 )
                 continue
             worst, held = 0.0, 0.0
@@ -206,7 +198,10 @@ class TargetChecks:
                 worst = max(worst, float(np.min(off[: h.stop - h.first])))
                 held = max(held, float(np.max(off)))
             ok = worst <= math.degrees(target.accuracy) + 1e-6
-            yield Check("orientation", label, worst, "deg", limit, ok, target.origin, target.frame)
+            far = ", reported out of reach" if any(h.out_of_reach for h in holds) else ""
+            yield Check(
+                "orientation", label, worst, "deg", limit, ok, target.origin, target.frame + far
+            )
             if target.frame == "absolute" and index == last_index:
                 limit = f"<= {HELD_DEG:g} deg"
                 yield Check(
