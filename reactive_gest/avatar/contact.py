@@ -91,3 +91,61 @@ def contact_pose(
     del pose  # the contact shape does not depend on what the other fingers do
     solved, _ = solve_contact(tuple(dict.fromkeys(fingers)))
     return solved
+
+
+#: The finger each long finger closes towards with `f-clenched` (the middle stays).
+_CLOSES_TOWARDS = {"index": "middle", "ring": "middle", "little": "ring"}
+
+
+@cache
+def together_abduction(finger: str) -> float:
+    """`f-clenched`: the abduction (degrees) that lays a stretched long finger against
+    the one it closes towards, solved on the hand's geometry: its tip as far from that
+    finger's tip as their knuckles are apart (the fingers parallel and touching). At 0
+    degrees the avatar's ring and little fingertips are 3.1 cm apart, their knuckles 1.6.
+    The thumb and the middle finger keep 0."""
+    other = _CLOSES_TOWARDS.get(finger)
+    if other is None:
+        return 0.0
+    from .hand import hand_limits
+
+    low, high = hand_limits()
+    i = 4 * FINGERS.index(finger)
+    base = np.zeros(20)
+
+    def gap(abduction: float) -> float:
+        hand = base.copy()
+        hand[i] = math.radians(abduction)
+        tips = _tips(hand[None, :])[0]
+        return float(np.linalg.norm(tips[FINGERS.index(finger)] - tips[FINGERS.index(other)]))
+
+    knuckles = _knuckle_gap(finger, other)
+    # from 0 towards each limit by degrees: the first abduction that closes the gap to
+    # the knuckles' (then refined between it and the one before), else the closest
+    best, best_gap = 0.0, gap(0.0)
+    for limit in (math.degrees(high[i]), math.degrees(low[i])):
+        step = 1.0 if limit > 0 else -1.0
+        before = 0.0
+        for k in range(1, int(abs(limit)) + 1):
+            a = step * k
+            g = gap(a)
+            if g <= knuckles:
+                lo_a, hi_a = before, a
+                for _ in range(30):
+                    mid = (lo_a + hi_a) / 2.0
+                    lo_a, hi_a = (mid, hi_a) if gap(mid) > knuckles else (lo_a, mid)
+                return round(hi_a, 3)
+            if g < best_gap:
+                best, best_gap = a, g
+            before = a
+    return round(best, 3)
+
+
+def _knuckle_gap(finger: str, other: str) -> float:
+    from .model import load_avatar
+
+    avatar = load_avatar()
+    _, pos = avatar.frame_poses(np.asarray(avatar.rest_q)[None])
+    a = pos[0, avatar.frame_index(f"right_{finger}_knuckle")]
+    b = pos[0, avatar.frame_index(f"right_{other}_knuckle")]
+    return float(np.linalg.norm(a - b))

@@ -98,9 +98,11 @@ def _apply(pose: dict[str, Pose3], modifier: Modifier) -> None:
     if kind == "f-spread":
         for f in fingers:
             pose[f] = (_SPREAD_ABDUCTION[f], 0.0, 0.0)
-    elif kind == "f-clenched":
+    elif kind == "f-clenched":  # the named fingers laid against each other
+        from .contact import together_abduction
+
         for f in fingers:
-            pose[f] = (0.0, pose[f][1], pose[f][2])
+            pose[f] = (together_abduction(f), pose[f][1], pose[f][2])
     elif kind in SHAPES:
         for f in fingers:
             a, f1, f2 = SHAPES[kind][0 if f == "thumb" else 1]

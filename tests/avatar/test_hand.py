@@ -76,6 +76,31 @@ def test_f_spread_extends_and_separates_the_named_fingers(avatar: Avatar, side: 
 
 
 @pytest.mark.parametrize("side", SIDES)
+def test_f_clenched_lays_the_named_fingers_against_each_other(avatar: Avatar, side: str) -> None:
+    """Stretched, the little finger fans 3.1 cm from the ring at the tip (1.6 cm at the
+    knuckles); clenched, the index, middle and ring touch (tips no further apart than
+    knuckles, with 1 mm to spare) and the little finger comes as close as its joint
+    allows (at least 2 mm closer)."""
+    fingers = ("index", "middle", "ring", "little")
+    open_ = frames(avatar, side, hand_angles(config("stretched"), side))  # type: ignore[arg-type]
+    closed = frames(
+        avatar,
+        side,
+        hand_angles(config("stretched", ("f-clenched", fingers)), side),  # type: ignore[arg-type]
+    )
+    for a, b in itertools.pairwise(fingers):
+        gap = np.linalg.norm(closed[f"{a}_tip"] - closed[f"{b}_tip"])
+        stretched = np.linalg.norm(open_[f"{a}_tip"] - open_[f"{b}_tip"])
+        if b == "little":
+            assert gap < stretched - 0.002
+        else:
+            knuckles = np.linalg.norm(closed[f"{a}_knuckle"] - closed[f"{b}_knuckle"])
+            assert gap <= knuckles + 0.001
+    for f in fingers:
+        assert straightness(closed, f) < 1e-6
+
+
+@pytest.mark.parametrize("side", SIDES)
 @pytest.mark.parametrize("other", ["index", "middle", "ring", "little"])
 def test_f_contact_brings_thumb_and_finger_tips_within_15_mm(
     avatar: Avatar, side: str, other: str
