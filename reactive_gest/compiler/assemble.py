@@ -56,6 +56,7 @@ class Assembler:
     def __init__(self, lexicon: Lexicon, tracks: TrackBuilder, dominant: Side) -> None:
         self.lexicon, self.tracks, self.dominant = lexicon, tracks, dominant
         self.nodes: dict[str, Node] = {}
+        self._unrolled_rules: set[int] = set()  # repeat rules done by unrolling (by id())
 
     def build(self, desc: ast.Description) -> str:
         root = desc.id or "performance"
@@ -80,7 +81,7 @@ class Assembler:
         if isinstance(desc, ast.SeqGestem):
             node.track = self.tracks.track(desc.items, arm, key)
             return node
-        children = self._children(desc, arm)
+        children = self._unrolled(desc, self._children(desc, arm))
         labels = _labels([name for _, name, _, _ in children])
         for (child, child_name, child_hint, span_), label in zip(children, labels, strict=True):
             child_key = self._unique(f"{key}/{label}")
@@ -105,6 +106,30 @@ class Assembler:
                 out.append((child, child.id, hint, child.span))
         if isinstance(desc, ast.ElementaryGesture):
             out += self._repeated_seq_gestems(desc, {n for _, n, _, _ in out}, hint)
+        return out
+
+    def _unrolled(
+        self,
+        desc: ast.Phrase | ast.Gesture | ast.ElementaryGesture,
+        children: list[tuple[ast.Description, str | None, Side | None, ast.Span]],
+    ) -> list[tuple[ast.Description, str | None, Side | None, ast.Span]]:
+        """`repeat(n) A B ...` over parts that run in sequence (a phrase's, or one arm's
+        elementary gestures in a gesture): the run of children from the first named to
+        the last, n times over (A B A B, the paper's repeated sequence; a part named alone
+        is repeated by its run count instead)."""
+        if isinstance(desc, ast.ElementaryGesture):
+            return children  # its seq-gestems run in parallel
+        out = list(children)
+        for rule in desc.rules:
+            if not isinstance(rule, ast.Repeat) or len(set(rule.ids)) < 2:
+                continue
+            named = [i for i, (_, name, _, _) in enumerate(out) if name in rule.ids]
+            if len({out[i][1] for i in named}) < len(set(rule.ids)):
+                continue  # not all among the children: each part repeated on its own
+            first, last = named[0], named[-1]
+            run = out[first : last + 1]
+            out[first : last + 1] = run * rule.count
+            self._unrolled_rules.add(id(rule))
         return out
 
     def _repeated_seq_gestems(
@@ -163,6 +188,8 @@ class Assembler:
         scope = self._scope(node)
         for rule in desc.rules:
             if isinstance(rule, ast.Repeat):
+                if id(rule) in self._unrolled_rules:
+                    continue  # done by unrolling the sequence
                 for name in rule.ids:
                     for key in scope.get(name, []):
                         self.nodes[key].repeat = rule.count
