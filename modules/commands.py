@@ -37,8 +37,8 @@ from ..protocols.messages import (
 )
 from ..qsl.diagnostics import Diagnostic as QslDiagnostic
 from ..qsl.lexicon import Lexicon
-from ..qsl.loading import Loaded, load_texts
-from ..qsl.parser import ParseResult, parse_source
+from ..qsl.loading import SIGML_SUFFIX, Loaded, load_texts, parse_any
+from ..qsl.parser import ParseResult
 from ..qsl.sources import SourceText
 from ..runtime.clock import Lateness
 from ..score.json_form import score_to_json
@@ -57,6 +57,18 @@ Order = Play | Interrupt
 #: The commands whose `work` can take long (a large lexicon, a long phrase).
 Heavy = Perform | EstimateRequest | Load
 PERFORM_SOURCE = "<perform>"
+
+
+def text_name(name: str, fmt: str) -> str:
+    """What a command's text is called: its name, ending in ``.sigml`` for SiGML (the
+    readers go by that ending)."""
+    if fmt == "sigml" and not name.endswith(SIGML_SUFFIX):
+        return name + SIGML_SUFFIX
+    return name
+
+
+#: The names of a perform's own text (parsed each time, not kept).
+_PERFORMED = frozenset({PERFORM_SOURCE, text_name(PERFORM_SOURCE, "sigml")})
 
 
 @dataclass(frozen=True)
@@ -84,11 +96,12 @@ class ParseCache:
         self._results: dict[str, tuple[str, ParseResult]] = {}
 
     def __call__(self, text: str, name: str) -> ParseResult:
-        if name == PERFORM_SOURCE:
-            return parse_source(text, name)
+        """QSL, or SiGML for a name ending in ``.sigml`` (`text_name`)."""
+        if name in _PERFORMED:
+            return parse_any(text, name)
         kept = self._results.get(name)
         if kept is None or kept[0] != text:
-            kept = (text, parse_source(text, name))
+            kept = (text, parse_any(text, name))
             self._results[name] = kept
         return kept[1]
 
@@ -171,7 +184,7 @@ class Commands:
         time) while `finish` runs on the engine's loop."""
         if isinstance(command, Load):
             return self._load(command)
-        return self.compile(command.qsl, command.id, command.ref)
+        return self.compile(command.qsl, command.id, command.ref, command.format)
 
     def finish(self, command: Heavy, work: Work, now: float) -> Outcome:
         """The reply (and order) for a command whose `work` is done."""
@@ -194,7 +207,8 @@ class Commands:
     def preload(self, texts: dict[str, str]) -> None:
         """Load texts already checked elsewhere (a restarted compile worker)."""
         for name, text in texts.items():
-            self.run(Load(text=text, name=name))
+            sigml = name.endswith(SIGML_SUFFIX)
+            self.run(Load(text=text, name=name, format="sigml" if sigml else "qsl"))
 
     def status(
         self,
@@ -222,8 +236,11 @@ class Commands:
             joints=list(self.avatar.joint_names),
         )
 
-    def compile(self, qsl: str | None, name: str | None, ref: str) -> Score | ErrorReply:
-        """The Score of a perform or estimate command, or the error reply."""
+    def compile(
+        self, qsl: str | None, name: str | None, ref: str, fmt: str = "qsl"
+    ) -> Score | ErrorReply:
+        """The Score of a perform or estimate command, or the error reply (`fmt`: how the
+        text is written)."""
         if (qsl is None) == (name is None):
             message = "give exactly one of 'qsl' (text) and 'id' (a loaded description)"
             return ErrorReply(ref=ref, reason="invalid", diagnostics=[Diagnostic(message=message)])
@@ -237,9 +254,10 @@ class Commands:
                 self.loaded = load_texts(self._sources(), self._parse)
             prepared = prepare_loaded(self.loaded, [], name, self.avatar)
         else:
-            sources = [*self._sources(), SourceText(PERFORM_SOURCE, qsl)]
+            source = text_name(PERFORM_SOURCE, fmt)
+            sources = [*self._sources(), SourceText(source, qsl)]
             loaded = load_texts(sources, self._parse)
-            prepared = prepare_loaded(loaded, [PERFORM_SOURCE], name, self.avatar)
+            prepared = prepare_loaded(loaded, [source], name, self.avatar)
         if prepared.score is None or prepared.errors:
             return ErrorReply(ref=ref, reason="qsl", diagnostics=diagnostics_of(prepared, True))
         if prepared.score.duration > MAX_SECONDS:
@@ -291,7 +309,10 @@ class Commands:
         return Outcome(reply, order)
 
     def _load(self, cmd: Load) -> LoadedLexicon | ErrorReply:
-        texts = {**self.lexicon, cmd.name: cmd.text}
+        if cmd.format == "qsl" and cmd.name.endswith(SIGML_SUFFIX):
+            message = f"a QSL text's name may not end in {SIGML_SUFFIX}: give format 'sigml'"
+            return _refused(cmd.ref, "invalid", message)
+        texts = {**self.lexicon, text_name(cmd.name, cmd.format): cmd.text}
         if len(texts) > MAX_LEXICON_TEXTS:
             return _refused(
                 cmd.ref, "invalid", f"the lexicon holds {MAX_LEXICON_TEXTS} texts at most"
@@ -309,7 +330,7 @@ class Commands:
         return LoadedLexicon(frozenset(loaded.lexicon.entries), loaded)
 
     def _install(self, cmd: Load, new: LoadedLexicon) -> Reply:
-        self.lexicon = {**self.lexicon, cmd.name: cmd.text}
+        self.lexicon = {**self.lexicon, text_name(cmd.name, cmd.format): cmd.text}
         self.loaded = new.loaded
         before, self.ids = self.ids, set(new.ids)
         self._parse.keep_only(set(self.lexicon))

@@ -24,6 +24,8 @@ Seconds = Annotated[float, msgspec.Meta(ge=0.0)]
 Ref = Annotated[str, msgspec.Meta(max_length=128)]
 
 Mode = Literal["queue", "now", "after"]
+#: How a command's text is written: QSL, or gestural SiGML (HamNoSys; docs/sigml.md).
+TextFormat = Literal["qsl", "sigml"]
 Frame = Literal["relative", "absolute"]
 #: The most targets one track message may hold.
 MAX_TRACK_TARGETS = 10_000
@@ -58,13 +60,15 @@ class Message(
 
 
 class Perform(Message, frozen=True, kw_only=True, tag="perform"):
-    """Perform QSL text, or an id from the loaded lexicon (exactly one of the two)."""
+    """Perform QSL text, or an id from the loaded lexicon (exactly one of the two); the
+    text is SiGML where ``format`` says so."""
 
     ref: Ref = ""
     qsl: Text | None = None
     id: Name | None = None
     mode: Mode = "queue"
     after: RequestId | None = None
+    format: TextFormat = "qsl"
 
 
 class Interrupt(Message, frozen=True, kw_only=True, tag="interrupt"):
@@ -79,14 +83,17 @@ class EstimateRequest(Message, frozen=True, kw_only=True, tag="estimate"):
     ref: Ref = ""
     qsl: Text | None = None
     id: Name | None = None
+    format: TextFormat = "qsl"
 
 
 class Load(Message, frozen=True, kw_only=True, tag="load"):
-    """Add lexicon text; ``name`` is what diagnostics call the text."""
+    """Add lexicon text (QSL, or SiGML where ``format`` says so); ``name`` is what
+    diagnostics call the text."""
 
     ref: Ref = ""
     text: Text
     name: Name = "<load>"
+    format: TextFormat = "qsl"
 
 
 class Status(Message, frozen=True, kw_only=True, tag="status"):

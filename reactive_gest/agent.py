@@ -38,6 +38,7 @@ from .protocols.messages import (
     Status,
     StatusReply,
     SystemEvent,
+    TextFormat,
 )
 from .qsl.loading import QSL_SUFFIX, lexicon_files
 from .runtime.clock import Clock, RealTimeClock
@@ -209,18 +210,22 @@ class Engine:
         *,
         id: str | None = None,
         qsl: str | None = None,
+        sigml: str | None = None,
         mode: Mode = "queue",
         after: Handle | int | None = None,
     ) -> Handle:
-        """Perform the loaded description `id`, or QSL text `qsl` (one description, or
-        several: the last is performed); exactly one of them. `CommandError` if it is
-        refused, with the QSL's positions."""
-        if (id is None) == (qsl is None):
-            raise ValueError("perform takes exactly one of id= and qsl=")
+        """Perform the loaded description `id`, QSL text `qsl` (one description, or
+        several: the last is performed) or gestural SiGML `sigml` (its last sign);
+        exactly one of them. `CommandError` if it is refused, with the text's positions."""
+        if sum(x is not None for x in (id, qsl, sigml)) != 1:
+            raise ValueError("perform takes exactly one of id=, qsl= and sigml=")
         after_id = after.request_id if isinstance(after, Handle) else after
         if after_id is not None and mode == "queue":
             mode = "after"
-        reply = await self._answer(Perform(qsl=qsl, id=id, mode=mode, after=after_id))
+        fmt: TextFormat = "sigml" if sigml is not None else "qsl"
+        text = sigml if sigml is not None else qsl
+        command = Perform(qsl=text, id=id, mode=mode, after=after_id, format=fmt)
+        reply = await self._answer(command)
         loop = asyncio.get_running_loop()
         handle = Handle(
             reply.request_id,
@@ -240,9 +245,10 @@ class Engine:
             raise ValueError("estimate takes exactly one of id= and qsl=")
         return (await self._answer(EstimateRequest(qsl=qsl, id=id))).estimates
 
-    async def load(self, text: str, name: str = "<load>") -> list[str]:
-        """Add lexicon text; the ids it added."""
-        return (await self._answer(Load(text=text, name=name))).loaded
+    async def load(self, text: str, name: str = "<load>", format: TextFormat = "qsl") -> list[str]:
+        """Add lexicon text (QSL, or gestural SiGML with ``format="sigml"``); the ids it
+        added."""
+        return (await self._answer(Load(text=text, name=name, format=format))).loaded
 
     def interrupt(self) -> None:
         """End everything, smoothly back to rest."""

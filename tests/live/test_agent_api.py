@@ -148,3 +148,35 @@ def test_a_one_line_qsl_text_is_qsl_and_an_id_is_an_id() -> None:
 def test_a_rate_and_a_clock_together_are_refused() -> None:
     with pytest.raises(ValueError, match="not both"):
         Engine([THANKS], rate=50.0, clock=VirtualClock(100.0))
+
+
+SIGML = """<?xml version="1.0" encoding="utf-8"?>
+<sigml>
+  <hamgestural_sign gloss="TIK">
+    <sign_manual>
+      <handconfig handshape="finger2" extfidir="o" palmor="d"/>
+      <location_bodyarm location="chest" contact="touch"/>
+      <directedmotion direction="o" size="small"/>
+    </sign_manual>
+  </hamgestural_sign>
+</sigml>
+"""
+
+
+def test_sigml_is_loaded_and_performed_through_the_api() -> None:
+    async def go() -> None:
+        async with engine() as e:
+            assert await e.load(SIGML, "tik", format="sigml") == ["TIK"]
+            handle = await e.perform(id="TIK")
+            assert handle.root == "TIK"
+            await handle.wait()
+            direct = await e.perform(sigml=SIGML.replace("TIK", "TAK"))
+            assert direct.root == "TAK"
+            await direct.wait()
+            with pytest.raises(CommandError) as caught:  # SiGML errors at their position
+                await e.perform(sigml=SIGML.replace("<sign_manual>", "<sign_manual"))
+            assert caught.value.diagnostics[0].line > 1
+            with pytest.raises(CommandError):  # a QSL text may not be named as SiGML
+                await e.load("", "x.sigml")
+
+    asyncio.run(go())
