@@ -36,6 +36,9 @@ _STEPS = 4
 #: How far back along its approach a place at the body may move (m), and to what the
 #: least move is found.
 _REACH_BACK = 0.2
+#: The least share of an approach that points out of the body for the hand to be moved
+#: back along it (else it moves along the deepest point's way out).
+_ALONG_OUT = 0.3
 _RESOLUTION = 0.001  # 0.2 m halved 8 times: under a millimetre
 #: Offsets are kept to a tenth of a millimetre, so that passes agree.
 _DIGITS = 4
@@ -122,9 +125,13 @@ def _clear(goal: np.ndarray, place: BodyPlace | None, at: HandAt) -> np.ndarray:
         def inside(s: float) -> bool:
             return bool(np.max(at(goal + along * s).depth) + MARGIN > 1e-4)
 
-        if not inside(0.0):
+        found = at(goal)
+        k = int(np.argmax(found.depth))
+        if found.depth[k] + MARGIN <= 1e-4:
             return goal
-        if not inside(_REACH_BACK):
+        # back along the approach where it leads out of the body (not along its skin:
+        # `point(near, chest, up)` comes from above, on the chest's own plane)
+        if float(along @ found.way_out[k]) > _ALONG_OUT and not inside(_REACH_BACK):
             low, high = 0.0, _REACH_BACK
             while high - low > _RESOLUTION:
                 mid = (low + high) / 2.0

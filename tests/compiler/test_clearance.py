@@ -74,3 +74,21 @@ def test_left_and_right_contacts_mirror(
         if side == "right":
             other = results[(place, shape, "left")]
             assert other["contact"] == pytest.approx(measured["contact"], abs=0.05)
+
+
+@pytest.mark.parametrize("shape", SHAPES)
+def test_a_place_approached_along_the_skin_stays_near_it(
+    tmp_path: pytest.TempPathFactory, shape: str
+) -> None:
+    """`point(near, chest, up)` comes from above, along the chest's own plane: moved out
+    of the body, the hand goes off the chest, not up along it (it ended 17-19 cm above).
+    The spread hand, whose fingers fan down into the torso, still ends 14 cm off (the
+    hand is not turned to fit: docs/motion-model.md)."""
+    text = _sign("chest, up", shape, "right").replace("contact, chest, up", "near, chest, up")
+    path = tmp_path / "near.qsl"  # type: ignore[operator]
+    path.write_text(text)
+    (result,) = verify_files([str(path)]).results
+    by = {c.what: c for c in result.checks}
+    assert by["body"].ok, by["body"]
+    if shape != "spread":
+        assert by["near"].ok, by["near"]
