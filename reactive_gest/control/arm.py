@@ -102,7 +102,6 @@ class ArmSms:
         self._joint_move = Movement(1.0, 1.0, 1.0)
         self._joint_carry: list[float] = [0.0] * 4
         self._joint_carry_t = -1e9
-        self._entered = False  # whether the movement planned last began inside its sphere
         self._hold_from: float | None = None  # when a lasting hold of the last target began
         self._still = False
         self._settled = False
@@ -201,8 +200,8 @@ class ArmSms:
                 target = self._solver.solve(aim, wrist, comfortable)
             self._joint_aim = list(aim)
             self._joint_moving = False
-            self._joint_move, carry = self._joint_plan(q, target, wrist, aim, movement)
-            self._hold_from = t if self._entered and self._seq.done else None
+            self._joint_move, carry, entered = self._joint_plan(q, target, wrist, aim, movement)
+            self._hold_from = t if entered and self._seq.done else None
             self._joint_carry = carry
             if any(carry):  # a still arm carries nothing: nothing to wait for
                 self._joint_carry_t = t
@@ -243,13 +242,14 @@ class ArmSms:
         wrist: Sequence[float],
         aim: list[float],
         movement: Movement,
-    ) -> tuple[Movement, list[float]]:
+    ) -> tuple[Movement, list[float], bool]:
         """The bell of a joint-space movement from q to `target` for the palm's
         `movement`: in radians along the line, its sphere the part of the line inside the
         palm's (so the bell ends where the palm enters it, as in task space), the speed the
         joints already have along the line carried on. A target already entered is held:
         the bell then starts from twice its sphere, as the palm's hold does. With it, the
-        momentum to fade: the joints' velocity across the line."""
+        momentum to fade: the joints' velocity across the line; and whether the palm
+        began inside the target's sphere."""
         gap = [g - qk for g, qk in zip(target, q, strict=True)]
         span = math.sqrt(sum(g * g for g in gap))
         duration, end = self._solver.movement_time(
@@ -257,7 +257,6 @@ class ArmSms:
         )
         duration = max(duration, movement.duration)
         entry = self._solver.entry(q, target, wrist, aim, movement.accuracy)
-        self._entered = entry <= 0.0
         if entry < 1.0:
             accuracy = (1.0 - entry) * span
         else:  # the line's end is outside (the goal beyond reach, or the solve not yet
@@ -273,7 +272,8 @@ class ArmSms:
             if span > 1e-12
             else list(v)
         )
-        return self._bell.plan_timed(start, accuracy, duration, max(along, 0.0)), across
+        bell = self._bell.plan_timed(start, accuracy, duration, max(along, 0.0))
+        return bell, across, entry <= 0.0
 
     def planned_time(self, start: Floats, goal: Floats, accuracy: float) -> float:
         """The time scale (s) this loop plans for a discrete movement of the palm from

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from ..avatar import Avatar
+from ..avatar import Avatar, Side
 from ..avatar.body import hand_point_names, hand_surface
 from ..motion import Motion, MotionEvent
 from ..qsl import ast
@@ -27,21 +27,22 @@ MAX_HOLD = 0.5
 ItemAt = tuple[str, int, int]
 
 
-def _walk(node: object) -> Iterator[object]:
+def walk(node: object) -> Iterator[object]:
+    """Every value of an AST (tuples and dataclasses, spans left out), depth first."""
     yield node
     if isinstance(node, tuple):
         for x in node:
-            yield from _walk(x)
+            yield from walk(x)
     elif dataclasses.is_dataclass(node) and not isinstance(node, type):
         for f in dataclasses.fields(node):
             if f.name != "span":
-                yield from _walk(getattr(node, f.name))
+                yield from walk(getattr(node, f.name))
 
 
 def items_by_place(documents: object) -> dict[ItemAt, ast.Item]:
     """Every movement, hand shape and orientation of the documents, by where it starts."""
     out: dict[ItemAt, ast.Item] = {}
-    for node in _walk(documents):
+    for node in walk(documents):
         if isinstance(node, ast.Movement | ast.Configuration | ast.Orientation):
             s = node.span
             out[(s.source, s.start.line, s.start.column)] = node
@@ -74,10 +75,10 @@ class Performance:
         """Positions (N, 3) of frame `name` over the performance."""
         return self.motion.points[:, self._names[name]]
 
-    def hand(self, side: str, avatar: Avatar) -> Arr:
+    def hand(self, side: Side, avatar: Avatar) -> Arr:
         """The solid points (N, H, 3) of one hand over the performance: the palm's two
         faces, the finger joints and tips (`avatar.body.hand_surface`)."""
-        frames = np.stack([self.point(n) for n in hand_point_names(side)], axis=1)  # type: ignore[arg-type]
+        frames = np.stack([self.point(n) for n in hand_point_names(side)], axis=1)
         normal = self.motion.palm_normal[:, 0 if side == "left" else 1]
         half = float(avatar.boxes[f"{side}_palm"][2]) / 2.0
         return hand_surface(frames, normal, half)

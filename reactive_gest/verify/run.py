@@ -24,7 +24,7 @@ from ..qsl.loading import Loaded, load_files
 from ..score.validate import validate_score
 from .checks import Check, Verified
 from .motion_checks import body_check, profile_checks, synchro_checks
-from .performance import Performance, _walk, items_by_place
+from .performance import Performance, items_by_place, walk
 from .targets import TargetChecks
 
 
@@ -52,7 +52,7 @@ def chosen(loaded: Loaded, files: Sequence[str], play: str | None) -> list[ast.D
         doc = loaded.documents.get(f) or resolved.get(str(Path(f).resolve()))
         if doc is not None:
             documents.append(doc)
-    named = {n.id for n in _walk(tuple(documents)) if isinstance(n, ast.Reference)}
+    named = {n.id for n in walk(tuple(documents)) if isinstance(n, ast.Reference)}
     return [d for doc in documents for d in doc.descriptions if d.id is None or d.id not in named]
 
 
