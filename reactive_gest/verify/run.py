@@ -15,16 +15,15 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..avatar import Avatar, Side, load_avatar
-from ..compiler.avatar_geometry import AvatarGeometry
 from ..compiler.compile import compile_description
-from ..compiler.sms_timing import SmsTiming
+from ..compiler.pipeline import planning_models
 from ..qsl import ast
 from ..qsl.diagnostics import Diagnostic
 from ..qsl.loading import Loaded, load_files
 from ..score.validate import validate_score
 from .checks import Check, Verified
 from .motion_checks import body_check, profile_checks, synchro_checks
-from .performance import Performance, items_by_place, walk
+from .performance import ItemAt, Performance, items_by_place, walk
 from .targets import TargetChecks
 
 
@@ -57,14 +56,21 @@ def chosen(loaded: Loaded, files: Sequence[str], play: str | None) -> list[ast.D
 
 
 def verify_description(
-    desc: ast.Description, loaded: Loaded, avatar: Avatar, rate: float = 100.0
+    desc: ast.Description,
+    loaded: Loaded,
+    avatar: Avatar,
+    rate: float = 100.0,
+    items: dict[ItemAt, ast.Item] | None = None,
 ) -> Verified:
-    """Perform one description and check it."""
+    """Perform one description and check it (`items`: `items_by_place` of the loaded
+    documents, when the caller has it for several descriptions)."""
     from ..modules.assembly import simulate
 
     name = desc.id or "performance"
-    geometry, timing = AvatarGeometry(avatar), SmsTiming(avatar)
-    compiled = compile_description(desc, loaded.lexicon, geometry, timing, avatar.dominant)
+    models = planning_models(avatar)  # the plans of the descriptions verified before
+    compiled = compile_description(
+        desc, loaded.lexicon, models.geometry, models.timing, avatar.dominant, known=models.known
+    )
     problems = [] if compiled.score is None else validate_score(compiled.score)
     errors = [d for d in [*compiled.diagnostics, *problems] if d.is_error]
     if compiled.score is None or errors:
@@ -75,7 +81,8 @@ def verify_description(
         if "out of reach" in d.message
     }
     motion = asyncio.run(simulate(compiled.score, avatar, rate))
-    items = items_by_place(tuple(loaded.documents.values()))
+    if items is None:
+        items = items_by_place(tuple(loaded.documents.values()))
     return Verified(name, tuple(checks_of(Performance(motion, compiled.score, items), avatar, far)))
 
 
@@ -103,6 +110,7 @@ def verify_files(
     if not loaded.ok:
         return out
     avatar = load_avatar(height, dominant)
+    items = items_by_place(tuple(loaded.documents.values()))  # once for every description
     for desc in chosen(loaded, files, play):
-        out.results.append(verify_description(desc, loaded, avatar, rate))
+        out.results.append(verify_description(desc, loaded, avatar, rate, items))
     return out

@@ -9,12 +9,16 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from perform_helpers import performed, prepared
 
 from reactive_gest.cli import main
 from reactive_gest.motion import Motion
+from reactive_gest.qsl.loading import load_files
 from reactive_gest.verify.checks import Check
 from reactive_gest.verify.motion_checks import body_check, synchro_checks
+from reactive_gest.verify.performance import Performance, items_by_place
 from reactive_gest.verify.run import verify_files
+from reactive_gest.verify.targets import TargetChecks
 
 TOUCH = """begin gesture Touch
   parbegin elementary-gesture left-arm
@@ -96,23 +100,14 @@ def test_the_hand_at_the_forehead_touches_it_with_no_finger_inside(folder: Path)
 
 def test_a_contact_fails_when_the_hand_stops_short(folder: Path) -> None:
     """The same checks on the motion with the right hand moved 8 cm up: they fail."""
-    import asyncio
-
-    from reactive_gest.compiler.pipeline import prepare
-    from reactive_gest.modules.assembly import simulate
-    from reactive_gest.qsl.loading import load_files
-    from reactive_gest.verify.performance import Performance, items_by_place
-    from reactive_gest.verify.targets import TargetChecks
-
-    path = str(folder / "touch.qsl")
-    prepared = prepare([path])
-    assert prepared.score is not None
-    motion = asyncio.run(simulate(prepared.score, prepared.avatar, 100.0))
-    items = items_by_place(tuple(load_files([path], []).documents.values()))
+    p, motion = prepared(TOUCH), performed(TOUCH)
+    assert p.score is not None
+    source = next(part.origin.path for part in p.score.parts if part.origin is not None)
+    items = items_by_place(tuple(load_files([source], []).documents.values()))
 
     def checks(m: Motion) -> list[Check]:
-        performance = Performance(m, prepared.score, items)  # type: ignore[arg-type]
-        return list(TargetChecks(performance, prepared.avatar, set()).all())
+        performance = Performance(m, p.score, items)  # type: ignore[arg-type]
+        return list(TargetChecks(performance, p.avatar, set()).all())
 
     assert all(c.ok for c in checks(motion))
     right = [i for i, n in enumerate(motion.point_names) if n.startswith("right_")]
@@ -130,46 +125,30 @@ def test_a_synchro_rule_is_measured_on_what_was_performed(folder: Path) -> None:
     assert np.isfinite(rule.measured)
 
 
-def test_a_synchro_rule_fails_when_the_part_starts_late(folder: Path) -> None:
-    import asyncio
-
-    from reactive_gest.compiler.pipeline import prepare
-    from reactive_gest.modules.assembly import simulate
-    from reactive_gest.verify.performance import Performance
-
-    prepared = prepare([str(folder / "synchro.qsl")])
-    assert prepared.score is not None
-    motion = asyncio.run(simulate(prepared.score, prepared.avatar, 100.0))
-    second = next(p.key for p in prepared.score.parts if p.name == "Second")
+def test_a_synchro_rule_fails_when_the_part_starts_late() -> None:
+    score, motion = prepared(SYNCHRO).score, performed(SYNCHRO)
+    assert score is not None
+    second = next(p.key for p in score.parts if p.name == "Second")
     late = tuple(
         dataclasses.replace(e, t=e.t + 0.1) if e.kind == "started" and e.key == second else e
         for e in motion.events
     )
-    on_time = list(synchro_checks(Performance(motion, prepared.score, {})))
-    shifted = list(
-        synchro_checks(Performance(dataclasses.replace(motion, events=late), prepared.score, {}))
-    )
+    on_time = list(synchro_checks(Performance(motion, score, {})))
+    shifted = list(synchro_checks(Performance(dataclasses.replace(motion, events=late), score, {})))
     assert on_time[0].ok
     assert shifted[0].measured == pytest.approx(100.0, abs=on_time[0].measured + 1e-6)
     assert not shifted[0].ok
 
 
-def test_the_body_check_sees_a_hand_pushed_into_the_chest(folder: Path) -> None:
-    import asyncio
-
-    from reactive_gest.compiler.pipeline import prepare
-    from reactive_gest.modules.assembly import simulate
-    from reactive_gest.verify.performance import Performance
-
-    prepared = prepare([str(folder / "touch.qsl")])
-    assert prepared.score is not None
-    motion = asyncio.run(simulate(prepared.score, prepared.avatar, 100.0))
+def test_the_body_check_sees_a_hand_pushed_into_the_chest() -> None:
+    p, motion = prepared(TOUCH), performed(TOUCH)
+    assert p.score is not None
     points = motion.points.copy()
     k = motion.point_names.index("right_index_tip")
     chest = motion.point_names.index("chest")
     points[50, k] = points[50, chest] - np.array([0.0, 0.03, 0.0])  # 3 cm behind the skin
-    performance = Performance(dataclasses.replace(motion, points=points), prepared.score, {})
-    check = body_check(performance, prepared.avatar)
+    performance = Performance(dataclasses.replace(motion, points=points), p.score, {})
+    check = body_check(performance, p.avatar)
     assert not check.ok and check.measured == pytest.approx(3.0, abs=0.2)
     assert "right_index_tip into the torso" in check.detail
 
