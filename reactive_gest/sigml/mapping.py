@@ -20,9 +20,10 @@ import numpy as np
 from ..avatar.space import OTHER_ARM, SIZE_FRACTIONS
 from ..qsl import ast
 from ..qsl.diagnostics import Diagnostic, warning
+from ..xml_tree import Element
 from . import handshapes as hs
 from .places import NEUTRAL, body_place
-from .reader import Element, Sign
+from .reader import Sign
 
 #: How many times in all a repeated motion is done (HamNoSys: once more, several times).
 REPETITIONS = {"fromstart": 2, "fromstart_several": 3, "reverse": 2, "continue": 2,
