@@ -8,23 +8,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numpy as np
-
-from ..avatar import Avatar, metacarpus_direction, palm_normal
-from ..compiler.avatar_geometry import AvatarGeometry
-from ..control.params import WristParams
+from ..avatar import Avatar
+from ..compiler.rest import rest_tracks
 from ..motion import Motion
 from ..runtime.clock import VirtualClock
 from ..runtime.engine import Engine
 from ..runtime.module import Module
-from ..score.model import (
-    Chain,
-    ConfigurationTarget,
-    OrientationTarget,
-    Score,
-    SpatialTarget,
-    Track,
-)
+from ..score.model import Score
 from ..score.printer import format_score
 from .pose import PoseModule
 from .recorder import RecorderModule
@@ -38,41 +28,6 @@ MAX_SECONDS = 3600.0
 #: Ticks per state and pose message in `simulate` (docs/modules.md, "Blocks"): the same
 #: motion as one message per tick, for a 32nd of the messages.
 SIMULATE_BLOCK = 32
-
-
-#: How close the rest tracks bring each chain to the rest posture: the palm (m), the wrist
-#: and finger angles (rad). Tight, so that `rest` means the posture itself, each joint
-#: within 0.01 rad of where the avatar started.
-REST_POSITION_ACCURACY = 0.004
-REST_ANGLE_ACCURACY = 0.005
-
-
-def rest_tracks(avatar: Avatar) -> dict[Chain, Track]:
-    """The tracks that take every chain back to the rest posture: the palm to its rest
-    place (the arm's joint-space movement lands on the rest posture there), the hand's
-    rest orientation in the forearm's frame (so the wrist returns to its rest angles, not
-    to some angles giving that orientation in the body), the rest hand shape."""
-    rest = AvatarGeometry(avatar)
-    reference = WristParams().reference_posture
-    out: dict[Chain, Track] = {}
-    for side in ("left", "right"):
-        spot = SpatialTarget(rest.rest_hand_position(side), REST_POSITION_ACCURACY)
-        arm = avatar.arm(side)
-        # the rest wrist angles at the forearm's reference pose, where relative
-        # orientations are read
-        frame = arm.fk(np.array([*reference, *np.asarray(arm.rest)[4:7]])).rotation
-        palm, meta = palm_normal(frame), metacarpus_direction(frame)
-        turn = OrientationTarget(_vec(palm), _vec(meta), "relative", REST_ANGLE_ACCURACY)
-        shape = ConfigurationTarget(rest.rest_hand(), REST_ANGLE_ACCURACY)
-        out[f"{side}-arm"] = Track(f"{side}-arm", (spot,))  # type: ignore[index]
-        out[f"{side}-wrist"] = Track(f"{side}-wrist", (turn,))  # type: ignore[index]
-        out[f"{side}-hand"] = Track(f"{side}-hand", (shape,))  # type: ignore[index]
-    return out
-
-
-def _vec(a: object) -> tuple[float, float, float]:
-    x, y, z = np.asarray(a, dtype=np.float64).reshape(3).tolist()
-    return (x, y, z)
 
 
 @dataclass

@@ -9,7 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from ..avatar import Avatar, load_avatar
-from ..modules.assembly import rest_tracks
+from ..compiler.rest import rest_tracks
 from ..modules.curve import Curve, CurveError, is_loopback
 from ..modules.gateway import GatewayModule
 from ..modules.pose import PoseModule
