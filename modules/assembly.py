@@ -14,7 +14,7 @@ from ..motion import Motion
 from ..runtime.clock import VirtualClock
 from ..runtime.engine import Engine
 from ..runtime.module import Module
-from ..score.model import Score
+from ..score.model import Estimate, Part, Score
 from ..score.printer import format_score
 from .pose import PoseModule
 from .recorder import RecorderModule
@@ -64,6 +64,17 @@ def embedded_modules(avatar: Avatar, *, block: int = 1) -> EmbeddedModules:
     )
 
 
+@dataclass(frozen=True)
+class Order:
+    """A Score handed to the RTC at ``t`` (s on the virtual clock), as a gateway would:
+    ``mode`` queue, now (cutting what plays) or after."""
+
+    t: float
+    score: Score
+    mode: str = "queue"
+    request_id: int = 0
+
+
 async def simulate(
     score: Score,
     avatar: Avatar,
@@ -76,13 +87,37 @@ async def simulate(
 
     ``fast_path=False`` runs the general barrier protocol, ``block`` sets the ticks per
     state and pose message: neither changes the motion, only how fast it comes."""
+    return await simulate_orders([Order(0.0, score)], avatar, rate, fast_path=fast_path,
+                                 block=block)  # fmt: skip
+
+
+async def simulate_orders(
+    orders: list[Order],
+    avatar: Avatar,
+    rate: float = 100.0,
+    *,
+    fast_path: bool = True,
+    block: int = SIMULATE_BLOCK,
+) -> Motion:
+    """Perform Scores given to the RTC at their times, through the full runtime under the
+    virtual clock, until the avatar is back at rest; the motion (its Score: the one
+    performed, or all of them under one root when there are several)."""
     mods = embedded_modules(avatar, block=block)
-    mods.rtc.perform(score)
-    limit = round((score.duration * 4 + 10.0) * rate)
-    limit = min(limit, round(MAX_SECONDS * rate))
+    ordered = sorted(orders, key=lambda o: o.t)
+    for order in ordered:
+        if order.t <= 0:
+            mods.rtc.perform(order.score, order.request_id, order.mode)
+    later = [o for o in ordered if o.t > 0]
+    seconds = sum(o.score.duration for o in ordered) + max((o.t for o in ordered), default=0.0)
+    limit = min(round((seconds * 4 + 10.0) * rate), round(MAX_SECONDS * rate))
     hold = round(HOLD_AFTER_REST * rate)
     recorder = mods.recorder
     async with Engine(mods.all, VirtualClock(rate), fast_path=fast_path) as engine:
+        for order in later:
+            due = round(order.t * rate)
+            if due > engine.tick:
+                await engine.run(due - engine.tick)
+            mods.rtc.perform(order.score, order.request_id, order.mode)
         if not mods.rtc.idle:
             await engine.run(limit, until=lambda: mods.rtc.idle)
         await engine.run(hold + 1)
@@ -95,4 +130,15 @@ async def simulate(
                 break
             await engine.run(1)
         recorder.keep(frames, events)
-    return recorder.motion(format_score(score), rate)
+    return recorder.motion(format_score(_one_score([o.score for o in ordered])), rate)
+
+
+def _one_score(scores: list[Score]) -> Score:
+    """The Scores of a run as one (for the motion file): several under a root of their own."""
+    if len(scores) == 1:
+        return scores[0]
+    roots = [s.part(s.root) for s in scores]
+    end = max(r.estimate.start + r.estimate.duration for r in roots)
+    root = Part("performance", "phrase", roots[0].arm, children=tuple(r.key for r in roots),
+                estimate=Estimate(0.0, end))  # fmt: skip
+    return Score(root.key, (root, *(p for s in scores for p in s.parts)))

@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from ..runtime.clock import MAX_RATE_HZ, MIN_RATE_HZ
+from .bml_args import add_bml_args, is_bml, perform_bml_files
 from .performing import add_performance_args, prepare_from
 
 
@@ -16,11 +17,12 @@ def register(sub: Any) -> None:
     parser = sub.add_parser(
         "simulate",
         help="perform offline to a motion file",
-        description="Run what FILE performs (QSL or a .score file) through the RTC, the SMS "
-        "tasks and the bus under the virtual clock, and write the motion "
+        description="Run what FILE performs (QSL or a .score file, or BML blocks) through the "
+        "RTC, the SMS tasks and the bus under the virtual clock, and write the motion "
         "(docs/motion-file.md; .bvh writes a BVH file).",
     )
     add_performance_args(parser)
+    add_bml_args(parser)
     parser.add_argument("--rate", type=float, default=100.0, metavar="HZ", help="ticks per second")
     parser.add_argument("-o", "--output", required=True, metavar="OUT", help=".npz or .bvh file")
     parser.set_defaults(run=run)
@@ -34,13 +36,21 @@ def run(args: argparse.Namespace) -> int:
     if out.suffix not in (".npz", ".bvh"):
         print(f"error: {out}: the output must end in .npz or .bvh", file=sys.stderr)
         return 2
-    prepared = prepare_from(args)
-    if prepared is None or prepared.score is None:
-        return 1
-    from ..modules.assembly import simulate
-    from ..motion import write_motion
+    from ..motion import Motion, write_motion
 
-    motion = asyncio.run(simulate(prepared.score, prepared.avatar, args.rate))
+    motion: Motion
+    if is_bml(args.files):
+        performed = perform_bml_files(args)
+        if performed is None:
+            return 1
+        motion = performed.motion
+    else:
+        from ..modules.assembly import simulate
+
+        prepared = prepare_from(args)
+        if prepared is None or prepared.score is None:
+            return 1
+        motion = asyncio.run(simulate(prepared.score, prepared.avatar, args.rate))
     if out.suffix == ".bvh":
         from ..visualizer.bvh import write_bvh
 

@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 
@@ -81,10 +82,10 @@ def _leaf_durations(
 
 
 def _track_time(track: Track, state: ChainState, timing: TimingModel, geo: Geometry) -> float:
-    return sum(_target_times(track, state, timing, geo))
+    return sum(target_times(track, state, timing, geo))
 
 
-def _target_times(
+def target_times(
     track: Track, state: ChainState, timing: TimingModel, geo: Geometry
 ) -> list[float]:
     """How long each target of the track takes, from where the chain was (`state`, which
@@ -139,8 +140,18 @@ def latest(runs: list[TimedTarget], chain: str, before: float) -> TimedTarget | 
     return found
 
 
+class HasTrack(Protocol):
+    """A part of the timing tree as `timeline` reads it: a compiler node or a Score part."""
+
+    @property
+    def track(self) -> Track | None: ...
+
+    @property
+    def repeat(self) -> int: ...
+
+
 def timeline(
-    nodes: Mapping[str, Node],
+    nodes: Mapping[str, HasTrack],
     times: Mapping[str, Estimate],
     timing: TimingModel,
     geometry: Geometry,
@@ -156,7 +167,7 @@ def timeline(
         assert track is not None
         t = times[key].start
         for _ in range(nodes[key].repeat):
-            for index, took in enumerate(_target_times(track, state, timing, geometry)):
+            for index, took in enumerate(target_times(track, state, timing, geometry)):
                 out.append(TimedTarget(track.chain, key, index, t, t + took, track.targets[index]))
                 t += took
     out.sort(key=lambda x: x.start)

@@ -9,7 +9,10 @@ from pathlib import Path
 
 HERE = Path(__file__).parent
 #: Shipped dictionaries: name -> what it holds.
-DICTIONARIES = {"ngt": "Sign Language of the Netherlands, 1,468 signs from the Performs project"}
+DICTIONARIES = {
+    "ngt": "Sign Language of the Netherlands, 1,468 signs from the Performs project",
+    "cospeech": "co-speech gestures for BML lexemes (BEAT, POINT, WAVE, ...), strokes marked",
+}
 
 
 def dictionary_folder(name: str) -> Path | None:

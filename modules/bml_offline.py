@@ -1,0 +1,68 @@
+"""BML blocks performed offline: each block realized and handed to the RTC at its time
+on the virtual clock, as the live service would (docs/bml.md, "Composition"), and the
+feedback the performance brings, on the motion file's clock.
+
+APPEND queues a block behind what plays, REPLACE cuts what plays and what waits, MERGE
+starts a block at once when nothing plays (and waits behind what plays otherwise: the
+engine plays one block at a time, `warningFeedback` says so).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..avatar import Avatar
+from ..bml import feedback
+from ..bml.model import Block, Warning
+from ..bml.realize import Realized, Realizer
+from ..motion import Motion
+from .assembly import Order, simulate_orders
+
+#: The RTC's mode for each composition.
+MODES = {"APPEND": "queue", "REPLACE": "now", "MERGE": "queue"}
+
+
+@dataclass(frozen=True)
+class Performed:
+    """The motion of the blocks, and every feedback message in the order it came."""
+
+    motion: Motion
+    feedback: list[str]
+    realized: list[Realized]
+
+
+async def perform_blocks(
+    blocks: list[tuple[float, Block]], realizer: Realizer, avatar: Avatar, rate: float = 100.0
+) -> Performed:
+    """Perform ``(time, block)`` pairs (times on the virtual clock, s)."""
+    lines: list[tuple[float, str]] = []
+    orders: list[Order] = []
+    realized: list[Realized] = []
+    busy_until = 0.0
+    for i, (t, block) in enumerate(sorted(blocks, key=lambda b: b[0])):
+        done = realizer.realize(block)
+        start = max(t, busy_until) if block.composition != "REPLACE" else t
+        if block.composition == "MERGE" and start > t + 1e-9:
+            done.warnings.append(
+                Warning(
+                    "IMPOSSIBLE_TO_SCHEDULE",
+                    block.id,
+                    f"MERGE while another block plays: it starts when that one ends "
+                    f"(about {start:.3f} s), the engine plays one block at a time",
+                )
+            )
+        lines += [(t, feedback.warning(w, block.character)) for w in done.warnings]
+        lines.append((t, feedback.prediction(done, start)))
+        orders.append(Order(t, done.score, MODES[block.composition], i + 1))
+        realized.append(done)
+        busy_until = start + done.duration
+    motion = await simulate_orders(orders, avatar, rate)
+    progress = [feedback.Progress(r) for r in realized]
+    for event in sorted(motion.events, key=lambda e: e.t):
+        for p in progress:
+            said = p.event(event.kind, event.key or "", event.t, event.chain, event.index)
+            lines += [(event.t, line) for line in said]
+    # in the order they came: what a block's submission says at its time, the rest as
+    # the performance goes (sorted stably, so each block's own order holds)
+    lines.sort(key=lambda x: x[0])
+    return Performed(motion, [line for _, line in lines], realized)
