@@ -87,8 +87,9 @@ async def simulate(
 
     ``fast_path=False`` runs the general barrier protocol, ``block`` sets the ticks per
     state and pose message: neither changes the motion, only how fast it comes."""
-    return await simulate_orders([Order(0.0, score)], avatar, rate, fast_path=fast_path,
-                                 block=block)  # fmt: skip
+    return await simulate_orders(
+        [Order(0.0, score)], avatar, rate, fast_path=fast_path, block=block
+    )
 
 
 async def simulate_orders(
@@ -139,6 +140,11 @@ def _one_score(scores: list[Score]) -> Score:
         return scores[0]
     roots = [s.part(s.root) for s in scores]
     end = max(r.estimate.start + r.estimate.duration for r in roots)
-    root = Part("performance", "phrase", roots[0].arm, children=tuple(r.key for r in roots),
-                estimate=Estimate(0.0, end))  # fmt: skip
+    root = Part(
+        "performance",
+        "phrase",
+        roots[0].arm,
+        children=tuple(r.key for r in roots),
+        estimate=Estimate(0.0, end),
+    )
     return Score(root.key, (root, *(p for s in scores for p in s.parts)))

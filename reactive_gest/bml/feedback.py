@@ -76,7 +76,8 @@ def warning(w: Warning, character: str) -> str:
     text = " ".join(w.description.split())
     if w.span.source != "<generated>":
         text = f"{w.span}: {text}"
-    return f"<warningFeedback{_attrs([*pairs, ('characterId', character)])}>{escape(text)}</warningFeedback>"
+    head = _attrs([*pairs, ("characterId", character)])
+    return f"<warningFeedback{head}>{escape(text)}</warningFeedback>"
 
 
 @dataclass
@@ -102,8 +103,9 @@ class Progress:
             for bid, times in realized.times.items()
         ]
 
-    def event(self, kind: str, key: str, t: float, chain: str | None = None,
-              index: int | None = None) -> list[str]:  # fmt: skip
+    def event(
+        self, kind: str, key: str, t: float, chain: str | None = None, index: int | None = None
+    ) -> list[str]:
         """The feedback an event of the performance brings (engine clock ``t``)."""
         out: list[str] = []
         if self.ended:

@@ -64,8 +64,9 @@ def perform_bml_files(args: argparse.Namespace) -> Performed | None:
         print("error: BML files (.bml) are performed alone, not with QSL files", file=sys.stderr)
         return None
     if args.play is not None:
-        print("error: --play names a QSL description; BML files perform their blocks",
-              file=sys.stderr)  # fmt: skip
+        print(
+            "error: --play names a QSL description; BML files perform their blocks", file=sys.stderr
+        )
         return None
     times = _times(args.at, len(files))
     if isinstance(times, str):
