@@ -64,7 +64,7 @@ _MODES = ("LEFT_HAND", "RIGHT_HAND", "BOTH_HANDS")
 _MARKERS = {"sync": "id", "tm": "id", "mark": "name"}
 _NUMBER = r"[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?"
 _OFFSET = r"[+-](?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?"
-_SYNC = re.compile(rf"^(?P<sync>[^:+\s][^:\s]*?)(?P<offset>{_OFFSET})?$")
+_SYNC = re.compile(rf"^(?P<sync>[^\W\d][^:\s]*?)(?P<offset>{_OFFSET})?$")
 _PLAIN_NUMBER = re.compile(rf"^{_NUMBER}$")
 
 

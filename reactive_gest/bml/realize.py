@@ -73,6 +73,8 @@ class Realized:
     speeches: list[PlacedSpeech] = field(default_factory=list)
     warnings: list[Warning] = field(default_factory=list)
     speech_timing: Timing | None = None
+    #: every behaviour's times, those kept only for their timing included
+    scheduled: dict[str, dict[str, float]] = field(default_factory=dict)
 
     @property
     def duration(self) -> float:
@@ -169,7 +171,9 @@ class Realizer:
                 events[bid] = dict.fromkeys(times[bid])
         placed = [PlacedSpeech(bid, times[bid]["start"], s) for bid, s in speeches.items()]
         timing = next((s.timing for s in speeches.values()), None)
-        return Realized(block, score, times, events, kinds, placed, warnings, timing)
+        return Realized(
+            block, score, times, events, kinds, placed, warnings, timing, schedule.times
+        )
 
     # ---- one gesture ----------------------------------------------------------------
 

@@ -242,13 +242,16 @@ def _place_group(
     anchored = [i for i in group if any(a.id == i for a in anchors)]
     todo = list(group)
     while todo:
-        # the next: one the clock anchors, else one linked to a placed one, else the first
-        def score(i: str) -> tuple[int, int]:
+        # the next: one the clock anchors, else one linked to a placed one, else the
+        # first; of those, the least free (a speech before a wait), whose times the
+        # others can then stretch to
+        def score(i: str) -> tuple[int, int, int]:
             placed_links = sum(
                 (lk.a == i and lk.b in out.times) or (lk.b == i and lk.a in out.times)
                 for lk in links
             )
-            return (i in anchored, placed_links)
+            free = sum(g.high > g.low for g in shapes[i].gaps)
+            return (i in anchored, placed_links, -free)
 
         best = max(todo, key=score)
         todo.remove(best)
@@ -384,28 +387,19 @@ def _orders(
         if not wrong:
             continue
         what = f"<{kind} ref={ref}> {sync}"
-        if bid is None or bid in out.anchored:
-            _warn(
-                out,
-                "IMPOSSIBLE_TO_SCHEDULE",
-                block_id,
-                bid or "",
-                f"{what}: at {t_sync:.3f} s, the reference at {t_ref:.3f} s",
-            )
-            continue
-        by = t_ref - t_sync
-        members = group_of[bid]
-        if min(out.times[i][shapes[i].points[0]] for i in members) + by < -EPS:
-            _warn(
-                out,
-                "IMPOSSIBLE_TO_SCHEDULE",
-                block_id,
-                bid,
-                f"{what}: it would have to start before the block",
-            )
-            continue
-        for i in members:
-            _shift(out.times[i], by)
+        # move the listed time's group to the reference, else the reference's group
+        # the other way
+        for mover, by in ((bid, t_ref - t_sync), (a[1], t_sync - t_ref)):
+            if mover is None or mover in out.anchored:
+                continue
+            members = group_of[mover]
+            if min(out.times[i][shapes[i].points[0]] for i in members) + by >= -EPS:
+                for i in members:
+                    _shift(out.times[i], by)
+                break
+        else:
+            message = f"{what}: at {t_sync:.3f} s, the reference at {t_ref:.3f} s"
+            _warn(out, "IMPOSSIBLE_TO_SCHEDULE", block_id, bid or "", message)
 
 
 def _time(
