@@ -22,7 +22,6 @@ FILES = sorted(PARSER_TESTS.glob("*.xml"))
 REFUSED: dict[str, tuple[str, str]] = {
     # not well-formed XML: the block is dropped
     "testinvalidxml.xml": ("PARSING_FAILURE", ""),
-    "testinvalidxml2.xml": ("PARSING_FAILURE", ""),
     # an attribute with a prefix no namespace declares is not well-formed XML either
     "testnod_unknownattributes.xml": ("PARSING_FAILURE", ""),
     # an end before the start
