@@ -111,13 +111,13 @@ class _Decoder:
         return m.Origin(path_, line, self.whole(value["column"], path + ".column"))
 
     def trigger(self, value: Any, path: str) -> m.Trigger:
-        if not isinstance(value, dict) or value.get("type") not in _TRIGGER_FIELDS:
+        kind = value.get("type") if isinstance(value, dict) else None
+        if not isinstance(kind, str) or kind not in _TRIGGER_FIELDS:
             if isinstance(value, dict):
                 self.string(value.get("type"), path + ".type", tuple(_TRIGGER_FIELDS))
             else:
                 self.fail(path, f"expected an object, found {_kind(value)}")
             return m.WithParent()
-        kind = value["type"]
         if not self.fields(value, path, {"type", *_TRIGGER_FIELDS[kind]}, set()):
             return m.WithParent()
         if kind == "with-parent":
@@ -133,7 +133,7 @@ class _Decoder:
 
     def target(self, value: Any, path: str) -> m.Target | None:
         kind = value.get("type") if isinstance(value, dict) else None
-        if kind not in _TARGET_FIELDS:
+        if not isinstance(kind, str) or kind not in _TARGET_FIELDS:
             if isinstance(value, dict):
                 self.string(kind, path + ".type", tuple(_TARGET_FIELDS))
             else:
