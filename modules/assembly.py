@@ -6,14 +6,19 @@ recorder, meeting at an inproc broker; nothing to start by hand.
 
 from __future__ import annotations
 
+import json
+import math
 from dataclasses import dataclass
 
 from ..avatar import Avatar
 from ..compiler.rest import rest_tracks
 from ..motion import Motion
-from ..runtime.clock import VirtualClock
+from ..protocols import topics
+from ..protocols.messages import Play
+from ..runtime.clock import Tick, VirtualClock
 from ..runtime.engine import Engine
-from ..runtime.module import Module
+from ..runtime.module import UNTIL_MESSAGE, Module
+from ..score.json_form import score_to_json
 from ..score.model import Estimate, Part, Score
 from ..score.printer import format_score
 from .pose import PoseModule
@@ -109,18 +114,15 @@ async def simulate_orders(
         if order.t <= 0:
             mods.rtc.perform(order.score, order.request_id, order.mode)
     later = [o for o in ordered if o.t > 0]
+    feeder = _OrderFeeder(later)
+    roots = {o.score.root for o in ordered}
     seconds = sum(o.score.duration for o in ordered) + max((o.t for o in ordered), default=0.0)
     limit = min(round((seconds * 4 + 10.0) * rate), round(MAX_SECONDS * rate))
     hold = round(HOLD_AFTER_REST * rate)
     recorder = mods.recorder
-    async with Engine(mods.all, VirtualClock(rate), fast_path=fast_path) as engine:
-        for order in later:
-            due = round(order.t * rate)
-            if due > engine.tick:
-                await engine.run(due - engine.tick)
-            mods.rtc.perform(order.score, order.request_id, order.mode)
-        if not mods.rtc.idle:
-            await engine.run(limit, until=lambda: mods.rtc.idle)
+    members = [*mods.all, feeder] if later else mods.all
+    async with Engine(members, VirtualClock(rate), fast_path=fast_path) as engine:
+        await engine.run(limit, until=lambda: _all_ended(recorder, roots) and mods.rtc.idle)
         await engine.run(hold + 1)
         # the recording ends where one message per tick would end it: the frames of every
         # tick run but the last (its frame would come in at the next tick) and the events
@@ -132,6 +134,35 @@ async def simulate_orders(
             await engine.run(1)
         recorder.keep(frames, events)
     return recorder.motion(format_score(_one_score([o.score for o in ordered])), rate)
+
+
+def _all_ended(recorder: RecorderModule, roots: set[str]) -> bool:
+    """Whether every order's performance has ended (played, cut short or dropped)."""
+    ended = {e.key for e in recorder.events if e.kind == "ended"}
+    return roots <= ended
+
+
+class _OrderFeeder(Module):
+    """Hands each later order to the RTC on the command topic at its tick, as the
+    gateway does (a module publishes from its hooks, so the ticks stay in step)."""
+
+    def __init__(self, orders: list[Order]) -> None:
+        super().__init__("orders")
+        self.orders = list(orders)
+
+    async def on_tick(self, tick: Tick) -> None:
+        while self.orders and self.orders[0].t <= tick.t + 1e-9:
+            order = self.orders.pop(0)
+            text = json.dumps(score_to_json(order.score), separators=(",", ":"))
+            self.publish(
+                topics.COMMAND, Play(request_id=order.request_id, mode=order.mode, score=text)
+            )  # type: ignore[arg-type]
+        next_t = self.orders[0].t if self.orders else None
+        self.sleep_until = (
+            UNTIL_MESSAGE
+            if next_t is None
+            else max(tick.index + 1, math.floor(next_t * tick.rate_hz) - 1)
+        )
 
 
 def _one_score(scores: list[Score]) -> Score:

@@ -9,17 +9,33 @@ engine plays one block at a time, `warningFeedback` says so).
 
 from __future__ import annotations
 
+import asyncio
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 from ..avatar import Avatar
 from ..bml import feedback
 from ..bml.model import Block, Warning
-from ..bml.realize import Realized, Realizer
+from ..bml.phases import Happened
+from ..bml.realize import Perform, Realized, Realizer
 from ..motion import Motion
-from .assembly import Order, simulate_orders
+from ..score.model import Score
+from .assembly import Order, simulate, simulate_orders
 
 #: The RTC's mode for each composition.
 MODES = {"APPEND": "queue", "REPLACE": "now", "MERGE": "queue"}
+
+
+def performer(avatar: Avatar, rate: float = 100.0) -> Perform:
+    """What a `Realizer` measures gestures with: the Score performed alone from rest on
+    the virtual clock, on a thread of its own (the caller may be inside an event loop)."""
+
+    def perform(score: Score) -> list[Happened]:
+        with ThreadPoolExecutor(1) as pool:
+            motion = pool.submit(asyncio.run, simulate(score, avatar, rate)).result()
+        return [Happened(e.kind, e.key or "", e.t, e.chain, e.index) for e in motion.events]
+
+    return perform
 
 
 @dataclass(frozen=True)

@@ -12,7 +12,7 @@ from reactive_gest.bml.model import Block
 from reactive_gest.bml.reader import parse_bml
 from reactive_gest.bml.realize import Realized, Realizer
 from reactive_gest.compiler.pipeline import planning_models
-from reactive_gest.modules.bml_offline import Performed, perform_blocks
+from reactive_gest.modules.bml_offline import Performed, perform_blocks, performer
 from reactive_gest.qsl.loading import load_files
 
 PARSER_TESTS = Path(__file__).parent / "bml" / "parser_tests"
@@ -22,7 +22,8 @@ BML = 'xmlns="http://www.bml-initiative.org/bml/bml-1.0"'
 @cache
 def realizer(synthesise: bool = False) -> Realizer:
     avatar = load_avatar(1.75, "right")
-    return Realizer(avatar, load_files([], ["cospeech"]), planning_models(avatar), synthesise)
+    lexicon = load_files([], ["cospeech"])
+    return Realizer(avatar, lexicon, planning_models(avatar), synthesise, performer(avatar))
 
 
 def block(xml: str) -> Block:

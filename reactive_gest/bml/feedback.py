@@ -120,7 +120,10 @@ class Progress:
             for i in range(pending.next, len(pending.points)):
                 mark = pending.points[i][1]
                 if mark is not None and _matches(mark, kind, key, chain, index):
-                    out += self._through(pending, i, t)
+                    last = i  # the points after it that this event marks too
+                    while last + 1 < len(pending.points) and pending.points[last + 1][1] == mark:
+                        last += 1
+                    out += self._through(pending, last, t)
                     break
         if key == self.block_id and kind == "ended":
             self.ended = True

@@ -185,6 +185,7 @@ def _split(score: Score, leaf: Part, runs: list[TimedTarget], models: Models) ->
     )
     rest = replace(
         leaf,
+        start=AfterEnd(prep_key),
         track=Track(leaf.track.chain, leaf.track.targets[1:], leaf.track.coarticulated),
         estimate=replace(
             leaf.estimate,
@@ -220,6 +221,50 @@ def _split(score: Score, leaf: Part, runs: list[TimedTarget], models: Models) ->
         },
         _final(runs),
         _approach(runs),
+    )
+
+
+@dataclass(frozen=True)
+class Happened:
+    """An event of a performance, as `measured` reads it."""
+
+    kind: str
+    key: str
+    t: float
+    chain: str | None = None
+    index: int | None = None
+
+
+def measured(phases: GesturePhases, events: list[Happened], whole: str) -> GesturePhases:
+    """The phases as the description, performed alone from rest and followed by its
+    retraction (the part ``whole`` holding both), took them: the preparation, the stroke
+    and the way back to rest, where its events say; the estimates elsewhere."""
+
+    def when(mark: SyncEvent) -> float | None:
+        for e in events:
+            same = e.kind == mark.kind and e.key == mark.key
+            if same and (mark.index is None or (e.chain, e.index) == (mark.chain, mark.index)):
+                return e.t
+        return None
+
+    start = when(SyncEvent("started", phases.root))
+    ready, begin = when(phases.events["ready"]), when(phases.events["strokeStart"])
+    hit, end = when(phases.events["stroke"]), when(phases.events["strokeEnd"])
+    finished = when(SyncEvent("ended", phases.root))
+    rest = when(SyncEvent("ended", whole))
+    if None in (start, ready, begin, hit, end, finished):
+        return phases
+    assert start is not None and ready is not None and begin is not None
+    assert hit is not None and end is not None and finished is not None
+    back = dict(phases.retraction)
+    if rest is not None:
+        back = dict.fromkeys(back, rest - finished)
+    return replace(
+        phases,
+        preparation=ready - start,
+        to_stroke=hit - begin,
+        stroke=end - begin,
+        retraction=back,
     )
 
 

@@ -11,6 +11,7 @@ rest hand shape, already held) ends it at its scheduled end.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from itertools import pairwise
 
@@ -36,9 +37,12 @@ from ..score.model import (
     WithParent,
 )
 from .model import GESTURE_SYNCS, Behaviour, Block, Warning
-from .phases import GesturePhases, Models, SyncEvent, chains_of, phases_of
+from .phases import GesturePhases, Happened, Models, SyncEvent, chains_of, measured, phases_of
 from .schedule import Gap, Schedule, Shape, Timed, solve
 from .speech import SpokenSpeech, Timing, speak
+
+#: Plays a Score alone from rest, on the virtual clock: the events of the performance.
+Perform = Callable[[Score], list[Happened]]
 
 #: A behaviour this realizer keeps only for its timing (not performed, or not found):
 #: its sync points one second long in all, each gap free to stretch or shrink.
@@ -48,6 +52,8 @@ WAIT = Shape(("start", "end"), (Gap.hold(),))
 POINTING_HAND = "configuration(fist, f-spread(index))"
 #: Ticks between two parts on one chain that the clock cannot tell apart (s).
 TICK = 0.01
+#: A pre-stroke hold shorter than this (s) is no hold: the stroke follows the preparation.
+HOLD = 2 * TICK
 
 
 @dataclass(frozen=True)
@@ -88,6 +94,9 @@ class _Gesture:
     sides: tuple[Side, ...]
     #: the preparation when the arm comes from the previous gesture (not from rest)
     preparation: float | None = None
+    #: the description as compiled for its first arm, and what names it (for measuring)
+    alone: Score | None = None
+    key: tuple[str, Side, str] = ("", "right", "")
 
     @property
     def main(self) -> GesturePhases:
@@ -113,9 +122,20 @@ class Realizer:
     """Realizes blocks for one avatar against one lexicon (QSL descriptions by id)."""
 
     def __init__(
-        self, avatar: Avatar, lexicon: Loaded, compiler: CompilerModels, synthesise: bool = True
+        self,
+        avatar: Avatar,
+        lexicon: Loaded,
+        compiler: CompilerModels,
+        synthesise: bool = True,
+        perform: Perform | None = None,
     ) -> None:
+        """``perform`` plays a Score alone from rest and gives its events: each gesture's
+        phases are then measured on the motion (once per description and arm), not only
+        estimated."""
         self.avatar = avatar
+        self.perform = perform
+        self._measured: dict[tuple[str, Side, str], GesturePhases] = {}
+        self._pairs: dict[tuple[tuple[str, Side, str], tuple[str, Side, str]], float] = {}
         self.lexicon = lexicon
         self.compiler = compiler
         self.synthesise = synthesise
@@ -154,9 +174,7 @@ class Realizer:
         following = _following(gestures, schedule)
         if following:  # again, each preparation from where the arm's previous gesture ends
             for bid, before in following.items():
-                prep = gestures[bid].main.preparation_from(
-                    gestures[before].main.final, self.compiler.timing
-                )
+                prep = self._preparation_after(gestures[before], gestures[bid])
                 gestures[bid] = replace(gestures[bid], preparation=prep)
             timed = [
                 replace(t, shape=gestures[t.id].shape()) if t.id in gestures else t for t in timed
@@ -199,11 +217,14 @@ class Realizer:
             loaded, name = self.lexicon, found
         sides = _sides(b.mode, self.avatar.dominant)
         copies: list[GesturePhases] = []
+        lone: Score | None = None
         for i, side in enumerate(sides):
             # lexemes are written for the right hand: the left performs their mirror image
             mirror = side == "left" and b.kind == "gesture"
             source = self._mirrored() if mirror else loaded
             compiled = compile_loaded(source, [], name, self.compiler, side)
+            if i == 0:
+                lone = compiled.score
             if compiled.score is None:
                 first = next((d for d in compiled.diagnostics if d.is_error), None)
                 why = first.message if first is not None else "it does not compile"
@@ -213,8 +234,77 @@ class Realizer:
             score = _prefixed(compiled.score, prefix)
             if i > 0 and chains_of(score.parts) & chains_of(copies[0].parts):
                 break  # a two-handed description moves both arms already
-            copies.append(phases_of(score, self.models))
-        return _Gesture(tuple(copies), sides[: len(copies)])
+            phases = phases_of(score, self.models)
+            if self.perform is not None:
+                took = self._measure(compiled.score, (name, side, b.kind))
+                phases = replace(
+                    phases,
+                    preparation=took.preparation,
+                    to_stroke=took.to_stroke,
+                    stroke=took.stroke,
+                    retraction=took.retraction,
+                )
+            copies.append(phases)
+        return _Gesture(tuple(copies), sides[: len(copies)], None, lone, (name, sides[0], b.kind))
+
+    def _measure(self, score: Score, key: tuple[str, Side, str]) -> GesturePhases:
+        """A description's phases as performing it alone took them (kept)."""
+        known = self._measured.get(key)
+        if known is None:
+            assert self.perform is not None
+            phases = phases_of(score, self.models)
+            estimate = Estimate(0.0, 0.0)
+            back = [
+                part
+                for arm in sorted(phases.retraction)
+                for part in self._retraction(
+                    f"retraction/{arm}", arm, AfterEnd(phases.root), estimate
+                )
+            ]
+            heads = tuple(p.key for p in back if p.level == "elementary-gesture")
+            root = next(p for p in phases.parts if p.key == phases.root)
+            top = Part("alone", "phrase", root.arm, children=(phases.root, *heads))
+            alone = Score(top.key, (top, *phases.parts, *back))
+            known = measured(phases, self.perform(alone), top.key)
+            self._measured[key] = known
+        return known
+
+    def _preparation_after(self, before: _Gesture, gesture: _Gesture) -> float:
+        """A gesture's preparation when it starts where the arm's previous gesture left
+        the hand: measured by performing the two in a row (kept), else estimated."""
+        if self.perform is None or before.alone is None or gesture.alone is None:
+            return gesture.main.preparation_from(before.main.final, self.compiler.timing)
+        key = (before.key, gesture.key)
+        known = self._pairs.get(key)
+        if known is None:
+            first = _prefixed(before.alone, "a/")
+            second = _prefixed(gesture.alone, "b/")
+            then = phases_of(second, self.models)
+            parts = [
+                replace(p, start=AfterEnd(first.root)) if p.key == second.root else p
+                for p in second.parts
+            ]
+            top = Part("pair", "phrase", gesture.sides[0], children=(first.root, second.root))
+            events = self.perform(Score(top.key, (top, *first.parts, *parts)))
+            start = next(
+                (e.t for e in events if e.kind == "started" and e.key == second.root), None
+            )
+            mark = then.events["ready"]
+            ready = next(
+                (
+                    e.t
+                    for e in events
+                    if (e.kind, e.key) == (mark.kind, mark.key)
+                    and (mark.index is None or (e.chain, e.index) == (mark.chain, mark.index))
+                ),
+                None,
+            )
+            if start is None or ready is None:
+                known = gesture.main.preparation_from(before.main.final, self.compiler.timing)
+            else:
+                known = ready - start
+            self._pairs[key] = known
+        return known
 
     def _mirrored(self) -> Loaded:
         """The lexicon with left and right swapped (built once)."""
@@ -312,15 +402,24 @@ class Realizer:
                 )
                 if part.key == phases.root:
                     moved = replace(moved, start=WithParent())
-                if part.key == phases.stroke_key:
+                if part.key == phases.stroke_key and t["strokeStart"] > t["ready"] + HOLD:
+                    # after a pre-stroke hold the stroke starts on the clock; right after
+                    # the preparation it follows it, the arm's own timing (cutting into
+                    # a preparation still under way slows the stroke)
                     moved = replace(moved, start=AtTime(round(t["strokeStart"], 6)))
                 inner.append(moved)
             roots.append(phases.root)
         retractions: list[Part] = []
         if retract:
             arms = sorted({arm for phases in gesture.phases for arm in phases.retraction})
+            relax = round(t["relax"], 6)
+            # after a post-stroke hold on the clock; else as soon as the stroke is done
+            after: Trigger = (
+                AtTime(relax) if t["relax"] > t["strokeEnd"] + HOLD else AfterEnd(gesture.main.root)
+            )
+            estimate = Estimate(round(relax, 3), round(max(0.0, t["end"] - relax), 3))
             for arm in arms:
-                retractions += self._retraction(f"{key}/retraction/{arm}", arm, t)
+                retractions += self._retraction(f"{key}/retraction/{arm}", arm, after, estimate)
         heads = [p.key for p in retractions if p.level == "elementary-gesture"]
         wrapper = Part(
             key,
@@ -344,9 +443,8 @@ class Realizer:
             marks["end"] = marks["relax"]
         return [wrapper, *inner, *retractions], marks
 
-    def _retraction(self, key: str, arm: Side, t: dict[str, float]) -> list[Part]:
-        relax = round(t["relax"], 6)
-        estimate = Estimate(round(relax, 3), round(max(0.0, t["end"] - relax), 3))
+    def _retraction(self, key: str, arm: Side, start: Trigger, estimate: Estimate) -> list[Part]:
+        """The arm's way back to rest: its rest tracks, as an elementary gesture."""
         leaves = [
             Part(
                 f"{key}/{kind}",
@@ -361,7 +459,7 @@ class Realizer:
             key,
             "elementary-gesture",
             arm,
-            start=AtTime(relax),
+            start=start,
             children=tuple(p.key for p in leaves),
             estimate=estimate,
         )

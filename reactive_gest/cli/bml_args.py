@@ -80,7 +80,7 @@ def perform_bml_files(args: argparse.Namespace) -> Performed | None:
     from ..bml.reader import read_bml
     from ..bml.realize import Realizer
     from ..compiler.pipeline import planning_models
-    from ..modules.bml_offline import perform_blocks
+    from ..modules.bml_offline import perform_blocks, performer
     from ..qsl.loading import load_files
 
     loaded = load_files([], [COSPEECH, *args.lexicon])
@@ -89,7 +89,8 @@ def perform_bml_files(args: argparse.Namespace) -> Performed | None:
     if loaded.errors:
         return None
     avatar = load_avatar(args.height, args.dominant)
-    realizer = Realizer(avatar, loaded, planning_models(avatar), not args.no_synthesis)
+    models = planning_models(avatar)
+    realizer = Realizer(avatar, loaded, models, not args.no_synthesis, performer(avatar))
     blocks = []
     refused: list[str] = []
     for t, name in zip(times, files, strict=True):
