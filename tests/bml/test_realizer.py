@@ -86,7 +86,8 @@ def test_each_gesture_sync_point_happens_near_its_scheduled_time() -> None:
     said = progress(done.feedback)
     for bid in ("g1", "p1", "g2"):
         for point in GESTURE_SYNCS:
-            assert abs(said[f"b1:{bid}:{point}"] - predicted[bid][point]) <= 0.02 + 1e-9, (bid, point)
+            late = said[f"b1:{bid}:{point}"] - predicted[bid][point]
+            assert abs(late) <= 0.02 + 1e-9, (bid, point, late)
 
 
 def test_a_pre_stroke_hold_keeps_the_hand_still_until_the_stroke() -> None:
