@@ -14,7 +14,7 @@ from typing import Any
 import zmq
 
 from ..protocols import codec, topics
-from ..protocols.messages import Command, Event, Reply, SystemEvent
+from ..protocols.messages import Command, Event, Feedback, Reply, SystemEvent
 from ..runtime.address import wants_ipv6
 from .curve import Curve
 
@@ -70,9 +70,10 @@ class Client:
             except codec.ProtocolError:
                 continue
 
-    def events(self, timeout: float) -> Iterator[Event | SystemEvent]:
+    def events(self, timeout: float) -> Iterator[Event | SystemEvent | Feedback]:
+        """Events, system news and BML feedback, as they come."""
         for _, message in self.messages(timeout):
-            if isinstance(message, Event | SystemEvent):
+            if isinstance(message, Event | SystemEvent | Feedback):
                 yield message
 
     def wait_connected(self, timeout: float = 1.0) -> None:

@@ -17,10 +17,13 @@ import json
 from dataclasses import dataclass
 
 from ..avatar import Avatar
-from ..compiler.pipeline import Prepared, prepare_loaded
+from ..bml.reader import parse_bml
+from ..bml.realize import Realized, Realizer
+from ..compiler.pipeline import Prepared, planning_models, prepare_loaded
 from ..protocols.messages import (
     MAX_SCORE_JSON,
     Accepted,
+    Bml,
     Command,
     Diagnostic,
     ErrorReply,
@@ -37,13 +40,14 @@ from ..protocols.messages import (
 )
 from ..qsl.diagnostics import Diagnostic as QslDiagnostic
 from ..qsl.lexicon import Lexicon
-from ..qsl.loading import SIGML_SUFFIX, Loaded, load_texts, parse_any
+from ..qsl.loading import SIGML_SUFFIX, Loaded, load_files, load_texts, parse_any
 from ..qsl.parser import ParseResult
 from ..qsl.sources import SourceText
 from ..runtime.clock import Lateness
 from ..score.json_form import score_to_json
 from ..score.model import Score
 from .assembly import MAX_SECONDS
+from .bml_offline import MODES, performer
 from .book import Book, BookError
 from .tracks import score_chains
 
@@ -54,9 +58,11 @@ MAX_LEXICON_BYTES = 16 * 1024 * 1024
 MAX_DIAGNOSTICS = 50
 
 Order = Play | Interrupt
-#: The commands whose `work` can take long (a large lexicon, a long phrase).
-Heavy = Perform | EstimateRequest | Load
+#: The commands whose `work` can take long (a large lexicon, a long phrase, a block).
+Heavy = Perform | EstimateRequest | Load | Bml
 PERFORM_SOURCE = "<perform>"
+#: The lexicon every BML block may name, beside the loaded one (docs/bml.md).
+COSPEECH = "cospeech"
 
 
 def text_name(name: str, fmt: str) -> str:
@@ -75,6 +81,8 @@ _PERFORMED = frozenset({PERFORM_SOURCE, text_name(PERFORM_SOURCE, "sigml")})
 class Outcome:
     reply: Reply
     order: Order | None = None
+    #: a BML block's realization, whose feedback follows the performance
+    realized: Realized | None = None
 
 
 @dataclass(frozen=True)
@@ -86,7 +94,7 @@ class LoadedLexicon:
     loaded: Loaded | None
 
 
-Work = Score | LoadedLexicon | ErrorReply
+Work = Score | LoadedLexicon | Realized | ErrorReply
 
 
 class ParseCache:
@@ -157,6 +165,7 @@ class Commands:
         #: Chains whose module died, failed or left, and why (until it joins again).
         self.lost: dict[str, str] = {}
         self._parse = ParseCache()
+        self._bml: tuple[Loaded | None, Realizer] | None = None
 
     def handle(self, command: Command, now: float) -> Outcome:
         if isinstance(command, Heavy):
@@ -184,6 +193,8 @@ class Commands:
         time) while `finish` runs on the engine's loop."""
         if isinstance(command, Load):
             return self._load(command)
+        if isinstance(command, Bml):
+            return self.realize(command)
         return self.compile(command.qsl, command.id, command.ref, command.format)
 
     def finish(self, command: Heavy, work: Work, now: float) -> Outcome:
@@ -193,6 +204,10 @@ class Commands:
         if isinstance(work, LoadedLexicon):
             assert isinstance(command, Load)
             return Outcome(self._install(command, work))
+        if isinstance(work, Realized):
+            mode = MODES[work.block.composition]
+            placed = self.place(work.score, mode, None, now, command.ref)
+            return Outcome(placed.reply, placed.order, work if placed.order else None)
         if isinstance(command, Perform):
             return self.place(work, command.mode, command.after, now, command.ref)
         return Outcome(Accepted(ref=command.ref, request_id=0, estimates=estimates_of(work, 0.0)))
@@ -265,6 +280,30 @@ class Commands:
             message = f"the performance would last {seconds:.0f} s (limit {MAX_SECONDS:.0f} s)"
             return ErrorReply(ref=ref, reason="invalid", diagnostics=[Diagnostic(message=message)])
         return prepared.score
+
+    def realize(self, cmd: Bml) -> Realized | ErrorReply:
+        """A BML block's realization against the loaded lexicon and the co-speech one;
+        a block that cannot be read is refused with its PARSING_FAILURE."""
+        read = parse_bml(cmd.xml, "<bml>")
+        if read.block is None:
+            found = [Diagnostic(message=f"{w.type}: {w.description}"[:4000]) for w in read.warnings]
+            return ErrorReply(ref=cmd.ref, reason="invalid", diagnostics=found)
+        done = self._realizer().realize(read.block)
+        if done.duration > MAX_SECONDS:
+            message = f"the block would last {done.duration:.0f} s (limit {MAX_SECONDS:.0f} s)"
+            return _refused(cmd.ref, "invalid", message)
+        return done
+
+    def _realizer(self) -> Realizer:
+        """The BML realizer of the lexicon loaded now (made again after each load)."""
+        if self._bml is None or self._bml[0] is not self.loaded:
+            cospeech = load_files([], [COSPEECH])
+            sources = [SourceText(n, t) for n, t in cospeech.texts.items()] + self._sources()
+            lexicon = load_texts(sources, self._parse)
+            models = planning_models(self.avatar)
+            realizer = Realizer(self.avatar, lexicon, models, True, performer(self.avatar))
+            self._bml = (self.loaded, realizer)
+        return self._bml[1]
 
     def _known(self, name: str) -> bool:
         return name in self.ids

@@ -16,9 +16,11 @@ import asyncio
 import contextlib
 import multiprocessing
 import multiprocessing.connection
+from dataclasses import replace
 from typing import Any
 
 from ..avatar import Side, load_avatar
+from ..bml.realize import Realized
 from .commands import Commands, Heavy, LoadedLexicon, Work
 
 #: Seconds the worker is given to leave on its own when the engine stops.
@@ -44,9 +46,13 @@ def _serve(conn: multiprocessing.connection.Connection, height: float, dominant:
 
 
 def _slim(work: Work) -> Work:
-    """What the engine needs of a load: the ids (the parsed lexicon stays here)."""
+    """What the engine needs of a load: the ids (the parsed lexicon stays here); of a
+    BML block, its realization without the speech's audio (the live service plays none)."""
     if isinstance(work, LoadedLexicon):
         return LoadedLexicon(work.ids, None)
+    if isinstance(work, Realized):
+        speeches = [replace(s, spoken=replace(s.spoken, audio=None)) for s in work.speeches]
+        return replace(work, speeches=speeches)
     return work
 
 

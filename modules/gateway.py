@@ -32,12 +32,16 @@ import zmq
 import zmq.asyncio
 
 from ..avatar import Avatar
+from ..bml import feedback
+from ..bml.realize import Realized
 from ..protocols import codec, topics
 from ..protocols.messages import (
+    Accepted,
     Command,
     Diagnostic,
     ErrorReply,
     Event,
+    Feedback,
     Load,
     Mode,
     Reply,
@@ -56,7 +60,7 @@ from .compile_worker import CompileWorker, WorkerDied
 from .curve import Curve
 from .tracks import note_availability
 
-Listener = Callable[[Event | SystemEvent], None]
+Listener = Callable[[Event | SystemEvent | Feedback], None]
 #: Seconds without a word after which a module is no longer listed by `status`.
 ALIVE_FOR = 2.0
 #: Heavy commands (perform, estimate, load) that may wait for the worker process.
@@ -91,6 +95,9 @@ class GatewayModule(Module):
         #: How late the engine's clock runs (set by whoever runs the clock: `Service`).
         self.lateness: Callable[[], Lateness] | None = None
         self._outbox: list[Order] = []
+        #: BML feedback waiting for the next flush, and the blocks being followed
+        self._said: list[Feedback] = []
+        self._progress: dict[int, feedback.Progress] = {}
         self._seen: dict[str, float] = {}
         self._ctx: zmq.asyncio.Context | None = None
         self._router: zmq.asyncio.Socket | None = None
@@ -141,9 +148,22 @@ class GatewayModule(Module):
     def _order(self, outcome: Outcome) -> Reply:
         if outcome.order is not None:
             self._outbox.append(outcome.order)
+            if outcome.realized is not None and isinstance(outcome.reply, Accepted):
+                self._follow(outcome.reply, outcome.realized)
             if not self.virtual:
                 self._flush()
         return outcome.reply
+
+    def _follow(self, reply: Accepted, realized: Realized) -> None:
+        """A BML block's feedback from now on: its warnings and prediction, then its
+        progress as its performance's events (and the clock) mark its sync points."""
+        rid = reply.request_id
+        start = self.commands.book.starts(self.now).get(rid, self.now)
+        character = realized.block.character
+        lines = [feedback.warning(w, character) for w in realized.warnings]
+        lines.append(feedback.prediction(realized, start))
+        self._said += [Feedback(request_id=rid, t=self.now, xml=x) for x in lines]
+        self._progress[rid] = feedback.Progress(realized)
 
     def play(self, score: Score, mode: Mode = "queue", after: int | None = None) -> Reply:
         """Book an already compiled Score (what `play` does with files)."""
@@ -162,8 +182,23 @@ class GatewayModule(Module):
 
     def _flush(self) -> None:
         orders, self._outbox = self._outbox, []
+        said, self._said = self._said, []
+        for message in said:  # a block's prediction before anything of its performance
+            self._tell(message)
         for order in orders:
             self.publish(topics.COMMAND, order)
+
+    def _tell(self, message: Feedback) -> None:
+        self.publish(topics.EVENT, message)
+        for listener in list(self.listeners):
+            listener(message)
+
+    def _progress_of(self, rid: int, lines: list[str], t: float) -> None:
+        for line in lines:
+            self._tell(Feedback(request_id=rid, t=max(t, 0.0), xml=line))
+        progress = self._progress.get(rid)
+        if progress is not None and progress.ended:
+            del self._progress[rid]
 
     async def on_start(self) -> None:
         if self.bind is None:
@@ -194,8 +229,11 @@ class GatewayModule(Module):
         self._task = asyncio.create_task(self._serve(), name="gateway")
 
     async def on_tick(self, tick: Tick) -> None:
-        if self._outbox:
+        if self._outbox or self._said:
             self._flush()
+        for rid, progress in list(self._progress.items()):
+            if progress.next_due <= tick.t:
+                self._progress_of(rid, progress.time(tick.t), tick.t)
 
     async def on_message(self, topic: str, message: Any) -> None:
         now = time.monotonic()
@@ -207,6 +245,11 @@ class GatewayModule(Module):
             chain = message.chain
             self._seen["rtc" if chain is None else chain.replace("-wrist", "-arm")] = now
             self._track(message)
+            progress = self._progress.get(message.request_id)
+            if progress is not None:
+                m = message
+                said = progress.event(m.kind, m.key, m.t, m.chain, m.index)
+                self._progress_of(m.request_id, said, m.t)
         if isinstance(message, SystemEvent):
             note_availability(message, self.commands.lost)  # refused until it rejoins
         if isinstance(message, SystemEvent) and message.kind in ("module-died", "module-failed"):

@@ -102,7 +102,16 @@ class Status(Message, frozen=True, kw_only=True, tag="status"):
     ref: Ref = ""
 
 
-Command = Perform | Interrupt | EstimateRequest | Load | Status
+class Bml(Message, frozen=True, kw_only=True, tag="bml"):
+    """Realize a BML 1.0 block (docs/bml.md): its gestures name descriptions of the
+    loaded lexicon and of the co-speech lexicon; its feedback comes on the event stream
+    (`feedback` messages) under the request id of the reply."""
+
+    ref: Ref = ""
+    xml: Text
+
+
+Command = Perform | Interrupt | EstimateRequest | Load | Status | Bml
 
 
 # ---- replies (gateway -> client) -------------------------------------------------------
@@ -189,6 +198,16 @@ class Event(Message, frozen=True, kw_only=True, tag="event"):
     chain: Name | None = None
     index: int | None = None
     key: Name = ""
+
+
+class Feedback(Message, frozen=True, kw_only=True, tag="feedback"):
+    """One BML feedback message of a `bml` request (an XML element: predictionFeedback,
+    blockProgress, syncPointProgress, warningFeedback), at ``t`` on the engine's clock,
+    on the event topic."""
+
+    request_id: RequestId
+    t: Seconds
+    xml: Text
 
 
 class PoseFrame(Message, frozen=True, kw_only=True, tag="pose"):
@@ -289,6 +308,7 @@ class Play(Message, frozen=True, kw_only=True, tag="play"):
 
 Stream = (
     Event
+    | Feedback
     | PoseFrame
     | PoseBlock
     | Target

@@ -29,6 +29,7 @@ if TYPE_CHECKING:
         ErrorReply,
         Estimate,
         Event,
+        Feedback,
         StatusReply,
         SystemEvent,
     )
@@ -43,6 +44,7 @@ __all__ = [
     "ErrorReply",
     "Estimate",
     "Event",
+    "Feedback",
     "Handle",
     "PerformanceCancelled",
     "PerformanceError",

@@ -19,17 +19,19 @@ from collections.abc import AsyncIterator, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import TracebackType
-from typing import TypeVar
+from typing import Any, TypeVar
 
 from .avatar import Side, load_avatar
 from .modules.service import Addresses, Service
 from .protocols.messages import (
     Accepted,
+    Bml,
     Diagnostic,
     ErrorReply,
     Estimate,
     EstimateRequest,
     Event,
+    Feedback,
     Interrupt,
     Load,
     Mode,
@@ -45,6 +47,8 @@ from .runtime.clock import Clock, RealTimeClock
 
 #: Events an `events()` iterator holds for a slow reader before dropping the oldest.
 EVENT_BUFFER = 10_000
+#: Requests whose feedback is kept until their handle exists.
+EARLY_KEPT = 64
 #: Ticks per second of the engine's real-time clock unless told otherwise.
 DEFAULT_RATE = 100.0
 
@@ -96,6 +100,26 @@ class Handle:
     started: asyncio.Future[float]
     ended: asyncio.Future[float]
     events: list[Event] = field(default_factory=list)
+    #: a BML block's feedback messages (XML elements), in the order they came
+    feedback: list[str] = field(default_factory=list)
+    _news: asyncio.Event = field(default_factory=asyncio.Event, repr=False)
+
+    async def feedback_messages(self) -> AsyncIterator[str]:
+        """A BML block's feedback as it comes, until the performance has ended (its
+        ``blockProgress`` end is the last)."""
+        said = 0
+        while True:
+            if said < len(self.feedback):
+                said += 1
+                yield self.feedback[said - 1]
+            elif self.ended.done():
+                return
+            else:
+                self._news.clear()
+                news = asyncio.ensure_future(self._news.wait())
+                waits: set[asyncio.Future[Any]] = {news, self.ended}
+                await asyncio.wait(waits, return_when="FIRST_COMPLETED")
+                news.cancel()
 
     @property
     def cancelled(self) -> bool:
@@ -145,7 +169,8 @@ class Engine:
         )
         self._lexicon = list(lexicon)
         self._handles: dict[int, Handle] = {}
-        self._queues: list[asyncio.Queue[Event | SystemEvent]] = []
+        self._early: dict[int, list[str]] = {}
+        self._queues: list[asyncio.Queue[Event | SystemEvent | Feedback]] = []
         self._stop = asyncio.Event()
         self._task: asyncio.Task[None] | None = None
 
@@ -192,6 +217,14 @@ class Engine:
                 if not fut.done():
                     fut.cancel()
 
+    def _feedback(self, message: Feedback) -> None:
+        handle = self._handles.get(message.request_id)
+        if handle is None:
+            _keep_early(self._early, message)
+            return
+        handle.feedback.append(message.xml)
+        handle._news.set()
+
     def _check_running(self) -> None:
         if self._task is not None and self._task.done() and self._task.exception() is not None:
             raise RuntimeError("the engine has stopped") from self._task.exception()
@@ -200,7 +233,7 @@ class Engine:
         self._check_running()
         return _accepted(self._service.gateway.submit(command))
 
-    async def _answer(self, command: Perform | EstimateRequest | Load) -> Accepted:
+    async def _answer(self, command: Perform | EstimateRequest | Load | Bml) -> Accepted:
         """The reply, the heavy work done off the event loop under the real clock."""
         self._check_running()
         return _expect(_accepted(await self._service.gateway.answer(command)), Accepted)
@@ -226,6 +259,11 @@ class Engine:
         text = sigml if sigml is not None else qsl
         command = Perform(qsl=text, id=id, mode=mode, after=after_id, format=fmt)
         reply = await self._answer(command)
+        handle = self._handle(reply)
+        await asyncio.sleep(0)
+        return handle
+
+    def _handle(self, reply: Accepted) -> Handle:
         loop = asyncio.get_running_loop()
         handle = Handle(
             reply.request_id,
@@ -235,6 +273,15 @@ class Engine:
             loop.create_future(),
         )
         self._handles[reply.request_id] = handle
+        return handle
+
+    async def perform_bml(self, xml: str) -> Handle:
+        """Realize a BML 1.0 block (docs/bml.md): its gestures name descriptions of the
+        loaded lexicon and the co-speech one. The handle's `feedback_messages` gives the
+        block's feedback as it comes; `CommandError` if the block cannot be read."""
+        reply = await self._answer(Bml(xml=xml))
+        handle = self._handle(reply)
+        handle.feedback += self._early.pop(reply.request_id, [])
         await asyncio.sleep(0)
         return handle
 
@@ -258,9 +305,10 @@ class Engine:
         """What plays, what is queued, the clock's figures."""
         return _expect(self._submit(Status()), StatusReply)
 
-    async def events(self) -> AsyncIterator[Event | SystemEvent]:
-        """Every event from now on, as it comes (until the engine stops)."""
-        queue: asyncio.Queue[Event | SystemEvent] = asyncio.Queue(EVENT_BUFFER)
+    async def events(self) -> AsyncIterator[Event | SystemEvent | Feedback]:
+        """Every event (and BML feedback) from now on, as it comes (until the engine
+        stops)."""
+        queue: asyncio.Queue[Event | SystemEvent | Feedback] = asyncio.Queue(EVENT_BUFFER)
         self._queues.append(queue)
         try:
             while not self._stop.is_set():
@@ -275,11 +323,14 @@ class Engine:
         finally:
             self._queues.remove(queue)
 
-    def _hear(self, message: Event | SystemEvent) -> None:
+    def _hear(self, message: Event | SystemEvent | Feedback) -> None:
         for queue in self._queues:
             if queue.full():
                 queue.get_nowait()
             queue.put_nowait(message)
+        if isinstance(message, Feedback):
+            self._feedback(message)
+            return
         if not isinstance(message, Event):
             return
         handle = self._handles.get(message.request_id)
@@ -296,6 +347,14 @@ class Engine:
             if not handle.ended.done():
                 handle.ended.set_result(message.t)
             del self._handles[message.request_id]
+
+
+def _keep_early(early: dict[int, list[str]], message: Feedback) -> None:
+    """Feedback said before its handle exists (a block's prediction comes with its
+    reply), kept for the few latest requests."""
+    early.setdefault(message.request_id, []).append(message.xml)
+    while len(early) > EARLY_KEPT:
+        del early[next(iter(early))]
 
 
 def _accepted(reply: Reply) -> Reply:

@@ -36,6 +36,9 @@ NAMESPACES = frozenset(
 #: A block holds at most this much: behaviours and constraints are elements, a speech's
 #: words are text.
 LIMITS = XmlLimits(depth=32, elements=10_000, text=200_000)
+#: A block holds at most this many behaviours and constraints (its prediction is one
+#: feedback message).
+MAX_BEHAVIOURS = 1000
 #: Ids and sync names longer than this are refused (they travel in every feedback).
 MAX_ID = 256
 #: Times further than this from the block's start (s) are refused.
@@ -116,6 +119,9 @@ def parse_bml(data: bytes | str, source: str) -> BmlRead:
     if root.tag != "bml" or root.namespace not in NAMESPACES:
         what = f"<{root.tag}>" + (f" in {root.namespace}" if root.namespace else "")
         message = f"{what} is not a BML block: the root must be <bml>"
+        return BmlRead(read.text, None, (Warning("PARSING_FAILURE", "", message, root.span),))
+    if sum(1 for _ in _flattened(root)) > MAX_BEHAVIOURS:
+        message = f"a block holds at most {MAX_BEHAVIOURS} behaviours and constraints"
         return BmlRead(read.text, None, (Warning("PARSING_FAILURE", "", message, root.span),))
     block_id = (root.get("id") or "").strip()
     if not block_id or len(block_id) > MAX_ID:

@@ -10,7 +10,15 @@ import sys
 from collections.abc import Callable
 
 from ..modules.service import DEFAULT_BIND
-from ..protocols.messages import Accepted, ErrorReply, Event, Reply, StatusReply, SystemEvent
+from ..protocols.messages import (
+    Accepted,
+    ErrorReply,
+    Event,
+    Feedback,
+    Reply,
+    StatusReply,
+    SystemEvent,
+)
 from ..runtime.clock import MAX_RATE_HZ, MIN_RATE_HZ
 
 
@@ -78,7 +86,9 @@ def show_reply(reply: Reply) -> str:
     return "\n".join(lines)
 
 
-def show_event(msg: Event | SystemEvent) -> str:
+def show_event(msg: Event | SystemEvent | Feedback) -> str:
+    if isinstance(msg, Feedback):
+        return f"{msg.t:9.3f}  #{msg.request_id} feedback {msg.xml}"
     if isinstance(msg, SystemEvent):
         return f"{msg.t:9.3f}  system {msg.kind} {msg.module} {msg.detail}".rstrip()
     where = f" {msg.chain}[{msg.index}]" if msg.chain else ""

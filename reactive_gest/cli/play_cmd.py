@@ -9,7 +9,7 @@ import sys
 from typing import Any
 
 from ..modules.service import Service
-from ..protocols.messages import Accepted, Event, SystemEvent
+from ..protocols.messages import Accepted, Event, Feedback, SystemEvent
 from ..runtime.errors import RuntimeFailure
 from .common import has_display
 from .live_args import add_bind, add_rate, show_event, show_reply, stop_on_signals
@@ -69,7 +69,7 @@ async def _play(service: Service, args: argparse.Namespace, score: Any) -> int:
             print(show_reply(reply), flush=True)
             assert isinstance(reply, Accepted)
 
-            def hear(msg: Event | SystemEvent) -> None:
+            def hear(msg: Event | SystemEvent | Feedback) -> None:
                 print(show_event(msg), flush=True)
                 if isinstance(msg, Event) and msg.kind == "rest":
                     done.set()

@@ -16,10 +16,12 @@ from ..modules.service import DEFAULT_BIND, plan
 from ..protocols.codec import ProtocolError
 from ..protocols.messages import (
     Accepted,
+    Bml,
     Command,
     ErrorReply,
     EstimateRequest,
     Event,
+    Feedback,
     Interrupt,
     Load,
     Perform,
@@ -47,6 +49,7 @@ def register(sub: Any) -> None:
     what.add_argument("--interrupt", action="store_true", help="stop, back to rest")
     what.add_argument("--status", action="store_true", help="the engine's state")
     what.add_argument("--load", action="store_true", help="add FILE to the lexicon")
+    what.add_argument("--bml", action="store_true", help="FILE is a BML block to realize")
     parser.add_argument("--estimate", action="store_true", help="timing only, no motion")
     parser.add_argument("--mode", choices=("queue", "now", "after"), default="queue")
     parser.add_argument("--after", type=int, metavar="ID", help="the request to follow")
@@ -73,6 +76,10 @@ def command_of(args: argparse.Namespace) -> Command | str:
             text = Path(args.file).read_text(encoding="utf-8")
         except (OSError, UnicodeDecodeError) as exc:
             return f"{args.file}: cannot read: {exc}"
+    if args.bml:
+        if args.file is None or text is None:
+            return "--bml needs FILE"
+        return Bml(xml=text)
     if args.load:
         if text is None:
             return "--load needs FILE"
@@ -113,18 +120,24 @@ def run(args: argparse.Namespace) -> int:
             else:
                 print(show_reply(reply), flush=True)
             if args.wait and isinstance(reply, Accepted) and reply.request_id:
-                _follow(client, reply)
+                _follow(client, reply, isinstance(command, Bml))
     except (AddressError, CurveError, ValueError, ProtocolError, TimeoutError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     return 1 if isinstance(reply, ErrorReply) else 0
 
 
-def _follow(client: Client, reply: Accepted) -> None:
+def _follow(client: Client, reply: Accepted, bml: bool = False) -> None:
+    """Print the request's events until its root ends (a BML block's: until its
+    ``blockProgress`` end, which follows that)."""
     for msg in client.events(SILENCE):
-        if isinstance(msg, Event) and msg.request_id not in (reply.request_id, 0):
+        if isinstance(msg, Event | Feedback) and msg.request_id not in (reply.request_id, 0):
             continue
         print(show_event(msg), flush=True)
+        if bml:
+            if isinstance(msg, Feedback) and f'id="{reply.root}:end"' in msg.xml:
+                return
+            continue
         ours = isinstance(msg, Event) and msg.request_id == reply.request_id
         if ours and msg.key == reply.root and msg.kind in ("ended", "error"):  # type: ignore[union-attr]
             return
