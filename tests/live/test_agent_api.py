@@ -180,3 +180,23 @@ def test_sigml_is_loaded_and_performed_through_the_api() -> None:
                 await e.load("", "x.sigml")
 
     asyncio.run(go())
+
+
+def test_a_bml_block_through_the_api_gives_its_feedback_as_it_comes() -> None:
+    block = """<bml xmlns="http://www.bml-initiative.org/bml/bml-1.0" id="hi">
+      <gesture id="g" lexeme="WAVE" start="0.5"/></bml>"""
+
+    async def go() -> list[str]:
+        async with engine() as e:
+            h = await e.perform_bml(block)
+            assert h.root == "hi"
+            said = [m async for m in h.feedback_messages()]
+            assert await h.wait() > 0.5
+            with pytest.raises(CommandError, match="PARSING_FAILURE"):
+                await e.perform_bml("<bml>")
+            return said
+
+    said = asyncio.run(go())
+    assert said[0].startswith("<predictionFeedback")
+    assert 'id="hi:start"' in said[1] and 'id="hi:end"' in said[-1]
+    assert sum("<syncPointProgress" in m for m in said) == 7
