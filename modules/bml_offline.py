@@ -13,6 +13,8 @@ import asyncio
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
+import numpy as np
+
 from ..avatar import Avatar
 from ..bml import feedback
 from ..bml.model import Block, Warning
@@ -40,11 +42,42 @@ def performer(avatar: Avatar, rate: float = 100.0) -> Perform:
 
 @dataclass(frozen=True)
 class Performed:
-    """The motion of the blocks, and every feedback message in the order it came."""
+    """The motion of the blocks, every feedback message in the order it came, and when
+    each block started (None: it never did)."""
 
     motion: Motion
     feedback: list[str]
     realized: list[Realized]
+    starts: list[float | None]
+
+    def speech(self) -> tuple[np.ndarray, int] | None:
+        """The blocks' synthesised speech as one sound track from the motion's start
+        (16-bit mono samples and their rate), each speech where it was spoken; None when
+        no speech was synthesised."""
+        placed = [
+            (start + s.start, s.spoken)
+            for r, start in zip(self.realized, self.starts, strict=True)
+            if start is not None
+            for s in r.speeches
+            if s.spoken.audio is not None and s.spoken.sample_rate > 0
+        ]
+        if not placed:
+            return None
+        rate = placed[0][1].sample_rate
+        t0 = float(self.motion.t[0]) if len(self.motion.t) else 0.0
+        length = max(
+            round((self.motion.t[-1] - t0) * rate) + 1 if len(self.motion.t) else 0,
+            *(round((t - t0) * rate) + len(sp.audio) for t, sp in placed),
+        )  # type: ignore[arg-type]
+        track = np.zeros(length, dtype=np.int32)
+        for t, spoken in placed:
+            if spoken.sample_rate != rate:
+                continue  # one synthesiser, one rate
+            at = max(0, round((t - t0) * rate))
+            audio = spoken.audio
+            assert audio is not None
+            track[at : at + len(audio)] += audio
+        return np.clip(track, -32768, 32767).astype(np.int16), rate
 
 
 async def perform_blocks(
@@ -81,4 +114,5 @@ async def perform_blocks(
     # in the order they came: what a block's submission says at its time, the rest as
     # the performance goes (sorted stably, so each block's own order holds)
     lines.sort(key=lambda x: x[0])
-    return Performed(motion, [line for _, line in lines], realized)
+    starts = [p.t0 for p in progress]
+    return Performed(motion, [line for _, line in lines], realized, starts)

@@ -4,7 +4,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-apt_packages=(libusb-1.0-0 libgl1 libegl1 mesa-vulkan-drivers)
+# espeak-ng: the speech of BML blocks (docs/bml.md); without it a speaking-rate model times speech
+apt_packages=(libusb-1.0-0 libgl1 libegl1 mesa-vulkan-drivers espeak-ng)
 missing=()
 for p in "${apt_packages[@]}"; do
   dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")

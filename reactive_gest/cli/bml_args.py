@@ -105,16 +105,27 @@ def perform_bml_files(args: argparse.Namespace) -> Performed | None:
     if twice:
         print(f"error: block id {twice[0]!r} is used twice", file=sys.stderr)
         return None
+    if not blocks:
+        _write_feedback(args.feedback, refused)
+        print("error: no BML block to perform", file=sys.stderr)
+        return None
     performed = asyncio.run(perform_blocks(blocks, realizer, avatar, args.rate))
     for r in performed.realized:
         for w in r.warnings:
             print(f"{r.block.id}: warning: {w.type} {w.id}: {w.description}", file=sys.stderr)
     performed.feedback[:0] = refused
-    if args.feedback is not None:
-        try:
-            args.feedback.parent.mkdir(parents=True, exist_ok=True)
-            args.feedback.write_text("".join(line + "\n" for line in performed.feedback))
-        except OSError as exc:
-            print(f"error: {args.feedback}: {exc}", file=sys.stderr)
-            return None
+    if not _write_feedback(args.feedback, performed.feedback):
+        return None
     return performed
+
+
+def _write_feedback(path: Path | None, lines: list[str]) -> bool:
+    if path is None:
+        return True
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text("".join(line + "\n" for line in lines))
+    except OSError as exc:
+        print(f"error: {path}: {exc}", file=sys.stderr)
+        return False
+    return True

@@ -9,13 +9,20 @@ import re
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from .bml_args import add_bml_args, is_bml, perform_bml_files
 from .common import has_display
 from .motion_args import fail, load_motion
 from .performing import add_performance_args, prepare_from
 
 if TYPE_CHECKING:
+    import numpy as np
+
     from ..motion import Motion
     from ..visualizer.frames import FrameOptions
+
+
+#: A sound track: 16-bit mono samples and their rate.
+Sound = tuple["np.ndarray", int]
 
 
 def _size(text: str) -> tuple[int, int]:
@@ -40,6 +47,7 @@ def register(sub: Any) -> None:
         "folder of PNG frames; -o may be given several times.",
     )
     add_performance_args(parser, motion=True)
+    add_bml_args(parser)
     parser.add_argument("-o", "--output", type=Path, action="append", required=True, metavar="OUT")
     parser.add_argument("--rate", type=float, default=100.0, metavar="HZ",
                         help="simulation ticks per second (100)")  # fmt: skip
@@ -70,7 +78,7 @@ def run(args: argparse.Namespace) -> int:
             output_kind(out)
     except ValueError as exc:
         return fail(str(exc))
-    motion = _motion(args)
+    motion, sound = _motion(args)
     if motion is None:
         return 1
     width, height = args.size
@@ -82,6 +90,10 @@ def run(args: argparse.Namespace) -> int:
         try:
             out.parent.mkdir(parents=True, exist_ok=True)
             result = render_motion(motion, out, options, args.fps, progress=True)
+            if sound is not None and result.kind == "mp4":
+                from ..visualizer.audio import add_audio
+
+                add_audio(result.path, *sound)
         except (ValueError, MotionFileError, OSError, RuntimeError) as exc:
             return fail(str(exc))
         what = "stills" if result.kind == "sheet" else "frames"
@@ -113,13 +125,19 @@ def show(motion: Motion, options: FrameOptions) -> None:
         viewer.close()
 
 
-def _motion(args: argparse.Namespace) -> Motion | None:
-    """The motion file given, or the performance of the QSL (or .score) files given."""
+def _motion(args: argparse.Namespace) -> tuple[Motion | None, Sound | None]:
+    """The motion file given, or the performance of the QSL (or .score, or BML) files
+    given; and the speech to put in a video, if any."""
     if len(args.files) == 1 and Path(args.files[0]).suffix == ".npz":
-        return load_motion(Path(args.files[0]))
+        return load_motion(Path(args.files[0])), None
+    if is_bml(args.files):
+        performed = perform_bml_files(args)
+        if performed is None:
+            return None, None
+        return performed.motion, performed.speech()
     from ..modules.assembly import simulate
 
     prepared = prepare_from(args)
     if prepared is None or prepared.score is None:
-        return None
-    return asyncio.run(simulate(prepared.score, prepared.avatar, args.rate))
+        return None, None
+    return asyncio.run(simulate(prepared.score, prepared.avatar, args.rate)), None
