@@ -17,6 +17,7 @@ import json
 from dataclasses import dataclass
 
 from ..avatar import Avatar
+from ..bml.lexicon import with_cospeech
 from ..bml.reader import parse_bml
 from ..bml.realize import Realized, Realizer
 from ..compiler.pipeline import Prepared, planning_models, prepare_loaded
@@ -40,7 +41,7 @@ from ..protocols.messages import (
 )
 from ..qsl.diagnostics import Diagnostic as QslDiagnostic
 from ..qsl.lexicon import Lexicon
-from ..qsl.loading import SIGML_SUFFIX, Loaded, load_files, load_texts, parse_any
+from ..qsl.loading import SIGML_SUFFIX, Loaded, load_texts, parse_any
 from ..qsl.parser import ParseResult
 from ..qsl.sources import SourceText
 from ..runtime.clock import Lateness
@@ -61,8 +62,6 @@ Order = Play | Interrupt
 #: The commands whose `work` can take long (a large lexicon, a long phrase, a block).
 Heavy = Perform | EstimateRequest | Load | Bml
 PERFORM_SOURCE = "<perform>"
-#: The lexicon every BML block may name, beside the loaded one (docs/bml.md).
-COSPEECH = "cospeech"
 
 
 def text_name(name: str, fmt: str) -> str:
@@ -297,9 +296,9 @@ class Commands:
     def _realizer(self) -> Realizer:
         """The BML realizer of the lexicon loaded now (made again after each load)."""
         if self._bml is None or self._bml[0] is not self.loaded:
-            cospeech = load_files([], [COSPEECH])
-            sources = [SourceText(n, t) for n, t in cospeech.texts.items()] + self._sources()
-            lexicon = load_texts(sources, self._parse)
+            if self.loaded is None:
+                self.loaded = load_texts(self._sources(), self._parse)
+            lexicon = with_cospeech(self.loaded)
             models = planning_models(self.avatar)
             realizer = Realizer(self.avatar, lexicon, models, True, performer(self.avatar))
             self._bml = (self.loaded, realizer)

@@ -8,6 +8,7 @@ from functools import cache
 from pathlib import Path
 
 from reactive_gest.avatar import load_avatar
+from reactive_gest.bml.lexicon import with_cospeech
 from reactive_gest.bml.model import Block
 from reactive_gest.bml.reader import parse_bml
 from reactive_gest.bml.realize import Realized, Realizer
@@ -22,7 +23,7 @@ BML = 'xmlns="http://www.bml-initiative.org/bml/bml-1.0"'
 @cache
 def realizer(synthesise: bool = False) -> Realizer:
     avatar = load_avatar(1.75, "right")
-    lexicon = load_files([], ["cospeech"])
+    lexicon = with_cospeech(load_files([], []))
     return Realizer(avatar, lexicon, planning_models(avatar), synthesise, performer(avatar))
 
 

@@ -14,8 +14,6 @@ if TYPE_CHECKING:
     from ..modules.bml_offline import Performed
 
 BML_SUFFIX = ".bml"
-#: The lexicon every BML performance may name, beside the ones given (docs/bml.md).
-COSPEECH = "cospeech"
 
 
 def add_bml_args(parser: argparse.ArgumentParser) -> None:
@@ -77,17 +75,19 @@ def perform_bml_files(args: argparse.Namespace) -> Performed | None:
         return None
     from ..avatar import load_avatar
     from ..bml import feedback
+    from ..bml.lexicon import with_cospeech
     from ..bml.reader import read_bml
     from ..bml.realize import Realizer
     from ..compiler.pipeline import planning_models
     from ..modules.bml_offline import perform_blocks, performer
     from ..qsl.loading import load_files
 
-    loaded = load_files([], [COSPEECH, *args.lexicon])
-    for d in loaded.errors[:20]:
-        print(loaded.render(d), file=sys.stderr)
-    if loaded.errors:
+    given = load_files([], list(args.lexicon))
+    for d in given.errors[:20]:
+        print(given.render(d), file=sys.stderr)
+    if given.errors:
         return None
+    loaded = with_cospeech(given)
     avatar = load_avatar(args.height, args.dominant)
     models = planning_models(avatar)
     realizer = Realizer(avatar, loaded, models, not args.no_synthesis, performer(avatar))
