@@ -14,6 +14,7 @@ of QSL text parses only that text.
 from __future__ import annotations
 
 import json
+import math
 from dataclasses import dataclass
 
 from ..avatar import Avatar
@@ -34,6 +35,7 @@ from ..protocols.messages import (
     Load,
     Mode,
     Perform,
+    Place,
     Play,
     Reply,
     Status,
@@ -55,6 +57,9 @@ from .tracks import score_chains
 #: Texts the lexicon may hold, and their total size: `load` refuses more.
 MAX_LEXICON_TEXTS = 1000
 MAX_LEXICON_BYTES = 16 * 1024 * 1024
+#: Targets the scene may hold, and how far from the avatar (m).
+MAX_SCENE_TARGETS = 1000
+MAX_SCENE_METRES = 100.0
 #: Diagnostics sent back in one error reply.
 MAX_DIAGNOSTICS = 50
 
@@ -165,11 +170,15 @@ class Commands:
         self.lost: dict[str, str] = {}
         self._parse = ParseCache()
         self._bml: tuple[Loaded | None, Realizer] | None = None
+        #: named places BML pointing may aim at (`place`)
+        self.scene: dict[str, tuple[float, float, float]] = {}
 
     def handle(self, command: Command, now: float) -> Outcome:
         if isinstance(command, Heavy):
             early = self.refusal(command)
             return Outcome(early) if early else self.finish(command, self.work(command), now)
+        if isinstance(command, Place):
+            return Outcome(self.place_target(command))
         if isinstance(command, Interrupt):
             self.book.cancel_all(now)
             return Outcome(Accepted(ref=command.ref, request_id=0), Interrupt(ref=command.ref))
@@ -280,6 +289,22 @@ class Commands:
             return ErrorReply(ref=ref, reason="invalid", diagnostics=[Diagnostic(message=message)])
         return prepared.score
 
+    def place_target(self, cmd: Place) -> Reply:
+        """A named place in the scene (or its removal), for BML pointing."""
+        if cmd.position is None:
+            self.scene.pop(cmd.name, None)
+            return Accepted(ref=cmd.ref, request_id=0)
+        x, y, z = cmd.position
+        if not all(math.isfinite(v) and abs(v) <= MAX_SCENE_METRES for v in (x, y, z)):
+            message = f"a position is 3 finite numbers within {MAX_SCENE_METRES:g} m"
+            return _refused(cmd.ref, "invalid", message)
+        if cmd.name not in self.scene and len(self.scene) >= MAX_SCENE_TARGETS:
+            return _refused(
+                cmd.ref, "invalid", f"the scene holds {MAX_SCENE_TARGETS} targets at most"
+            )
+        self.scene[cmd.name] = (x, y, z)
+        return Accepted(ref=cmd.ref, request_id=0)
+
     def realize(self, cmd: Bml) -> Realized | ErrorReply:
         """A BML block's realization against the loaded lexicon and the co-speech one;
         a block that cannot be read is refused with its PARSING_FAILURE."""
@@ -287,7 +312,9 @@ class Commands:
         if read.block is None:
             found = [Diagnostic(message=f"{w.type}: {w.description}"[:4000]) for w in read.warnings]
             return ErrorReply(ref=cmd.ref, reason="invalid", diagnostics=found)
-        done = self._realizer().realize(read.block)
+        realizer = self._realizer()
+        realizer.scene = dict(self.scene)
+        done = realizer.realize(read.block)
         if done.duration > MAX_SECONDS:
             message = f"the block would last {done.duration:.0f} s (limit {MAX_SECONDS:.0f} s)"
             return _refused(cmd.ref, "invalid", message)

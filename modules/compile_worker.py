@@ -21,6 +21,7 @@ from typing import Any
 
 from ..avatar import Side, load_avatar
 from ..bml.realize import Realized
+from ..score.model import Vec3
 from .commands import Commands, Heavy, LoadedLexicon, Work
 
 #: Seconds the worker is given to leave on its own when the engine stops.
@@ -37,11 +38,12 @@ def _serve(conn: multiprocessing.connection.Connection, height: float, dominant:
     commands.preload(texts)
     while True:
         try:
-            command = conn.recv()
+            got = conn.recv()
         except EOFError:
             return
-        if command is None:
+        if got is None:
             return
+        command, commands.scene = got
         conn.send(_slim(commands.run(command)))
 
 
@@ -77,15 +79,18 @@ class CompileWorker:
         self._proc.start()
         child.close()
 
-    async def work(self, command: Heavy, texts: dict[str, str]) -> Work:
-        """Run ``command``; `WorkerDied` if the worker ended meanwhile (it is restarted
-        with ``texts`` at the next command)."""
+    async def work(
+        self, command: Heavy, texts: dict[str, str], scene: dict[str, Vec3] | None = None
+    ) -> Work:
+        """Run ``command`` (with the places of the ``scene`` BML pointing aims at);
+        `WorkerDied` if the worker ended meanwhile (it is restarted with ``texts`` at the
+        next command)."""
         self.start(texts)
         conn = self._conn
         assert conn is not None
         loop = asyncio.get_running_loop()
         try:
-            conn.send(command)
+            conn.send((command, dict(scene or {})))
             result: Work = await loop.run_in_executor(None, conn.recv)
         except (EOFError, OSError) as exc:
             self._reap()

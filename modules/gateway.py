@@ -135,7 +135,8 @@ class GatewayModule(Module):
                 avatar = self.commands.avatar
                 self._worker = CompileWorker(avatar.height, avatar.dominant)
             try:
-                work = await self._worker.work(command, self.commands.lexicon)
+                commands = self.commands
+                work = await self._worker.work(command, commands.lexicon, commands.scene)
             except WorkerDied as exc:
                 return self._bad(f"internal error: {exc}", command.ref)
             return self._order(self.commands.finish(command, work, self.now))

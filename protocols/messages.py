@@ -111,7 +111,16 @@ class Bml(Message, frozen=True, kw_only=True, tag="bml"):
     xml: Text
 
 
-Command = Perform | Interrupt | EstimateRequest | Load | Status | Bml
+class Place(Message, frozen=True, kw_only=True, tag="place"):
+    """Put a named target in the scene for BML pointing to aim at: ``position`` in metres
+    in the avatar's frame (x to the signer's right, y forward, z up); null removes it."""
+
+    ref: Ref = ""
+    name: Name
+    position: Annotated[list[float], msgspec.Meta(min_length=3, max_length=3)] | None = None
+
+
+Command = Perform | Interrupt | EstimateRequest | Load | Status | Bml | Place
 
 
 # ---- replies (gateway -> client) -------------------------------------------------------

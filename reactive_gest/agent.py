@@ -36,6 +36,7 @@ from .protocols.messages import (
     Load,
     Mode,
     Perform,
+    Place,
     Reply,
     Status,
     StatusReply,
@@ -229,7 +230,7 @@ class Engine:
         if self._task is not None and self._task.done() and self._task.exception() is not None:
             raise RuntimeError("the engine has stopped") from self._task.exception()
 
-    def _submit(self, command: Interrupt | Status) -> Reply:
+    def _submit(self, command: Interrupt | Status | Place) -> Reply:
         self._check_running()
         return _accepted(self._service.gateway.submit(command))
 
@@ -296,6 +297,12 @@ class Engine:
         """Add lexicon text (QSL, or gestural SiGML with ``format="sigml"``); the ids it
         added."""
         return (await self._answer(Load(text=text, name=name, format=format))).loaded
+
+    def place(self, name: str, position: tuple[float, float, float] | None) -> None:
+        """Put a named target in the scene for BML pointing to aim at (m, the avatar's
+        frame: x right, y forward, z up), or remove it (None). `CommandError` if refused."""
+        where = None if position is None else [float(v) for v in position]
+        self._submit(Place(name=name, position=where))
 
     def interrupt(self) -> None:
         """End everything, smoothly back to rest."""

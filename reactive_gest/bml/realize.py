@@ -11,13 +11,14 @@ rest hand shape, already held) ends it at its scheduled end.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from itertools import pairwise
 
 from ..avatar import Avatar, Side
+from ..compiler.compile import Compiled, compile_loaded
 from ..compiler.compile import Models as CompilerModels
-from ..compiler.compile import compile_loaded
 from ..compiler.rest import rest_tracks
 from ..qsl.lexicon import Lexicon
 from ..qsl.loading import Loaded, load_texts
@@ -32,8 +33,10 @@ from ..score.model import (
     Estimate,
     Part,
     Score,
+    SpatialTarget,
     Track,
     Trigger,
+    Vec3,
     WithParent,
 )
 from .model import GESTURE_SYNCS, Behaviour, Block, Warning
@@ -50,6 +53,8 @@ PLACEHOLDER = Shape(GESTURE_SYNCS, tuple(Gap.hold(n) for n in (0.2, 0.0, 0.2, 0.
 WAIT = Shape(("start", "end"), (Gap.hold(),))
 #: The shape that points with the index finger, for a <pointing> behaviour.
 POINTING_HAND = "configuration(fist, f-spread(index))"
+#: Compiled lexemes kept by a realizer at most.
+KEPT_COMPILES = 4096
 #: Ticks between two parts on one chain that the clock cannot tell apart (s).
 TICK = 0.01
 #: A pre-stroke hold shorter than this (s) is no hold: the stroke follows the preparation.
@@ -135,6 +140,13 @@ class Realizer:
         self.avatar = avatar
         self.perform = perform
         self._measured: dict[tuple[str, Side, str], GesturePhases] = {}
+        self._compiles: dict[tuple[str, Side, bool], Compiled] = {}
+        #: named places in the scene (m, the avatar's frame) that pointing may aim at
+        self.scene: dict[str, Vec3] = {}
+        rest = avatar.frame_positions(avatar.rest_q)
+        self.shoulders: dict[Side, Vec3] = {
+            side: _vec3(rest[avatar.frame_index(f"{side}_shoulder")]) for side in ("left", "right")
+        }
         self._pairs: dict[tuple[tuple[str, Side, str], tuple[str, Side, str]], float] = {}
         self.lexicon = lexicon
         self.compiler = compiler
@@ -216,13 +228,18 @@ class Realizer:
                 return None
             loaded, name = self.lexicon, found
         sides = _sides(b.mode, self.avatar.dominant)
+        # what its measurements are kept under: a place in the scene may move
+        what = f"{name} at {self.scene[b.target]}" if b.target in self.scene else name
         copies: list[GesturePhases] = []
         lone: Score | None = None
         for i, side in enumerate(sides):
             # lexemes are written for the right hand: the left performs their mirror image
             mirror = side == "left" and b.kind == "gesture"
             source = self._mirrored() if mirror else loaded
-            compiled = compile_loaded(source, [], name, self.compiler, side)
+            compiled = self._compiled(source, name, side, mirror)
+            if b.kind == "pointing" and b.target in self.scene and compiled.score is not None:
+                aimed = self._aimed(compiled.score, side, self.scene[b.target])
+                compiled = replace(compiled, score=aimed)
             if i == 0:
                 lone = compiled.score
             if compiled.score is None:
@@ -236,7 +253,7 @@ class Realizer:
                 break  # a two-handed description moves both arms already
             phases = phases_of(score, self.models)
             if self.perform is not None:
-                took = self._measure(compiled.score, (name, side, b.kind))
+                took = self._measure(compiled.score, (what, side, b.kind))
                 phases = replace(
                     phases,
                     preparation=took.preparation,
@@ -245,7 +262,43 @@ class Realizer:
                     retraction=took.retraction,
                 )
             copies.append(phases)
-        return _Gesture(tuple(copies), sides[: len(copies)], None, lone, (name, sides[0], b.kind))
+        return _Gesture(tuple(copies), sides[: len(copies)], None, lone, (what, sides[0], b.kind))
+
+    def _aimed(self, score: Score, side: Side, target: Vec3) -> Score:
+        """A pointing at a place in the scene: the hand goes out from the shoulder towards
+        it, as far as the sign space's distal distance (where `point(forward, distal)`
+        puts it)."""
+        shoulder = self.shoulders[side]
+        parts = []
+        for part in score.parts:
+            track = part.track
+            if track is not None and track.chain.endswith("-arm"):
+                aimed = []
+                for t in track.targets:
+                    if isinstance(t, SpatialTarget):
+                        reach = math.dist(t.position, shoulder)
+                        way = [a - b for a, b in zip(target, shoulder, strict=True)]
+                        norm = math.hypot(*way) or 1.0
+                        at = tuple(s + w / norm * reach for s, w in zip(shoulder, way, strict=True))
+                        t = replace(t, position=(at[0], at[1], at[2]))
+                    aimed.append(t)
+                part = replace(part, track=replace(track, targets=tuple(aimed)))
+            parts.append(part)
+        return Score(score.root, tuple(parts))
+
+    def _compiled(self, loaded: Loaded, name: str, side: Side, mirror: bool) -> Compiled:
+        """A description compiled for an arm (a lexeme's kept: the lexicon does not change
+        under a realizer; a pointing's text is new each time)."""
+        if loaded is not self.lexicon and not mirror:
+            return compile_loaded(loaded, [], name, self.compiler, side)
+        key = (name, side, mirror)
+        known = self._compiles.get(key)
+        if known is None:
+            known = compile_loaded(loaded, [], name, self.compiler, side)
+            if len(self._compiles) >= KEPT_COMPILES:
+                self._compiles.clear()
+            self._compiles[key] = known
+        return known
 
     def _measure(self, score: Score, key: tuple[str, Side, str]) -> GesturePhases:
         """A description's phases as performing it alone took them (kept)."""
@@ -317,14 +370,14 @@ class Realizer:
     def _pointing(
         self, b: Behaviour, about: str, warnings: list[Warning]
     ) -> tuple[Loaded | None, str]:
-        place = _pointing_place(b.target)
+        place = "point(forward, distal)" if b.target in self.scene else _pointing_place(b.target)
         if place is None:
             warnings.append(
                 Warning(
                     "NO_SUCH_TARGET",
                     about,
-                    f"pointing target {b.target!r} is neither a body location nor "
-                    "a place of the sign space (right-forward-distal, ...)",
+                    f"pointing target {b.target!r} is neither a target placed in the scene, "
+                    "a body location nor a place of the sign space (right-forward-distal, ...)",
                     b.span,
                 )
             )
@@ -479,6 +532,11 @@ class Realizer:
             track=Track(shape.chain, shape.targets),
             estimate=Estimate(round(end, 3), 0.0),
         )
+
+
+def _vec3(a: object) -> Vec3:
+    x, y, z = (float(v) for v in a)  # type: ignore[attr-defined]
+    return (x, y, z)
 
 
 def _sides(mode: str | None, dominant: Side) -> tuple[Side, ...]:

@@ -30,11 +30,31 @@ def add_bml_args(parser: argparse.ArgumentParser) -> None:
         help="BML files only: write every feedback message, one XML element per line",
     )
     parser.add_argument(
+        "--place",
+        action="append",
+        default=[],
+        metavar="NAME=X,Y,Z",
+        help="BML files only: a target in the scene that pointing may aim at (m, the "
+        "avatar's frame: x right, y forward, z up; repeatable)",
+    )
+    parser.add_argument(
         "--no-synthesis",
         action="store_true",
         help="BML files only: time speech by the speaking-rate model even where espeak-ng "
         "is installed",
     )
+
+
+def parse_place(text: str) -> tuple[str, tuple[float, float, float]] | str:
+    """``NAME=X,Y,Z`` as a name and a position, or what is wrong with it."""
+    name, _, where = text.partition("=")
+    try:
+        x, y, z = (float(v) for v in where.split(","))
+    except ValueError:
+        return f"--place {text!r}: give NAME=X,Y,Z (metres)"
+    if not name.strip() or not all(math.isfinite(v) and abs(v) <= 100 for v in (x, y, z)):
+        return f"--place {text!r}: a name, and 3 numbers within 100 m"
+    return name.strip(), (x, y, z)
 
 
 def is_bml(files: list[str]) -> bool:
@@ -70,6 +90,13 @@ def perform_bml_files(args: argparse.Namespace) -> Performed | None:
     if isinstance(times, str):
         print(f"error: {times}", file=sys.stderr)
         return None
+    scene = {}
+    for text in args.place:
+        placed = parse_place(text)
+        if isinstance(placed, str):
+            print(f"error: {placed}", file=sys.stderr)
+            return None
+        scene[placed[0]] = placed[1]
     if not 1.0 <= args.height <= 2.5:
         print(f"error: --height {args.height} is outside 1.0 to 2.5 m", file=sys.stderr)
         return None
@@ -91,6 +118,7 @@ def perform_bml_files(args: argparse.Namespace) -> Performed | None:
     avatar = load_avatar(args.height, args.dominant)
     models = planning_models(avatar)
     realizer = Realizer(avatar, loaded, models, not args.no_synthesis, performer(avatar))
+    realizer.scene = scene
     blocks = []
     refused: list[str] = []
     for t, name in zip(times, files, strict=True):

@@ -25,6 +25,7 @@ from ..protocols.messages import (
     Interrupt,
     Load,
     Perform,
+    Place,
     Status,
     StatusReply,
 )
@@ -50,6 +51,11 @@ def register(sub: Any) -> None:
     what.add_argument("--status", action="store_true", help="the engine's state")
     what.add_argument("--load", action="store_true", help="add FILE to the lexicon")
     what.add_argument("--bml", action="store_true", help="FILE is a BML block to realize")
+    what.add_argument(
+        "--place",
+        metavar="NAME=X,Y,Z",
+        help="put a target in the scene for BML pointing (m; NAME= removes it)",
+    )
     parser.add_argument("--estimate", action="store_true", help="timing only, no motion")
     parser.add_argument("--mode", choices=("queue", "now", "after"), default="queue")
     parser.add_argument("--after", type=int, metavar="ID", help="the request to follow")
@@ -76,6 +82,15 @@ def command_of(args: argparse.Namespace) -> Command | str:
             text = Path(args.file).read_text(encoding="utf-8")
         except (OSError, UnicodeDecodeError) as exc:
             return f"{args.file}: cannot read: {exc}"
+    if args.place is not None:
+        from .bml_args import parse_place
+
+        if args.place.endswith("="):
+            return Place(name=args.place[:-1])
+        placed = parse_place(args.place)
+        if isinstance(placed, str):
+            return placed
+        return Place(name=placed[0], position=list(placed[1]))
     if args.bml:
         if args.file is None or text is None:
             return "--bml needs FILE"

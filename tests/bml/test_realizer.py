@@ -6,7 +6,7 @@ from __future__ import annotations
 import xml.etree.ElementTree as ET
 
 import numpy as np
-from bml_helpers import BML, perform, realize
+from bml_helpers import BML, perform, realize, realizer
 from hypothesis import given
 from hypothesis import strategies as st
 
@@ -191,3 +191,23 @@ def test_sync_references_read_back(behaviour: str, sync: str, offset: float) -> 
     ref = SyncRef(behaviour, sync, offset)
     assert parse_sync_ref(str(ref)) == ref
     assert parse_sync_ref(f"{offset}") == SyncRef(None, "", offset)
+
+
+def test_pointing_aims_at_a_target_placed_in_the_scene() -> None:
+    r = realizer()
+    shoulder = np.array(r.shoulders["right"])
+    for place in ((0.6, 0.6, 1.0), (-0.4, 0.7, 1.6)):
+        r.scene = {"cup": place}
+        try:
+            xml = f'<bml {BML} id="b"><pointing id="p" target="cup" mode="RIGHT_HAND"/></bml>'
+            done = perform((0.0, xml))
+        finally:
+            r.scene = {}
+        assert not done.realized[0].warnings
+        m = done.motion
+        said = progress(done.feedback)
+        at = int(np.searchsorted(m.t, said["b:p:stroke"]))
+        palm = m.point("right_palm")[at] - shoulder
+        aim = np.array(place) - shoulder
+        angle = np.degrees(np.arccos(palm @ aim / np.linalg.norm(palm) / np.linalg.norm(aim)))
+        assert angle < 12, (place, angle)

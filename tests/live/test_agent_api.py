@@ -200,3 +200,24 @@ def test_a_bml_block_through_the_api_gives_its_feedback_as_it_comes() -> None:
     assert said[0].startswith("<predictionFeedback")
     assert 'id="hi:start"' in said[1] and 'id="hi:end"' in said[-1]
     assert sum("<syncPointProgress" in m for m in said) == 7
+
+
+def test_a_target_placed_in_the_scene_is_what_bml_pointing_aims_at() -> None:
+    block = """<bml xmlns="http://www.bml-initiative.org/bml/bml-1.0" id="p">
+      <pointing id="at" target="door" mode="RIGHT_HAND"/></bml>"""
+
+    async def go() -> tuple[list[str], list[str]]:
+        async with engine() as e:
+            with pytest.raises(CommandError, match="3 finite numbers"):
+                e.place("door", (float("nan"), 0.0, 1.0))
+            e.place("door", (0.8, 1.5, 1.4))
+            placed = await e.perform_bml(block)
+            said = [m async for m in placed.feedback_messages()]
+            e.place("door", None)
+            gone = await e.perform_bml(block.replace('id="p"', 'id="q"'))
+            return said, [m async for m in gone.feedback_messages()]
+
+    placed, removed = asyncio.run(go())
+    assert not any("warningFeedback" in m for m in placed)
+    assert sum("<syncPointProgress" in m for m in placed) == 7
+    assert any('type="NO_SUCH_TARGET"' in m for m in removed)

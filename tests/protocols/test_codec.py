@@ -89,7 +89,7 @@ def test_an_unknown_operation_names_the_known_ones() -> None:
     header = msgspec.msgpack.encode({"type": "dance", "v": 1})
     assert reason(header, types=Command) == (
         "unknown-type: unknown message type 'dance' (expected one of: "
-        "bml, estimate, interrupt, load, perform, status)"
+        "bml, estimate, interrupt, load, perform, place, status)"
     )
 
 
