@@ -41,7 +41,8 @@ def for_type(t: mi.Type) -> st.SearchStrategy[Any]:
     if isinstance(t, mi.UnionType):
         return st.one_of([for_type(u) for u in t.types])
     if isinstance(t, mi.ListType):
-        return st.lists(for_type(t.item_type), max_size=3)
+        least = t.min_length or 0
+        return st.lists(for_type(t.item_type), min_size=least, max_size=max(3, least))
     if isinstance(t, mi.DictType):
         keys = st.from_regex(r"\A[a-z]{1,6}(\.[a-z]{1,6})?\Z")
         return st.dictionaries(keys, for_type(t.value_type), max_size=3)
