@@ -18,9 +18,8 @@ import numpy as np
 from ..avatar import Avatar
 from ..bml import feedback
 from ..bml.model import Block, Warning
-from ..bml.phases import Happened
 from ..bml.realize import Perform, Realized, Realizer
-from ..motion import Motion
+from ..motion import Motion, MotionEvent
 from ..score.model import Score
 from .assembly import Order, simulate, simulate_orders
 
@@ -32,10 +31,10 @@ def performer(avatar: Avatar, rate: float = 100.0) -> Perform:
     """What a `Realizer` measures gestures with: the Score performed alone from rest on
     the virtual clock, on a thread of its own (the caller may be inside an event loop)."""
 
-    def perform(score: Score) -> list[Happened]:
+    def perform(score: Score) -> list[MotionEvent]:
         with ThreadPoolExecutor(1) as pool:
             motion = pool.submit(asyncio.run, simulate(score, avatar, rate)).result()
-        return [Happened(e.kind, e.key or "", e.t, e.chain, e.index) for e in motion.events]
+        return list(motion.events)
 
     return perform
 

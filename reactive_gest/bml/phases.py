@@ -23,6 +23,7 @@ from dataclasses import dataclass, replace
 
 from ..compiler.estimate import ChainState, TimedTarget, target_times, timeline
 from ..compiler.models import Geometry, TimingModel
+from ..motion import MotionEvent
 from ..score.model import (
     AfterEnd,
     Chain,
@@ -224,18 +225,7 @@ def _split(score: Score, leaf: Part, runs: list[TimedTarget], models: Models) ->
     )
 
 
-@dataclass(frozen=True)
-class Happened:
-    """An event of a performance, as `measured` reads it."""
-
-    kind: str
-    key: str
-    t: float
-    chain: str | None = None
-    index: int | None = None
-
-
-def measured(phases: GesturePhases, events: list[Happened], whole: str) -> GesturePhases:
+def measured(phases: GesturePhases, events: list[MotionEvent], whole: str) -> GesturePhases:
     """The phases as the description, performed alone from rest and followed by its
     retraction (the part ``whole`` holding both), took them: the preparation, the stroke
     and the way back to rest, where its events say; the estimates elsewhere."""

@@ -20,6 +20,7 @@ from ..avatar import Avatar, Side
 from ..compiler.compile import Compiled, compile_loaded
 from ..compiler.compile import Models as CompilerModels
 from ..compiler.rest import rest_tracks
+from ..motion import MotionEvent
 from ..qsl.lexicon import Lexicon
 from ..qsl.loading import Loaded, load_texts
 from ..qsl.mirror import mirrored
@@ -40,12 +41,12 @@ from ..score.model import (
     WithParent,
 )
 from .model import GESTURE_SYNCS, Behaviour, Block, Warning
-from .phases import GesturePhases, Happened, Models, SyncEvent, chains_of, measured, phases_of
+from .phases import GesturePhases, Models, SyncEvent, chains_of, measured, phases_of
 from .schedule import Gap, Schedule, Shape, Timed, solve
 from .speech import SpokenSpeech, Timing, speak
 
 #: Plays a Score alone from rest, on the virtual clock: the events of the performance.
-Perform = Callable[[Score], list[Happened]]
+Perform = Callable[[Score], list[MotionEvent]]
 
 #: A behaviour this realizer keeps only for its timing (not performed, or not found):
 #: its sync points one second long in all, each gap free to stretch or shrink.
