@@ -39,6 +39,8 @@ LIMITS = XmlLimits(depth=32, elements=10_000, text=200_000)
 #: A block holds at most this many behaviours and constraints (its prediction is one
 #: feedback message).
 MAX_BEHAVIOURS = 1000
+#: A speech's text holds at most this many characters (about a quarter of an hour).
+MAX_SPEECH = 20_000
 #: Ids and sync names longer than this are refused (they travel in every feedback).
 MAX_ID = 256
 #: Times further than this from the block's start (s) are refused.
@@ -275,6 +277,14 @@ class _Reader:
                     child.span,
                 )
             pieces[-1] += " " + _all_text(child) + " " + child.tail
+        if sum(len(piece) for piece in pieces) > MAX_SPEECH:
+            self.warn(
+                "PARSING_FAILURE",
+                bid,
+                f"a speech holds at most {MAX_SPEECH} characters: it is timed as silence",
+                element.span,
+            )
+            return SpeechText(("",), ())
         return SpeechText(tuple(pieces), tuple(markers))
 
     def constraint(self, element: Element) -> list[Constraint]:

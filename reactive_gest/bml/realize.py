@@ -54,6 +54,9 @@ PLACEHOLDER = Shape(GESTURE_SYNCS, tuple(Gap.hold(n) for n in (0.2, 0.0, 0.2, 0.
 WAIT = Shape(("start", "end"), (Gap.hold(),))
 #: The shape that points with the index finger, for a <pointing> behaviour.
 POINTING_HAND = "configuration(fist, f-spread(index))"
+#: Gestures (and pointings) one block performs at most: each may cost a compile and a
+#: measurement.
+MAX_GESTURES = 100
 #: Compiled lexemes kept by a realizer at most.
 KEPT_COMPILES = 4096
 #: Ticks between two parts on one chain that the clock cannot tell apart (s).
@@ -165,7 +168,10 @@ class Realizer:
         kinds: dict[str, str] = {}
         for b in block.behaviours:
             shape: Shape = PLACEHOLDER
-            if b.kind in ("gesture", "pointing"):
+            if b.kind in ("gesture", "pointing") and len(gestures) >= MAX_GESTURES:
+                message = f"a block performs {MAX_GESTURES} gestures at most: not performed"
+                warnings.append(Warning("CANNOT_REALIZE", f"{block.id}:{b.id}", message, b.span))
+            elif b.kind in ("gesture", "pointing"):
                 gesture = self._gesture(block.id, b, warnings)
                 if gesture is not None:
                     gestures[b.id] = gesture

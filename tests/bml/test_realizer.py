@@ -211,3 +211,14 @@ def test_pointing_aims_at_a_target_placed_in_the_scene() -> None:
         aim = np.array(place) - shoulder
         angle = np.degrees(np.arccos(palm @ aim / np.linalg.norm(palm) / np.linalg.norm(aim)))
         assert angle < 12, (place, angle)
+
+
+def test_what_a_block_can_make_big_is_bounded() -> None:
+    words = "word " * 5000
+    long = realize(f'<bml {BML} id="b"><speech id="s"><text>{words}</text></speech></bml>')
+    assert [w.type for w in long.warnings] == ["PARSING_FAILURE"]
+    assert long.times["s"]["end"] == 0.0
+    many = "".join(f'<gesture id="g{i}" lexeme="BEAT"/>' for i in range(101))
+    crowd = realize(f'<bml {BML} id="b">{many}</bml>')
+    assert len(crowd.times) == 100
+    assert [w.type for w in crowd.warnings if w.type == "CANNOT_REALIZE"] == ["CANNOT_REALIZE"]
