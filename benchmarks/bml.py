@@ -82,7 +82,12 @@ def client(commands: str, streams: str, trials: int, out: Any) -> None:
             break
         assert replied is not None and predicted is not None and moved is not None
         rows.append(
-            {"reply": replied - sent, "prediction": predicted - sent, "first_motion": moved - sent}
+            {
+                "reply": replied - sent,
+                "prediction": predicted - sent,
+                "first_motion": moved - sent,
+                "reply_to_motion": moved - replied,
+            }
         )
         time.sleep(0.3)
         dealer.send(codec.encode(Interrupt())[0])
@@ -123,7 +128,7 @@ async def measure(rate: float, trials: int) -> dict[str, Any]:
         late = service.clock.lateness()
     first, steady = rows[:1], rows[1:]
     figures: dict[str, Any] = {"rate_hz": rate, "trials": len(steady)}
-    for key in ("reply", "prediction", "first_motion"):
+    for key in ("reply", "prediction", "first_motion", "reply_to_motion"):
         figures[f"first_{key}_ms"] = first[0][key] * 1e3 if first else float("nan")
         values = [r[key] for r in steady]
         figures[f"{key}_p50_ms"] = pct(values, 50) * 1e3
