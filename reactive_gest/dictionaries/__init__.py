@@ -11,7 +11,7 @@ HERE = Path(__file__).parent
 #: Shipped dictionaries: name -> what it holds.
 DICTIONARIES = {
     "ngt": "Sign Language of the Netherlands, 1,468 signs from the Performs project",
-    "cospeech": "co-speech gestures for BML lexemes (BEAT, POINT, WAVE, ...), strokes marked",
+    "cospeech": "co-speech gestures for BML lexemes (BEAT, POINT, WAVE, ...: 16), strokes marked",
 }
 
 

@@ -26,7 +26,23 @@ def test_a_given_description_takes_the_place_of_the_co_speech_one() -> None:
 
 def test_every_co_speech_lexeme_marks_its_stroke() -> None:
     merged = with_cospeech(load_texts([]))
-    names = {"BEAT", "POINT", "WAVE", "OFFER", "OPEN", "STOP", "SHRUG", "COUNT", "ME", "YOU"}
+    names = {
+        "BEAT",
+        "POINT",
+        "WAVE",
+        "OFFER",
+        "OPEN",
+        "STOP",
+        "SHRUG",
+        "COUNT",
+        "ME",
+        "YOU",
+        "NEGATION",
+        "CALM",
+        "CYCLE",
+        "CHOP",
+        "SWEEP",
+    }
     assert names <= set(merged.lexicon.entries)
     for name in names:
         text = repr(merged.lexicon.get(name))
