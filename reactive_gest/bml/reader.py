@@ -325,7 +325,7 @@ def _flattened(root: Element) -> Iterator[Element]:
     """The block's behaviours and constraints, those inside ``<required>`` included."""
     for element in root.children:
         if element.tag == "required" and element.namespace in NAMESPACES:
-            yield from element.children
+            yield from _flattened(element)
         else:
             yield element
 

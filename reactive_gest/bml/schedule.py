@@ -264,6 +264,15 @@ def _place_group(
             elif lk.b == best and lk.a in out.times and lk.a != best:
                 required.append((lk.pb, out.times[lk.a][lk.pa] + lk.da - lk.db, lk.what))
         out.times[best] = _place(block_id, best, shapes[best], required, out)
+        own = [lk for lk in links if lk.a == best and lk.b == best]
+        if own:  # a time of its own (end="g1:start+3"): again, that point held where it is
+            times = out.times[best]
+            for lk in own:
+                required += [
+                    (lk.pb, times[lk.pb], lk.what),
+                    (lk.pa, times[lk.pb] + lk.db - lk.da, lk.what),
+                ]
+            out.times[best] = _place(block_id, best, shapes[best], required, out)
     if anchored:
         out.anchored.update(group)
         for i in group:

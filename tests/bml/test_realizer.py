@@ -6,6 +6,7 @@ from __future__ import annotations
 import xml.etree.ElementTree as ET
 
 import numpy as np
+import pytest
 from bml_helpers import BML, perform, realize, realizer
 from hypothesis import given
 from hypothesis import strategies as st
@@ -222,3 +223,18 @@ def test_what_a_block_can_make_big_is_bounded() -> None:
     crowd = realize(f'<bml {BML} id="b">{many}</bml>')
     assert len(crowd.times) == 100
     assert [w.type for w in crowd.warnings if w.type == "CANNOT_REALIZE"] == ["CANNOT_REALIZE"]
+
+
+def test_a_behaviour_timed_by_itself_nested_required_and_a_loop_of_references() -> None:
+    own = realize(f'<bml {BML} id="b"><gesture id="g" lexeme="BEAT" end="g:start+3"/></bml>')
+    assert own.times["g"]["end"] - own.times["g"]["start"] == pytest.approx(3.0)
+    nested = realize(
+        f'<bml {BML} id="b"><required><required><gesture id="g" lexeme="BEAT"/></required>'
+        "</required></bml>"
+    )
+    assert "g" in nested.times and not nested.warnings
+    loop = realize(
+        f'<bml {BML} id="b"><gesture id="a" lexeme="BEAT" start="c:end"/>'
+        '<gesture id="c" lexeme="POINT" mode="LEFT_HAND" start="a:end"/></bml>'
+    )
+    assert [w.type for w in loop.warnings] == ["IMPOSSIBLE_TO_SCHEDULE"]
