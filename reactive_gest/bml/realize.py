@@ -103,8 +103,9 @@ class _Gesture:
     sides: tuple[Side, ...]
     #: the preparation when the arm comes from the previous gesture (not from rest)
     preparation: float | None = None
-    #: the description as compiled for its first arm, and what names it (for measuring)
-    alone: Score | None = None
+    #: the description as compiled for each arm it is performed on, and what names it
+    #: (for measuring)
+    alone: dict[Side, Score] = field(default_factory=dict)
     key: tuple[str, Side, str] = ("", "right", "")
 
     @property
@@ -189,18 +190,8 @@ class Realizer:
                 shape = WAIT
                 kinds[b.id] = "wait"
             timed.append(Timed(b.id, shape, b.syncs))
-        schedule = solve(block.id, timed, block.constraints)
-        following = _following(gestures, schedule)
-        if following:  # again, each preparation from where the arm's previous gesture ends
-            for bid, before in following.items():
-                prep = self._preparation_after(gestures[before], gestures[bid])
-                gestures[bid] = replace(gestures[bid], preparation=prep)
-            timed = [
-                replace(t, shape=gestures[t.id].shape()) if t.id in gestures else t for t in timed
-            ]
-            schedule = solve(block.id, timed, block.constraints)
-        warnings += schedule.warnings
-        retracting = _arm_turns(block.id, gestures, schedule, warnings)
+        schedule, retracting, turns = self._timing(block, timed, gestures)
+        warnings += schedule.warnings + turns
         times = {bid: schedule.times[bid] for bid in kinds}
         score, events = self._score(block, gestures, times, retracting)
         for bid, kind in kinds.items():
@@ -211,6 +202,39 @@ class Realizer:
         return Realized(
             block, score, times, events, kinds, placed, warnings, timing, schedule.times
         )
+
+    def _timing(
+        self, block: Block, timed: list[Timed], gestures: dict[str, _Gesture]
+    ) -> tuple[Schedule, dict[str, bool], list[Warning]]:
+        """The block's schedule, whether each gesture retracts, and the arms' warnings.
+        Solved from the gestures performed alone; again with each preparation from where
+        the arm's previous gesture leaves the hand; and once more from rest for those whose
+        previous gesture has time to retract after all."""
+        schedule = solve(block.id, timed, block.constraints)
+        turns: list[Warning] = []
+        retracting = _arm_turns(block.id, gestures, schedule, turns)
+        following = _following(gestures, schedule)
+        for _ in range(2):  # a third pass would only repeat the second
+            changed = False
+            for bid, before in following.items():
+                prep = (
+                    None
+                    if retracting[before]
+                    else self._preparation_after(gestures[before], gestures[bid])
+                )
+                if gestures[bid].preparation != prep:
+                    gestures[bid] = replace(gestures[bid], preparation=prep)
+                    changed = True
+            if not changed:
+                break
+            timed = [
+                replace(t, shape=gestures[t.id].shape()) if t.id in gestures else t for t in timed
+            ]
+            schedule = solve(block.id, timed, block.constraints)
+            turns = []
+            retracting = _arm_turns(block.id, gestures, schedule, turns)
+            following = _following(gestures, schedule)
+        return schedule, retracting, turns
 
     # ---- one gesture ----------------------------------------------------------------
 
@@ -238,7 +262,7 @@ class Realizer:
         # what its measurements are kept under: a place in the scene may move
         what = f"{name} at {self.scene[b.target]}" if b.target in self.scene else name
         copies: list[GesturePhases] = []
-        lone: Score | None = None
+        lone: dict[Side, Score] = {}
         for i, side in enumerate(sides):
             # lexemes are written for the right hand: the left performs their mirror image
             mirror = side == "left" and b.kind == "gesture"
@@ -247,8 +271,8 @@ class Realizer:
             if b.kind == "pointing" and b.target in self.scene and compiled.score is not None:
                 aimed = self._aimed(compiled.score, side, self.scene[b.target])
                 compiled = replace(compiled, score=aimed)
-            if i == 0:
-                lone = compiled.score
+            if compiled.score is not None:
+                lone[side] = compiled.score
             if compiled.score is None:
                 first = next((d for d in compiled.diagnostics if d.is_error), None)
                 why = first.message if first is not None else "it does not compile"
@@ -332,13 +356,19 @@ class Realizer:
     def _preparation_after(self, before: _Gesture, gesture: _Gesture) -> float:
         """A gesture's preparation when it starts where the arm's previous gesture left
         the hand: measured by performing the two in a row (kept), else estimated."""
-        if self.perform is None or before.alone is None or gesture.alone is None:
-            return gesture.main.preparation_from(before.main.final, self.compiler.timing)
-        key = (before.key, gesture.key)
+        side = gesture.sides[0]
+        # the previous gesture's copy on this arm (a two-handed description has one)
+        copy = before.sides.index(side) if side in before.sides else 0
+        earlier = before.alone.get(side) or next(iter(before.alone.values()), None)
+        later = gesture.alone.get(side)
+        if self.perform is None or earlier is None or later is None:
+            final = before.phases[copy].final
+            return gesture.main.preparation_from(final, self.compiler.timing)
+        key = ((before.key[0], side, before.key[2]), gesture.key)
         known = self._pairs.get(key)
         if known is None:
-            first = _prefixed(before.alone, "a/")
-            second = _prefixed(gesture.alone, "b/")
+            first = _prefixed(earlier, "a/")
+            second = _prefixed(later, "b/")
             then = phases_of(second, self.models)
             parts = [
                 replace(p, start=AfterEnd(first.root)) if p.key == second.root else p
@@ -360,7 +390,8 @@ class Realizer:
                 None,
             )
             if start is None or ready is None:
-                known = gesture.main.preparation_from(before.main.final, self.compiler.timing)
+                final = before.phases[copy].final
+                known = gesture.main.preparation_from(final, self.compiler.timing)
             else:
                 known = ready - start
             self._pairs[key] = known

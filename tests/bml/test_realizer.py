@@ -238,3 +238,13 @@ def test_a_behaviour_timed_by_itself_nested_required_and_a_loop_of_references() 
         '<gesture id="c" lexeme="POINT" mode="LEFT_HAND" start="a:end"/></bml>'
     )
     assert [w.type for w in loop.warnings] == ["IMPOSSIBLE_TO_SCHEDULE"]
+
+
+def test_a_gesture_after_a_two_handed_one_is_timed_from_where_its_arm_was_left() -> None:
+    xml = f"""<bml {BML} id="b"><pointing id="both" mode="BOTH_HANDS" target="forward"/>
+      <pointing id="left" mode="LEFT_HAND" target="left-forward-up" start="both:end"/></bml>"""
+    done = perform((0.0, xml))
+    said = progress(done.feedback)
+    for point in GESTURE_SYNCS:
+        late = said[f"b:left:{point}"] - done.realized[0].times["left"][point]
+        assert abs(late) <= 0.02 + 1e-9, (point, late)
