@@ -8,11 +8,12 @@ import xml.etree.ElementTree as ET
 import numpy as np
 import pytest
 from bml_helpers import BML, perform, realize, realizer
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from reactive_gest.bml.model import GESTURE_SYNCS, SyncRef
 from reactive_gest.bml.reader import parse_bml, parse_sync_ref
+from reactive_gest.score.validate import validate_score
 
 NS = "{http://www.bml-initiative.org/bml/bml-1.0}"
 
@@ -248,3 +249,46 @@ def test_a_gesture_after_a_two_handed_one_is_timed_from_where_its_arm_was_left()
     for point in GESTURE_SYNCS:
         late = said[f"b:left:{point}"] - done.realized[0].times["left"][point]
         assert abs(late) <= 0.02 + 1e-9, (point, late)
+
+
+_LEXEMES = st.sampled_from(["BEAT", "POINT", "WAVE", "OPEN", "ME", "NOPE"])
+_POINTS = st.sampled_from([*GESTURE_SYNCS, "stroke_end", "m0", "nothere"])
+_OFFSETS = st.sampled_from(["", "+0.3", "-0.5", "+2"])
+
+
+@st.composite
+def random_blocks(draw: st.DrawFn) -> str:
+    """Blocks of a few behaviours whose times refer to each other at random."""
+    parts = []
+    for k in range(draw(st.integers(1, 5))):
+        kind = draw(st.sampled_from(["gesture", "pointing", "speech", "wait", "head"]))
+        attrs = {"id": f"x{k}"}
+        if kind == "gesture":
+            attrs["lexeme"] = draw(_LEXEMES)
+            attrs["mode"] = draw(st.sampled_from(["LEFT_HAND", "RIGHT_HAND", "BOTH_HANDS"]))
+        if kind == "pointing":
+            attrs["target"] = draw(st.sampled_from(["chin", "forward-distal", "nowhere"]))
+        for _ in range(draw(st.integers(0, 2))):
+            point = draw(st.sampled_from(["start", "end", "stroke", "ready", "relax"]))
+            if k and draw(st.booleans()):
+                other = f"x{draw(st.integers(0, k - 1))}"
+                attrs[point] = f"{other}:{draw(_POINTS)}{draw(_OFFSETS)}"
+            else:
+                attrs[point] = str(draw(st.floats(0, 4).map(lambda x: round(x, 2))))
+        text = " ".join(f'{k}="{v}"' for k, v in attrs.items())
+        if kind == "speech":
+            parts.append(f'<speech {text}><text>one <sync id="m0"/>two three.</text></speech>')
+        else:
+            parts.append(f"<{kind} {text}/>")
+    return f'<bml {BML} id="r">{"".join(parts)}</bml>'
+
+
+@settings(max_examples=60, deadline=None)
+@given(random_blocks())
+def test_any_block_is_realized_into_a_valid_score_in_its_own_order(xml: str) -> None:
+    done = realize(xml)
+    assert not [d for d in validate_score(done.score) if d.is_error]
+    for times in done.times.values():
+        values = list(times.values())
+        assert values == sorted(values)  # each behaviour's sync points in their order
+        assert min(values) >= -1e-9
