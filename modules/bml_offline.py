@@ -17,7 +17,7 @@ import numpy as np
 
 from ..avatar import Avatar
 from ..bml import feedback
-from ..bml.model import Block, Warning
+from ..bml.model import Block, BmlWarning
 from ..bml.realize import Perform, Realized, Realizer
 from ..motion import Motion, MotionEvent
 from ..score.model import Score
@@ -92,7 +92,7 @@ async def perform_blocks(
         start = max(t, busy_until) if block.composition != "REPLACE" else t
         if block.composition == "MERGE" and start > t + 1e-9:
             done.warnings.append(
-                Warning(
+                BmlWarning(
                     "IMPOSSIBLE_TO_SCHEDULE",
                     block.id,
                     f"MERGE while another block plays: it starts when that one ends "

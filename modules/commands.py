@@ -19,6 +19,7 @@ from dataclasses import dataclass
 
 from ..avatar import Avatar
 from ..bml.lexicon import with_cospeech
+from ..bml.model import BmlWarning
 from ..bml.reader import parse_bml
 from ..bml.realize import Realized, Realizer
 from ..compiler.pipeline import Prepared, planning_models, prepare_loaded
@@ -214,6 +215,10 @@ class Commands:
             return Outcome(self._install(command, work))
         if isinstance(work, Realized):
             mode = MODES[work.block.composition]
+            if work.block.composition == "MERGE" and (self.book.playing() or self.book.queued()):
+                message = "MERGE while another block plays: it starts when that one ends (the "
+                message += "engine plays one block at a time)"
+                work.warnings.append(BmlWarning("IMPOSSIBLE_TO_SCHEDULE", work.block.id, message))
             placed = self.place(work.score, mode, None, now, command.ref)
             return Outcome(placed.reply, placed.order, work if placed.order else None)
         if isinstance(command, Perform):

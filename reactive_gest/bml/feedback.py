@@ -13,7 +13,7 @@ import math
 from dataclasses import dataclass
 from xml.sax.saxutils import escape, quoteattr
 
-from .model import Warning
+from .model import BmlWarning
 from .phases import SyncEvent
 from .realize import Realized
 
@@ -71,7 +71,7 @@ def sync_progress(
     return f"<syncPointProgress{_attrs(pairs)}/>"
 
 
-def warning(w: Warning, character: str) -> str:
+def warning(w: BmlWarning, character: str) -> str:
     pairs = [("xmlns", BML_NAMESPACE), ("id", w.id), ("type", w.type)]
     text = " ".join(w.description.split())
     if w.span.source != "<generated>":
@@ -114,6 +114,9 @@ class Progress:
             self.t0 = t
             out.append(block_progress(self.block_id, "start", t, self.character))
         if self.t0 is None:
+            if key == self.block_id and kind == "ended":  # dropped before it started
+                self.ended = True
+                out.append(block_progress(self.block_id, "end", t, self.character))
             return out
         out += self.time(t)
         for pending in self._pending:

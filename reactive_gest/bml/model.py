@@ -37,7 +37,7 @@ WarningType: TypeAlias = Literal[
 
 
 @dataclass(frozen=True)
-class Warning:
+class BmlWarning:
     """One ``warningFeedback``: its type, the id it is about (``block:behaviour``), why."""
 
     type: WarningType
@@ -111,5 +111,5 @@ class Block:
     composition: Composition
     behaviours: tuple[Behaviour, ...]
     constraints: tuple[Constraint, ...]
-    warnings: tuple[Warning, ...] = ()
+    warnings: tuple[BmlWarning, ...] = ()
     span: Span = field(default=NO_SPAN, compare=False)

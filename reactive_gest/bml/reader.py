@@ -20,11 +20,11 @@ from ..xml_tree import Element, XmlLimits, parse_xml
 from .model import (
     Behaviour,
     Block,
+    BmlWarning,
     Constraint,
     Kind,
     SpeechText,
     SyncRef,
-    Warning,
     WarningType,
 )
 
@@ -79,7 +79,7 @@ class BmlRead:
 
     text: str
     block: Block | None
-    warnings: tuple[Warning, ...]
+    warnings: tuple[BmlWarning, ...]
 
 
 def canonical_sync(name: str) -> str | None:
@@ -116,19 +116,19 @@ def parse_bml(data: bytes | str, source: str) -> BmlRead:
     read = parse_xml(data, source, "BML", LIMITS)
     if read.root is None:
         d = read.diagnostics[0]
-        return BmlRead(read.text, None, (Warning("PARSING_FAILURE", "", _where(d), d.span),))
+        return BmlRead(read.text, None, (BmlWarning("PARSING_FAILURE", "", _where(d), d.span),))
     root = read.root
     if root.tag != "bml" or root.namespace not in NAMESPACES:
         what = f"<{root.tag}>" + (f" in {root.namespace}" if root.namespace else "")
         message = f"{what} is not a BML block: the root must be <bml>"
-        return BmlRead(read.text, None, (Warning("PARSING_FAILURE", "", message, root.span),))
+        return BmlRead(read.text, None, (BmlWarning("PARSING_FAILURE", "", message, root.span),))
     if sum(1 for _ in _flattened(root)) > MAX_BEHAVIOURS:
         message = f"a block holds at most {MAX_BEHAVIOURS} behaviours and constraints"
-        return BmlRead(read.text, None, (Warning("PARSING_FAILURE", "", message, root.span),))
+        return BmlRead(read.text, None, (BmlWarning("PARSING_FAILURE", "", message, root.span),))
     block_id = (root.get("id") or "").strip()
     if not block_id or len(block_id) > MAX_ID:
         message = "a <bml> block needs an id (at most 256 characters)"
-        return BmlRead(read.text, None, (Warning("PARSING_FAILURE", "", message, root.span),))
+        return BmlRead(read.text, None, (BmlWarning("PARSING_FAILURE", "", message, root.span),))
     return BmlRead(read.text, _Reader(block_id).block(root), ())
 
 
@@ -136,7 +136,7 @@ def read_bml(path: str) -> BmlRead:
     """Read a BML file (bounded like QSL files; regular files only)."""
     data = read_file_bytes(path, MAX_SOURCE_BYTES)
     if isinstance(data, Diagnostic):
-        return BmlRead("", None, (Warning("PARSING_FAILURE", "", data.message, data.span),))
+        return BmlRead("", None, (BmlWarning("PARSING_FAILURE", "", data.message, data.span),))
     return parse_bml(data, path)
 
 
@@ -147,12 +147,12 @@ def _where(d: Diagnostic) -> str:
 class _Reader:
     def __init__(self, block_id: str) -> None:
         self.block_id = block_id
-        self.warnings: list[Warning] = []
+        self.warnings: list[BmlWarning] = []
         self.ids: set[str] = set()
 
     def warn(self, kind: WarningType, about: str, message: str, span: Span) -> None:
         target = f"{self.block_id}:{about}" if about else self.block_id
-        self.warnings.append(Warning(kind, target, message, span))
+        self.warnings.append(BmlWarning(kind, target, message, span))
 
     def block(self, root: Element) -> Block:
         composition = (root.get("composition") or "MERGE").strip().upper()

@@ -40,7 +40,7 @@ from ..score.model import (
     Vec3,
     WithParent,
 )
-from .model import GESTURE_SYNCS, Behaviour, Block, Warning
+from .model import GESTURE_SYNCS, Behaviour, Block, BmlWarning
 from .phases import GesturePhases, Models, SyncEvent, chains_of, measured, phases_of
 from .schedule import Gap, Schedule, Shape, Timed, solve
 from .speech import SpokenSpeech, Timing, speak
@@ -86,7 +86,7 @@ class Realized:
     events: dict[str, dict[str, SyncEvent | None]]
     kinds: dict[str, str]
     speeches: list[PlacedSpeech] = field(default_factory=list)
-    warnings: list[Warning] = field(default_factory=list)
+    warnings: list[BmlWarning] = field(default_factory=list)
     speech_timing: Timing | None = None
     #: every behaviour's times, those kept only for their timing included
     scheduled: dict[str, dict[str, float]] = field(default_factory=dict)
@@ -171,7 +171,7 @@ class Realizer:
             shape: Shape = PLACEHOLDER
             if b.kind in ("gesture", "pointing") and len(gestures) >= MAX_GESTURES:
                 message = f"a block performs {MAX_GESTURES} gestures at most: not performed"
-                warnings.append(Warning("CANNOT_REALIZE", f"{block.id}:{b.id}", message, b.span))
+                warnings.append(BmlWarning("CANNOT_REALIZE", f"{block.id}:{b.id}", message, b.span))
             elif b.kind in ("gesture", "pointing"):
                 gesture = self._gesture(block.id, b, warnings)
                 if gesture is not None:
@@ -205,13 +205,13 @@ class Realizer:
 
     def _timing(
         self, block: Block, timed: list[Timed], gestures: dict[str, _Gesture]
-    ) -> tuple[Schedule, dict[str, bool], list[Warning]]:
+    ) -> tuple[Schedule, dict[str, bool], list[BmlWarning]]:
         """The block's schedule, whether each gesture retracts, and the arms' warnings.
         Solved from the gestures performed alone; again with each preparation from where
         the arm's previous gesture leaves the hand; and once more from rest for those whose
         previous gesture has time to retract after all."""
         schedule = solve(block.id, timed, block.constraints)
-        turns: list[Warning] = []
+        turns: list[BmlWarning] = []
         retracting = _arm_turns(block.id, gestures, schedule, turns)
         following = _following(gestures, schedule)
         for _ in range(2):  # a third pass would only repeat the second
@@ -238,7 +238,7 @@ class Realizer:
 
     # ---- one gesture ----------------------------------------------------------------
 
-    def _gesture(self, block_id: str, b: Behaviour, warnings: list[Warning]) -> _Gesture | None:
+    def _gesture(self, block_id: str, b: Behaviour, warnings: list[BmlWarning]) -> _Gesture | None:
         about = f"{block_id}:{b.id}"
         if b.kind == "pointing":
             loaded, name = self._pointing(b, about, warnings)
@@ -249,7 +249,7 @@ class Realizer:
             if found is None:
                 what = f"lexeme {b.lexeme!r}" if b.lexeme else "a gesture without a lexeme"
                 warnings.append(
-                    Warning(
+                    BmlWarning(
                         "CANNOT_REALIZE",
                         about,
                         f"{what} is not in the lexicon: not performed",
@@ -276,7 +276,7 @@ class Realizer:
             if compiled.score is None:
                 first = next((d for d in compiled.diagnostics if d.is_error), None)
                 why = first.message if first is not None else "it does not compile"
-                warnings.append(Warning("CANNOT_REALIZE", about, f"{name!r}: {why}", b.span))
+                warnings.append(BmlWarning("CANNOT_REALIZE", about, f"{name!r}: {why}", b.span))
                 return None
             prefix = f"{about}/" if i == 0 else f"{about}/{side}/"
             score = _prefixed(compiled.score, prefix)
@@ -406,12 +406,12 @@ class Realizer:
         return self._mirror
 
     def _pointing(
-        self, b: Behaviour, about: str, warnings: list[Warning]
+        self, b: Behaviour, about: str, warnings: list[BmlWarning]
     ) -> tuple[Loaded | None, str]:
         place = "point(forward, distal)" if b.target in self.scene else _pointing_place(b.target)
         if place is None:
             warnings.append(
-                Warning(
+                BmlWarning(
                     "NO_SUCH_TARGET",
                     about,
                     f"pointing target {b.target!r} is neither a target placed in the scene, "
@@ -430,7 +430,7 @@ class Realizer:
         loaded = load_texts([SourceText(f"<{about}>", text)])
         if not loaded.ok:
             warnings.append(
-                Warning(
+                BmlWarning(
                     "NO_SUCH_TARGET",
                     about,
                     f"pointing target {b.target!r}: {loaded.errors[0].message}",
@@ -638,7 +638,7 @@ def _following(gestures: dict[str, _Gesture], schedule: Schedule) -> dict[str, s
 
 
 def _arm_turns(
-    block_id: str, gestures: dict[str, _Gesture], schedule: Schedule, warnings: list[Warning]
+    block_id: str, gestures: dict[str, _Gesture], schedule: Schedule, warnings: list[BmlWarning]
 ) -> dict[str, bool]:
     """Gestures on one arm one after the other: one that starts before the previous has
     relaxed is moved to start then (IMPOSSIBLE_TO_SCHEDULE); the previous one retracts
@@ -655,7 +655,7 @@ def _arm_turns(
             if times["start"] < prev["relax"] - TICK:
                 by = prev["relax"] - times["start"]
                 warnings.append(
-                    Warning(
+                    BmlWarning(
                         "IMPOSSIBLE_TO_SCHEDULE",
                         f"{block_id}:{bid}",
                         f"the {side} arm is busy with {before!r} until "

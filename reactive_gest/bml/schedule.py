@@ -24,7 +24,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from itertools import pairwise
 
-from .model import Constraint, SyncRef, Warning
+from .model import BmlWarning, Constraint, SyncRef
 
 #: Which of a behaviour's required times wins when they cannot all be met.
 PRIORITY = ("stroke", "strokeStart", "strokeEnd", "ready", "relax", "start", "end")
@@ -80,7 +80,7 @@ class Schedule:
     """Each behaviour's sync point times, and the warnings on the way."""
 
     times: dict[str, dict[str, float]] = field(default_factory=dict)
-    warnings: list[Warning] = field(default_factory=list)
+    warnings: list[BmlWarning] = field(default_factory=list)
     #: the behaviours whose times the block's clock fixes (not moved as a group)
     anchored: set[str] = field(default_factory=set)
 
@@ -429,4 +429,4 @@ def _time(
 
 def _warn(out: Schedule, kind: str, block_id: str, about: str, message: str) -> None:
     target = f"{block_id}:{about}" if about else block_id
-    out.warnings.append(Warning(kind, target, message))  # type: ignore[arg-type]
+    out.warnings.append(BmlWarning(kind, target, message))  # type: ignore[arg-type]

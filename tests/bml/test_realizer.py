@@ -292,3 +292,13 @@ def test_any_block_is_realized_into_a_valid_score_in_its_own_order(xml: str) -> 
         values = list(times.values())
         assert values == sorted(values)  # each behaviour's sync points in their order
         assert min(values) >= -1e-9
+
+
+def test_a_block_dropped_before_it_started_ends_with_its_block_progress() -> None:
+    wave = f'<bml {BML} id="a"><gesture id="g" lexeme="WAVE"/></bml>'
+    queued = f'<bml {BML} id="b" composition="APPEND"><gesture id="g" lexeme="BEAT"/></bml>'
+    cut = f'<bml {BML} id="c" composition="REPLACE"><gesture id="g" lexeme="ME"/></bml>'
+    done = perform((0.0, wave), (0.2, queued), (0.6, cut))
+    ids = [a["id"] for t, a, _ in messages(done.feedback) if t == "blockProgress"]
+    assert "b:end" in ids and "b:start" not in ids
+    assert ids.index("a:start") < ids.index("a:end") <= ids.index("c:start") < ids.index("c:end")
