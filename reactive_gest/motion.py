@@ -180,8 +180,14 @@ def write_motion(path: Path | str, m: Motion) -> None:
         "height": np.array(m.height, dtype=np.float64),
         "dominant": np.array(m.dominant),
     }
-    with open(path, "wb") as f:
-        np.savez_compressed(f, **arrays)  # type: ignore[arg-type]
+    # written entry by entry with a fixed date, so that one motion always gives the same
+    # bytes (numpy's savez stamps each entry with the time it was written)
+    with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as z:
+        for name, array in arrays.items():
+            entry = zipfile.ZipInfo(f"{name}.npy", date_time=(1980, 1, 1, 0, 0, 0))
+            entry.compress_type = zipfile.ZIP_DEFLATED
+            with z.open(entry, "w", force_zip64=True) as f:
+                np.lib.format.write_array(f, np.asanyarray(array), allow_pickle=False)
 
 
 def _str_array(names: tuple[str, ...]) -> NDArray[np.str_]:
