@@ -12,9 +12,9 @@ from collections.abc import Sequence
 #: `run`. Only the one named on the command line is imported: `check` need not load
 #: the avatar, ZeroMQ and the service to read a file.
 COMMANDS = (
-    "check", "fmt", "parse", "import", "score", "compile", "estimate", "simulate", "render", "plot",
-    "export", "serve", "send", "play", "view", "broker", "run", "keys", "avatar", "space",
-    "laws", "verify",
+    "check", "fmt", "parse", "import", "score", "compile", "estimate", "simulate", "render",
+    "batch", "plot", "export", "serve", "send", "play", "view", "broker", "run", "keys",
+    "avatar", "space", "laws", "verify",
 )  # fmt: skip
 
 

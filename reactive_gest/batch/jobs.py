@@ -1,0 +1,175 @@
+"""What a batch does: every description of its sources, times every variation of the grid,
+one job each; where each job's files go, and the hash that says whether it must run again.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import itertools
+import re
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..qsl.loading import Loaded
+
+#: The keys a grid may vary, and the values each takes (checked before any job runs).
+KEYS = ("height", "dominant", "camera")
+CAMERAS = ("front", "three-quarter", "side", "top")
+RENDERS = ("mp4", "gif", "png")
+#: More jobs than this in one batch are refused before anything runs.
+MAX_JOBS = 1_000_000
+
+
+class PlanError(ValueError):
+    """The batch's arguments cannot make jobs; the message says why."""
+
+
+@dataclass(frozen=True)
+class Options:
+    """What every job of a batch shares: its sources and how each job is performed."""
+
+    sources: tuple[str, ...]
+    lexicons: tuple[str, ...]
+    out: str
+    render: str | None = None
+    size: tuple[int, int] = (640, 480)
+    fps: float = 25.0
+    verify: bool = False
+    rate: float = 100.0
+
+
+@dataclass(frozen=True)
+class Job:
+    """One description under one variation; its outputs (relative to the batch's folder)
+    and the hash of everything its bytes depend on."""
+
+    index: int
+    description: str
+    variation: tuple[tuple[str, str], ...]
+    options: Options
+    motion: str
+    video: str
+    hash: str
+
+    def value(self, key: str, default: str) -> str:
+        return dict(self.variation).get(key, default)
+
+
+def parse_grid(items: Sequence[str]) -> dict[str, list[str]]:
+    """``height=1.6,1.75 dominant=right,left`` to the values of each key, checked."""
+    grid: dict[str, list[str]] = {}
+    for item in items:
+        key, sep, values = item.partition("=")
+        key = key.strip()
+        if not sep or not values.strip():
+            raise PlanError(f"--vary {item!r}: give KEY=V1,V2,... ({', '.join(KEYS)})")
+        if key == "tempo":
+            raise PlanError("--vary tempo: the motion model has no global speed factor yet")
+        if key not in KEYS:
+            raise PlanError(f"--vary {key!r}: the keys are {', '.join(KEYS)}")
+        if key in grid:
+            raise PlanError(f"--vary {key!r} is given twice")
+        grid[key] = [_checked(key, v.strip()) for v in values.split(",")]
+    return grid
+
+
+def _checked(key: str, value: str) -> str:
+    if key == "height":
+        try:
+            metres = float(value)
+        except ValueError:
+            raise PlanError(f"--vary height: {value!r} is not a number of metres") from None
+        if not 1.0 <= metres <= 2.5:
+            raise PlanError(f"--vary height: {value} is outside 1.0 to 2.5 m")
+        return f"{metres:g}"
+    if key == "dominant" and value not in ("right", "left"):
+        raise PlanError(f"--vary dominant: {value!r} is not right or left")
+    if key == "camera" and value not in CAMERAS:
+        raise PlanError(f"--vary camera: {value!r} is not one of {', '.join(CAMERAS)}")
+    return value
+
+
+def descriptions(loaded: Loaded, sources: Sequence[str], play: Sequence[str]) -> list[str]:
+    """The ids the jobs perform: those named (each must exist), else every top-level
+    description of the sources, in their order."""
+    if play:
+        missing = [p for p in play if loaded.lexicon.get(p) is None]
+        if missing:
+            raise PlanError(f"--play {missing[0]!r}: no such description in the sources")
+        return list(dict.fromkeys(play))
+    wanted = {str(Path(s)) for s in sources}
+    out = []
+    for name, doc in loaded.documents.items():
+        if _under(name, wanted):
+            out += [d.id for d in doc.descriptions if d.id is not None]
+    return list(dict.fromkeys(out))
+
+
+def _under(name: str, sources: set[str]) -> bool:
+    path = Path(name)
+    return str(path) in sources or any(str(p) in sources for p in path.parents)
+
+
+def plan(
+    loaded: Loaded, options: Options, play: Sequence[str], grid: dict[str, list[str]]
+) -> list[Job]:
+    """Every job of the batch, numbered in order (descriptions, then the grid)."""
+    ids = descriptions(loaded, options.sources, play)
+    keys = list(grid)
+    combos = list(itertools.product(*(grid[k] for k in keys))) or [()]
+    if len(ids) * len(combos) > MAX_JOBS:
+        raise PlanError(f"{len(ids) * len(combos)} jobs: a batch holds {MAX_JOBS} at most")
+    if options.render is None and "camera" in grid:
+        raise PlanError("--vary camera needs --render")
+    digest = _sources_digest(loaded)
+    jobs: list[Job] = []
+    for description in ids:
+        folder = safe_name(description)
+        for combo in combos:
+            variation = tuple(zip(keys, combo, strict=True))
+            stem = "_".join(f"{k}-{v}" for k, v in variation) or "default"
+            motion = f"{folder}/{stem}.npz"
+            video = f"{folder}/{stem}.{options.render}" if options.render else ""
+            key = repr((digest, description, variation, _job_options(options), _version()))
+            jobs.append(
+                Job(
+                    len(jobs),
+                    description,
+                    variation,
+                    options,
+                    motion,
+                    video,
+                    hashlib.sha256(key.encode()).hexdigest()[:32],
+                )
+            )
+    return jobs
+
+
+def safe_name(description: str) -> str:
+    """A folder name for a description id (ids may hold spaces, slashes, anything): the
+    id where it is safe, else a cleaned one with a short hash so that two never meet."""
+    clean = re.sub(r"[^A-Za-z0-9._-]+", "_", description).strip("._") or "description"
+    if clean == description:
+        return clean
+    return f"{clean[:80]}-{hashlib.sha256(description.encode()).hexdigest()[:8]}"
+
+
+def _sources_digest(loaded: Loaded) -> str:
+    h = hashlib.sha256()
+    for name in sorted(loaded.texts):
+        h.update(name.encode() + b"\0" + loaded.texts[name].encode() + b"\0")
+    return h.hexdigest()
+
+
+def _job_options(options: Options) -> tuple[object, ...]:
+    return (options.render, options.size, options.fps, options.verify, options.rate)
+
+
+def _version() -> str:
+    from importlib import metadata
+
+    try:
+        return metadata.version("reactive-gest")
+    except metadata.PackageNotFoundError:
+        return "unknown"

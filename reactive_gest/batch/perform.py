@@ -1,0 +1,145 @@
+"""One job, where it runs (a process of the local pool, a Ray worker): its description
+compiled, performed on the virtual clock, written (and rendered, and verified) into the
+batch's folder. What every job of a worker shares (the lexicon, the avatars and the
+compiler's models) is built once per worker and kept.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import os
+import time
+from dataclasses import dataclass
+from functools import cache
+from pathlib import Path
+
+from ..avatar import Avatar, load_avatar
+from ..compiler.pipeline import prepare_loaded
+from ..qsl.loading import Loaded, load_files
+from .jobs import Job
+
+
+@dataclass(frozen=True)
+class Row:
+    """A job's line of the manifest."""
+
+    job: int
+    description: str
+    variation: tuple[tuple[str, str], ...]
+    motion: str
+    video: str
+    duration_s: float
+    frames: int
+    warnings: int
+    verify: str
+    wall_s: float
+    status: str
+    error: str
+    hash: str
+
+
+@cache
+def _lexicon(sources: tuple[str, ...], lexicons: tuple[str, ...]) -> Loaded:
+    return load_files(list(sources), list(lexicons))
+
+
+@cache
+def _avatar(height: float, dominant: str) -> Avatar:
+    return load_avatar(height, dominant)  # type: ignore[arg-type]
+
+
+def perform_job(job: Job) -> Row:
+    """Run one job; a failure is its row (status ``failed``, the error), never raised."""
+    start = time.perf_counter()
+    try:
+        return _perform(job, start)
+    except Exception as exc:  # one job's failure must not stop the batch
+        return _row(job, start, status="failed", error=f"{type(exc).__name__}: {exc}")
+
+
+def _perform(job: Job, start: float) -> Row:
+    from ..modules.assembly import simulate
+    from ..motion import write_motion
+
+    o = job.options
+    loaded = _lexicon(o.sources, o.lexicons)
+    if not loaded.ok:
+        return _row(job, start, status="failed", error=loaded.errors[0].message)
+    avatar = _avatar(float(job.value("height", "1.75")), job.value("dominant", "right"))
+    prepared = prepare_loaded(loaded, [], job.description, avatar)
+    if prepared.score is None or prepared.errors:
+        error = prepared.errors[0].message if prepared.errors else "it does not compile"
+        return _row(job, start, status="failed", error=error)
+    warnings = sum(not d.is_error for d in prepared.diagnostics)
+    motion = asyncio.run(simulate(prepared.score, avatar, o.rate))
+    out = Path(o.out)
+    target = out / job.motion
+    target.parent.mkdir(parents=True, exist_ok=True)
+    _atomic(target, lambda p: write_motion(p, motion))
+    if o.render is not None:
+        from ..visualizer.frames import FrameOptions
+        from ..visualizer.render import render_motion
+
+        width, height = o.size
+        frames = FrameOptions(width, height, job.value("camera", "front"))
+        suffix = "." + o.render
+        _atomic(out / job.video, lambda p: render_motion(motion, p, frames, o.fps), suffix)
+    verdict = _verify(prepared, motion, avatar, loaded) if o.verify else ""
+    return _row(
+        job,
+        start,
+        duration_s=round(float(motion.t[-1] - motion.t[0]), 3) if len(motion.t) else 0.0,
+        frames=len(motion.t),
+        warnings=warnings,
+        verify=verdict,
+        status="ok",
+    )
+
+
+def _verify(prepared: object, motion: object, avatar: Avatar, loaded: Loaded) -> str:
+    from ..verify.performance import Performance, items_by_place
+    from ..verify.run import checks_of
+
+    score = prepared.score  # type: ignore[attr-defined]
+    far = {
+        f"{d.span.source}:{d.span.start.line}:{d.span.start.column}"
+        for d in prepared.diagnostics  # type: ignore[attr-defined]
+        if "out of reach" in d.message
+    }
+    items = items_by_place(tuple(loaded.documents.values()))
+    checks = checks_of(Performance(motion, score, items), avatar, far)  # type: ignore[arg-type]
+    failed = sum(not c.ok for c in checks)
+    return f"{len(checks) - failed}/{len(checks)} passed"
+
+
+def _atomic(path: Path, write: object, suffix: str = "") -> None:
+    """Write through a temporary name beside ``path``: an interrupted job leaves no half
+    file where a finished one would be."""
+    tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp{suffix or path.suffix}")
+    try:
+        write(tmp)  # type: ignore[operator]
+        tmp.replace(path)
+    finally:
+        tmp.unlink(missing_ok=True)
+
+
+def _row(job: Job, start: float, **fields: object) -> Row:
+    values: dict[str, object] = {
+        "duration_s": 0.0,
+        "frames": 0,
+        "warnings": 0,
+        "verify": "",
+        "error": "",
+    }
+    values.update(fields)
+    ok = values["status"] == "ok"
+    return Row(
+        job=job.index,
+        description=job.description,
+        variation=job.variation,
+        motion=job.motion if ok else "",
+        video=job.video if ok else "",
+        wall_s=round(time.perf_counter() - start, 3),
+        hash=job.hash,
+        **values,  # type: ignore[arg-type]
+    )

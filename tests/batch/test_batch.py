@@ -1,0 +1,153 @@
+"""`reactive-gest batch` as a user runs it: jobs, manifest, resume, failures, executors."""
+
+from __future__ import annotations
+
+import csv
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pyarrow.parquet as pq
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+THANKS = ROOT / "examples" / "thanks.qsl"
+
+
+def batch(cwd: Path, *args: str, timeout: float = 300) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-m", "reactive_gest", "batch", *args],
+        cwd=cwd,
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+    )
+
+
+def rows(folder: Path) -> list[dict[str, str]]:
+    with open(folder / "manifest.csv", newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def test_a_grid_of_jobs_with_its_manifest_and_a_resume_that_skips_what_is_done(
+    tmp_path: Path,
+) -> None:
+    out = tmp_path / "out"
+    args = [
+        str(THANKS),
+        "-o",
+        str(out),
+        "--play",
+        "You",
+        "--play",
+        "Me",
+        "--vary",
+        "height=1.6,1.9",
+        "dominant=right,left",
+        "--workers",
+        "2",
+    ]
+    done = batch(tmp_path, *args)
+    assert done.returncode == 0, done.stderr
+    table = pq.read_table(out / "manifest.parquet")
+    assert table.column_names == [
+        "job",
+        "description",
+        "height",
+        "dominant",
+        "motion",
+        "video",
+        "duration_s",
+        "frames",
+        "warnings",
+        "verify",
+        "wall_s",
+        "status",
+        "error",
+        "hash",
+    ]
+    assert str(table.schema.field("height").type) == "double"
+    found = rows(out)
+    assert len(found) == 8 and {r["status"] for r in found} == {"ok"}
+    assert {(r["description"], r["height"], r["dominant"]) for r in found} == {
+        (d, h, s) for d in ("You", "Me") for h in ("1.6", "1.9") for s in ("right", "left")
+    }
+    assert (out / "You" / "height-1.6_dominant-left.npz").is_file()
+    again = batch(tmp_path, *args)
+    assert again.returncode == 0
+    assert {r["status"] for r in rows(out)} == {"skipped"}
+    changed = tmp_path / "thanks.qsl"
+    changed.write_text(THANKS.read_text().replace("point(forward, distal)", "point(forward)"))
+    moved = batch(tmp_path, *[str(changed) if a == str(THANKS) else a for a in args])
+    assert {r["status"] for r in rows(out)} == {"ok"}, moved.stderr  # the inputs changed
+
+
+def test_a_failing_job_is_recorded_and_the_others_go_on(tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    (out / "Me" / "default.npz").mkdir(parents=True)  # where Me's motion would be written
+    done = batch(tmp_path, str(THANKS), "-o", str(out), "--play", "You", "--play", "Me")
+    assert done.returncode == 1
+    by = {r["description"]: r for r in rows(out)}
+    assert by["You"]["status"] == "ok" and by["Me"]["status"] == "failed"
+    assert by["Me"]["error"] and "Traceback" not in done.stderr
+
+
+def test_the_same_job_gives_the_same_bytes_in_the_pool_and_on_ray(tmp_path: Path) -> None:
+    common = [str(THANKS), "--play", "You", "--play", "Thank you", "--vary", "height=1.7,1.8"]
+    pool = batch(tmp_path, *common, "-o", "pool", "--workers", "2")
+    ray = batch(tmp_path, *common, "-o", "ray", "--ray")
+    assert pool.returncode == 0 and ray.returncode == 0, ray.stderr
+    files = sorted(p.relative_to(tmp_path / "pool") for p in (tmp_path / "pool").rglob("*.npz"))
+    assert len(files) == 4
+    for f in files:
+        assert (tmp_path / "pool" / f).read_bytes() == (tmp_path / "ray" / f).read_bytes()
+
+
+def test_an_interrupted_batch_leaves_a_consistent_manifest_and_resumes(tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    args = [
+        sys.executable,
+        "-m",
+        "reactive_gest",
+        "batch",
+        str(THANKS),
+        "-o",
+        str(out),
+        "--vary",
+        "height=1.5,1.6,1.7,1.8,1.9",
+        "--workers",
+        "1",
+    ]
+    proc = subprocess.Popen(args, cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and not (out / "manifest.csv").is_file():
+        time.sleep(0.1)
+    proc.send_signal(signal.SIGINT)
+    proc.communicate(timeout=60)
+    first = rows(out)
+    assert 0 < len(first) < 25
+    for r in first:
+        assert r["status"] == "ok" and (out / r["motion"]).is_file()
+    assert not list(out.rglob(".*.tmp*"))  # no half-written file left
+    done = batch(tmp_path, *args[4:])
+    assert done.returncode == 0
+    final = rows(out)
+    assert len(final) == 25
+    assert sum(r["status"] == "skipped" for r in final) == len(first)
+
+
+@pytest.mark.parametrize(
+    ("args", "says"),
+    [
+        (["--vary", "tempo=0.8,1"], "no global speed factor"),
+        (["--vary", "camera=front"], "needs --render"),
+        (["--vary", "colour=red"], "the keys are"),
+        (["--vary", "height=3"], "outside 1.0 to 2.5"),
+        (["--play", "Nobody"], "no such description"),
+    ],
+)
+def test_bad_arguments_are_one_line_errors(tmp_path: Path, args: list[str], says: str) -> None:
+    done = batch(tmp_path, str(THANKS), "-o", "out", *args)
+    assert done.returncode == 2 and says in done.stderr and "Traceback" not in done.stderr
