@@ -53,7 +53,9 @@ def _damped_solve(a: Array, rhs: Array, damping: float, singular: float, thresho
     `threshold` (the manipulability-aware damping of `limits.solve_damped3`)."""
     mu2 = damping**2
     if singular > 0.0:
-        lack = 1.0 - math.sqrt(max(float(np.linalg.det(a)), 0.0)) / threshold
+        with np.errstate(all="ignore"):  # LAPACK's LU of a matrix of tiny entries
+            det = float(np.linalg.det(a))
+        lack = 1.0 - math.sqrt(max(det, 0.0)) / threshold
         if lack > 0.0:
             mu2 += singular**2 * lack**2
     out: Array = np.linalg.solve(a + mu2 * np.eye(3), rhs)
