@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 from ..avatar import Avatar
 from ..compiler.rest import rest_tracks
+from ..control.avatar_sms import AvatarParams
 from ..motion import Motion
 from ..protocols import topics
 from ..protocols.messages import Play
@@ -54,13 +55,15 @@ class EmbeddedModules:
         return [self.pose, self.rtc, *self.sms, self.recorder]
 
 
-def embedded_modules(avatar: Avatar, *, block: int = 1) -> EmbeddedModules:
-    """The modules; ``block`` ticks per state and pose message under the virtual clock."""
+def embedded_modules(avatar: Avatar, *, block: int = 1, tempo: float = 1.0) -> EmbeddedModules:
+    """The modules; ``block`` ticks per state and pose message under the virtual clock;
+    the loops at ``tempo`` (`AvatarParams.at_tempo`)."""
+    p = AvatarParams().at_tempo(tempo)
     sms: list[Module] = [
-        ArmModule(avatar, "left", block=block),
-        ArmModule(avatar, "right", block=block),
+        ArmModule(avatar, "left", p, block=block),
+        ArmModule(avatar, "right", p, block=block),
     ]
-    sms += [HandModule(avatar, "left", block=block), HandModule(avatar, "right", block=block)]
+    sms += [HandModule(avatar, "left", p, block=block), HandModule(avatar, "right", p, block=block)]
     return EmbeddedModules(
         RtcModule(rest_tracks(avatar)),
         RecorderModule(avatar),
@@ -87,13 +90,15 @@ async def simulate(
     *,
     fast_path: bool = True,
     block: int = SIMULATE_BLOCK,
+    tempo: float = 1.0,
 ) -> Motion:
     """Perform `score` through the full runtime under the virtual clock; the motion.
 
     ``fast_path=False`` runs the general barrier protocol, ``block`` sets the ticks per
-    state and pose message: neither changes the motion, only how fast it comes."""
+    state and pose message: neither changes the motion, only how fast it comes. ``tempo``
+    is the motion model's global speed factor."""
     return await simulate_orders(
-        [Order(0.0, score)], avatar, rate, fast_path=fast_path, block=block
+        [Order(0.0, score)], avatar, rate, fast_path=fast_path, block=block, tempo=tempo
     )
 
 
@@ -104,11 +109,12 @@ async def simulate_orders(
     *,
     fast_path: bool = True,
     block: int = SIMULATE_BLOCK,
+    tempo: float = 1.0,
 ) -> Motion:
     """Perform Scores given to the RTC at their times, through the full runtime under the
     virtual clock, until the avatar is back at rest; the motion (its Score: the one
     performed, or all of them under one root when there are several)."""
-    mods = embedded_modules(avatar, block=block)
+    mods = embedded_modules(avatar, block=block, tempo=tempo)
     ordered = sorted(orders, key=lambda o: o.t)
     for order in ordered:
         if order.t <= 0:

@@ -11,10 +11,11 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..control.params import MAX_TEMPO, MIN_TEMPO
 from ..qsl.loading import Loaded
 
 #: The keys a grid may vary, and the values each takes (checked before any job runs).
-KEYS = ("height", "dominant", "camera")
+KEYS = ("height", "dominant", "tempo", "camera")
 CAMERAS = ("front", "three-quarter", "side", "top")
 RENDERS = ("mp4", "gif", "png")
 #: More jobs than this in one batch are refused before anything runs.
@@ -64,8 +65,6 @@ def parse_grid(items: Sequence[str]) -> dict[str, list[str]]:
         key = key.strip()
         if not sep or not values.strip():
             raise PlanError(f"--vary {item!r}: give KEY=V1,V2,... ({', '.join(KEYS)})")
-        if key == "tempo":
-            raise PlanError("--vary tempo: the motion model has no global speed factor yet")
         if key not in KEYS:
             raise PlanError(f"--vary {key!r}: the keys are {', '.join(KEYS)}")
         if key in grid:
@@ -83,6 +82,14 @@ def _checked(key: str, value: str) -> str:
         if not 1.0 <= metres <= 2.5:
             raise PlanError(f"--vary height: {value} is outside 1.0 to 2.5 m")
         return f"{metres:g}"
+    if key == "tempo":
+        try:
+            factor = float(value)
+        except ValueError:
+            raise PlanError(f"--vary tempo: {value!r} is not a number") from None
+        if not MIN_TEMPO <= factor <= MAX_TEMPO:
+            raise PlanError(f"--vary tempo: {value} is outside {MIN_TEMPO:g} to {MAX_TEMPO:g}")
+        return f"{factor:g}"
     if key == "dominant" and value not in ("right", "left"):
         raise PlanError(f"--vary dominant: {value!r} is not right or left")
     if key == "camera" and value not in CAMERAS:

@@ -40,7 +40,7 @@ def records(rows: Iterable[Row], keys: Sequence[str]) -> list[dict[str, object]]
         record: dict[str, object] = {"job": row.job, "description": row.description}
         for key in keys:
             value = varied.get(key, "")
-            record[key] = float(value) if key == "height" and value else value
+            record[key] = float(value) if key in ("height", "tempo") and value else value
         for name in TAIL:
             record[name] = getattr(row, name)
         out.append(record)
@@ -57,6 +57,7 @@ def write(folder: Path, rows: Iterable[Row], keys: Sequence[str]) -> None:
     types = {
         "job": pa.int64(),
         "height": pa.float64(),
+        "tempo": pa.float64(),
         "duration_s": pa.float64(),
         "frames": pa.int64(),
         "warnings": pa.int64(),

@@ -66,12 +66,13 @@ def _perform(job: Job, start: float) -> Row:
     if not loaded.ok:
         return _row(job, start, status="failed", error=loaded.errors[0].message)
     avatar = _avatar(float(job.value("height", "1.75")), job.value("dominant", "right"))
-    prepared = prepare_loaded(loaded, [], job.description, avatar)
+    tempo = float(job.value("tempo", "1"))
+    prepared = prepare_loaded(loaded, [], job.description, avatar, tempo)
     if prepared.score is None or prepared.errors:
         error = prepared.errors[0].message if prepared.errors else "it does not compile"
         return _row(job, start, status="failed", error=error)
     warnings = sum(not d.is_error for d in prepared.diagnostics)
-    motion = asyncio.run(simulate(prepared.score, avatar, o.rate))
+    motion = asyncio.run(simulate(prepared.score, avatar, o.rate, tempo=tempo))
     out = Path(o.out)
     target = out / job.motion
     target.parent.mkdir(parents=True, exist_ok=True)

@@ -107,6 +107,13 @@ def run(args: argparse.Namespace) -> int:
     )
     failed = 0
     written = 0.0
+
+    def save() -> None:
+        try:
+            manifest.write(out, rows.values(), keys)
+        except OSError as exc:
+            raise SystemExit(f"error: cannot write the manifest in {out}: {exc}") from None
+
     from tqdm import tqdm
 
     bar = tqdm(total=len(todo), unit="job", file=sys.stderr, disable=None)
@@ -117,14 +124,14 @@ def run(args: argparse.Namespace) -> int:
             bar.set_postfix(failed=failed, skipped=len(jobs) - len(todo))
             bar.update(1)
             if time.monotonic() - written > 1.0:
-                manifest.write(out, rows.values(), keys)
+                save()
                 written = time.monotonic()
     except KeyboardInterrupt:
         print("interrupted: the manifest holds the jobs that finished", file=sys.stderr)
         return 130
     finally:
         bar.close()
-        manifest.write(out, rows.values(), keys)
+        save()
     done = sum(r.status == "ok" for r in rows.values())
     print(
         f"{len(jobs)} jobs: {done} performed, {len(jobs) - len(todo)} skipped (unchanged), "

@@ -43,11 +43,11 @@ class Prepared:
 
 
 @cache
-def planning_models(avatar: Avatar) -> Models:
-    """The compiler's models of one avatar, kept for every compile against it: their
-    caches (the sign space's places, the arm's plans, the hands kept out of the body)
-    then serve a service's every perform, not only one."""
-    return Models(AvatarGeometry(avatar), SmsTiming(avatar))
+def planning_models(avatar: Avatar, tempo: float = 1.0) -> Models:
+    """The compiler's models of one avatar (at a tempo of the motion model), kept for
+    every compile against it: their caches (the sign space's places, the arm's plans, the
+    hands kept out of the body) then serve a service's every perform, not only one."""
+    return Models(AvatarGeometry(avatar), SmsTiming(avatar, tempo=tempo))
 
 
 def prepare(
@@ -85,10 +85,13 @@ def prepare_text(
     return prepare_loaded(load_texts(sources), files, play, avatar)
 
 
-def prepare_loaded(loaded: Loaded, files: list[str], play: str | None, avatar: Avatar) -> Prepared:
+def prepare_loaded(
+    loaded: Loaded, files: list[str], play: str | None, avatar: Avatar, tempo: float = 1.0
+) -> Prepared:
     """The checked Score of an already loaded lexicon: what ``files`` perform, or ``play``
-    (only that description is compiled)."""
-    compiled = compile_loaded(loaded, files, play, planning_models(avatar), avatar.dominant)
+    (only that description is compiled), timed at ``tempo``."""
+    models = planning_models(avatar, tempo)
+    compiled = compile_loaded(loaded, files, play, models, avatar.dominant)
     return _checked(Prepared(compiled.score, avatar, compiled.diagnostics, dict(loaded.texts)))
 
 

@@ -26,8 +26,9 @@ class SmsTiming:
     """Durations as `reactive_gest.control.timing` measured them on the SMS, a discrete
     arm movement lengthened as the arm loop plans it for the avatar's arms."""
 
-    def __init__(self, avatar: Avatar, params: ArmParams | None = None) -> None:
-        p = params or ArmParams()
+    def __init__(self, avatar: Avatar, params: ArmParams | None = None, tempo: float = 1.0) -> None:
+        p = (params or ArmParams()).at_tempo(tempo)
+        self.tempo = tempo
         self._avatar = avatar
         self._reference = list(WristParams().reference_posture)
         self._arms = {side: ArmSms(avatar.arm(side), p) for side in ("left", "right")}
@@ -46,7 +47,7 @@ class SmsTiming:
             lengthening = max(planned / self._bell.time_scale(distance, accuracy), 1.0)
             if len(self._planned) < _KEPT:
                 self._planned[key] = lengthening
-        return timing.movement_time(distance, accuracy, lengthening)
+        return timing.movement_time(distance, accuracy, lengthening, self.tempo)
 
     def goal_posture(
         self,
@@ -97,10 +98,10 @@ class SmsTiming:
         return list(found)
 
     def via_time(self, distance: float, accuracy: float) -> float:
-        return timing.via_time(distance, accuracy)
+        return timing.via_time(distance, accuracy, self.tempo)
 
     def orientation_time(self, angle: float, accuracy: float) -> float:
-        return timing.orientation_time(angle, accuracy)
+        return timing.orientation_time(angle, accuracy, self.tempo)
 
     def configuration_time(self, max_angle_change: float, accuracy: float) -> float:
-        return timing.configuration_time(max_angle_change, accuracy)
+        return timing.configuration_time(max_angle_change, accuracy, self.tempo)

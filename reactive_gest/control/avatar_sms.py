@@ -12,7 +12,7 @@ Chains are named as in the score: `left-arm`, `right-arm`, `left-wrist`,
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, Literal, Protocol, TypeAlias, TypeVar
 
 import numpy as np
@@ -22,7 +22,7 @@ from .chain import HandChain, Mimic
 from .errors import ControlError
 from .hand import Hands, HandSms
 from .limb import Limb
-from .params import ArmParams, HandParams, WristParams
+from .params import ArmParams, HandParams, WristParams, at_tempo
 from .rotation import DirectionOf
 from .targets import ConfigurationTarget, OrientationTarget, PositionTarget, SmsEvent
 
@@ -79,6 +79,16 @@ class AvatarParams:
     arm: ArmParams = field(default_factory=ArmParams)
     wrist: WristParams = field(default_factory=WristParams)
     hand: HandParams = field(default_factory=HandParams)
+
+    def at_tempo(self, tempo: float) -> AvatarParams:
+        """Every loop `tempo` times as fast in the information it moves: each bell's
+        capacity (bits/s) scaled, so Fitts' slope is divided by `tempo` and the laws
+        hold (docs/motion-model.md, "Tempo")."""
+        return AvatarParams(
+            self.arm.at_tempo(tempo),
+            replace(self.wrist, loop=at_tempo(self.wrist.loop, tempo)),
+            replace(self.hand, loop=at_tempo(self.hand.loop, tempo)),
+        )
 
 
 class AvatarSms:

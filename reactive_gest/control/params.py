@@ -7,7 +7,7 @@ factors: a loop run at 100 Hz or 1 kHz follows the same course.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from .bell import BellParams
 from .errors import ControlError
@@ -43,6 +43,21 @@ class LoopParams:
             raise ControlError(f"loop parameter lead must be in [0, 1) s, got {self.lead}")
 
 
+#: The tempos a performance may take: a global speed factor of the motion model.
+MIN_TEMPO, MAX_TEMPO = 0.25, 4.0
+
+
+def at_tempo(loop: LoopParams, tempo: float) -> LoopParams:
+    """The loop `tempo` times as fast: its bell's capacity and its joints' top speed scaled
+    (Fitts' slope divided by `tempo`; the filter and the bell's shape unchanged)."""
+    if not (math.isfinite(tempo) and MIN_TEMPO <= tempo <= MAX_TEMPO):
+        raise ControlError(f"tempo must be {MIN_TEMPO:g} to {MAX_TEMPO:g}, got {tempo}")
+    if tempo == 1.0:
+        return loop
+    bell = replace(loop.bell, capacity=loop.bell.capacity * tempo)
+    return replace(loop, bell=bell, max_speed=loop.max_speed * tempo)
+
+
 @dataclass(frozen=True)
 class ArmParams:
     """The arm SMS: damping of the Jacobian inverse, posture pull, joint-limit margin.
@@ -65,6 +80,13 @@ class ArmParams:
     posture_gain: float = 3.0
     limit_margin: float = 0.15
     posture: tuple[float, float, float, float] | None = None
+
+    def at_tempo(self, tempo: float) -> ArmParams:
+        """The arm `tempo` times as fast: its loop (`at_tempo`) and the palm's top speed."""
+        if tempo == 1.0:
+            return self
+        loop = at_tempo(self.loop, tempo)
+        return replace(self, loop=loop, max_hand_speed=self.max_hand_speed * tempo)
 
     def __post_init__(self) -> None:
         _positive(

@@ -27,10 +27,11 @@ class FittsFit:
     a: float
     b: float
 
-    def time(self, amount: float, accuracy: float) -> float:
+    def time(self, amount: float, accuracy: float, tempo: float = 1.0) -> float:
+        """At `tempo` (`params.at_tempo`) the slope is b / tempo."""
         if not (amount > accuracy > 0.0):
             return 0.0
-        return self.a + self.b * math.log2(2.0 * amount / accuracy)
+        return self.a + self.b / tempo * math.log2(2.0 * amount / accuracy)
 
 
 #: Pointing with the arm SMS: 48 movements, D 0.1-0.4 m, W 0.5-4 cm, r = 0.999.
@@ -44,28 +45,32 @@ _BELL = BellParams()
 _SEQ = SequenceParams()
 
 
-def movement_time(distance_m: float, accuracy_m: float, lengthening: float = 1.0) -> float:
+def movement_time(
+    distance_m: float, accuracy_m: float, lengthening: float = 1.0, tempo: float = 1.0
+) -> float:
     """Seconds for the arm SMS to bring the palm from rest into a sphere `distance_m` away;
     `lengthening`: how much longer than the bell's time scale for that distance the
     movement was planned (`ArmSms`: a joint-space path longer than the straight line, or
     one whose palm would otherwise exceed its top speed)."""
-    return POINTING.time(distance_m, accuracy_m) * lengthening
+    return POINTING.time(distance_m, accuracy_m, tempo) * lengthening
 
 
-def via_time(distance_m: float, accuracy_m: float) -> float:
+def via_time(distance_m: float, accuracy_m: float, tempo: float = 1.0) -> float:
     """Seconds the SMS schedules for one segment of a coarticulated sequence."""
     if not accuracy_m > 0.0:
         return 0.0
     bits = math.log2(max(2.0 * distance_m / accuracy_m, 1.0))
-    scale = max(_BELL.t0 + bits / _BELL.capacity, _BELL.min_time)
+    scale = max(_BELL.t0 + bits / (_BELL.capacity * tempo), _BELL.min_time)
     return _SEQ.segment_factor * scale
 
 
-def orientation_time(angle_rad: float, accuracy_rad: float) -> float:
+def orientation_time(angle_rad: float, accuracy_rad: float, tempo: float = 1.0) -> float:
     """Seconds for the wrist SMS to turn the hand by `angle_rad` to within `accuracy_rad`."""
-    return ORIENTATION.time(angle_rad, accuracy_rad)
+    return ORIENTATION.time(angle_rad, accuracy_rad, tempo)
 
 
-def configuration_time(max_angle_change_rad: float, accuracy_rad: float) -> float:
+def configuration_time(
+    max_angle_change_rad: float, accuracy_rad: float, tempo: float = 1.0
+) -> float:
     """Seconds for the finger SMS to change a hand shape whose largest joint change is given."""
-    return CONFIGURATION.time(max_angle_change_rad, accuracy_rad)
+    return CONFIGURATION.time(max_angle_change_rad, accuracy_rad, tempo)

@@ -95,14 +95,30 @@ def test_a_failing_job_is_recorded_and_the_others_go_on(tmp_path: Path) -> None:
 
 
 def test_the_same_job_gives_the_same_bytes_in_the_pool_and_on_ray(tmp_path: Path) -> None:
-    common = [str(THANKS), "--play", "You", "--play", "Thank you", "--vary", "height=1.7,1.8"]
+    common = [
+        str(THANKS),
+        "--play",
+        "You",
+        "--play",
+        "Thank you",
+        "--vary",
+        "height=1.7,1.8",
+        "tempo=0.8,1.25",
+    ]
     pool = batch(tmp_path, *common, "-o", "pool", "--workers", "2")
     ray = batch(tmp_path, *common, "-o", "ray", "--ray")
     assert pool.returncode == 0 and ray.returncode == 0, ray.stderr
     files = sorted(p.relative_to(tmp_path / "pool") for p in (tmp_path / "pool").rglob("*.npz"))
-    assert len(files) == 4
+    assert len(files) == 8
     for f in files:
         assert (tmp_path / "pool" / f).read_bytes() == (tmp_path / "ray" / f).read_bytes()
+    lasted = {
+        (r["description"], r["height"], r["tempo"]): float(r["duration_s"])
+        for r in rows(tmp_path / "pool")
+    }
+    for (description, height, tempo), seconds in lasted.items():
+        if tempo == "1.25":  # the faster tempo, the shorter performance
+            assert seconds < lasted[(description, height, "0.8")]
 
 
 def test_an_interrupted_batch_leaves_a_consistent_manifest_and_resumes(tmp_path: Path) -> None:
@@ -141,7 +157,7 @@ def test_an_interrupted_batch_leaves_a_consistent_manifest_and_resumes(tmp_path:
 @pytest.mark.parametrize(
     ("args", "says"),
     [
-        (["--vary", "tempo=0.8,1"], "no global speed factor"),
+        (["--vary", "tempo=5"], "outside 0.25 to 4"),
         (["--vary", "camera=front"], "needs --render"),
         (["--vary", "colour=red"], "the keys are"),
         (["--vary", "height=3"], "outside 1.0 to 2.5"),
