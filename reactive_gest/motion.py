@@ -180,8 +180,13 @@ def write_motion(path: Path | str, m: Motion) -> None:
         "height": np.array(m.height, dtype=np.float64),
         "dominant": np.array(m.dominant),
     }
-    # written entry by entry with a fixed date, so that one motion always gives the same
-    # bytes (numpy's savez stamps each entry with the time it was written)
+    write_arrays(path, arrays)
+
+
+def write_arrays(path: Path | str, arrays: dict[str, NDArray[Any]]) -> None:
+    """A compressed ``.npz`` of ``arrays`` (no pickled objects), written entry by entry with
+    a fixed date, so that the same arrays always give the same bytes (numpy's savez stamps
+    each entry with the time it was written)."""
     with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as z:
         for name, array in arrays.items():
             entry = zipfile.ZipInfo(f"{name}.npy", date_time=(1980, 1, 1, 0, 0, 0))

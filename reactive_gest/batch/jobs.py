@@ -38,6 +38,10 @@ class Options:
     fps: float = 25.0
     verify: bool = False
     rate: float = 100.0
+    #: every body point in the camera's image too (pose-estimation data)
+    keypoints: bool = False
+    #: rows carry the motion's arrays (the Python API, for pipelines that want arrays)
+    arrays: bool = False
 
 
 @dataclass(frozen=True)
@@ -52,6 +56,11 @@ class Job:
     motion: str
     video: str
     hash: str
+
+    @property
+    def keypoints(self) -> str:
+        """Where the job's keypoints go (with `Options.keypoints`)."""
+        return self.motion.removesuffix(".npz") + ".keypoints.npz"
 
     def value(self, key: str, default: str) -> str:
         return dict(self.variation).get(key, default)
@@ -127,8 +136,8 @@ def plan(
     combos = list(itertools.product(*(grid[k] for k in keys))) or [()]
     if len(ids) * len(combos) > MAX_JOBS:
         raise PlanError(f"{len(ids) * len(combos)} jobs: a batch holds {MAX_JOBS} at most")
-    if options.render is None and "camera" in grid:
-        raise PlanError("--vary camera needs --render")
+    if options.render is None and not options.keypoints and "camera" in grid:
+        raise PlanError("--vary camera needs --render or --keypoints")
     digest = _sources_digest(loaded)
     jobs: list[Job] = []
     for description in ids:
@@ -170,7 +179,8 @@ def _sources_digest(loaded: Loaded) -> str:
 
 
 def _job_options(options: Options) -> tuple[object, ...]:
-    return (options.render, options.size, options.fps, options.verify, options.rate)
+    o = options
+    return (o.render, o.size, o.fps, o.verify, o.rate, o.keypoints)
 
 
 def _version() -> str:

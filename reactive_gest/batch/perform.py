@@ -9,19 +9,36 @@ from __future__ import annotations
 import asyncio
 import os
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cache
 from pathlib import Path
 
+import numpy as np
+
 from ..avatar import Avatar, load_avatar
 from ..compiler.pipeline import prepare_loaded
+from ..motion import Motion, write_arrays
 from ..qsl.loading import Loaded, load_files
 from .jobs import Job
 
 
 @dataclass(frozen=True)
+class Keypoints:
+    """Every body point of a motion in a camera's image: ``points`` (frames, N, 2) in
+    pixels (x right, y down) at ``t``, named ``names``; the camera's intrinsic matrix
+    ``k`` (3x3) and world-to-camera ``extrinsic`` (4x4), for an image ``size``."""
+
+    t: np.ndarray
+    names: tuple[str, ...]
+    points: np.ndarray
+    k: np.ndarray
+    extrinsic: np.ndarray
+    size: tuple[int, int]
+
+
+@dataclass(frozen=True)
 class Row:
-    """A job's line of the manifest."""
+    """A job's line of the manifest (and, for the Python API, its arrays)."""
 
     job: int
     description: str
@@ -36,6 +53,8 @@ class Row:
     status: str
     error: str
     hash: str
+    motion_data: Motion | None = field(default=None, compare=False, repr=False)
+    keypoints_data: Keypoints | None = field(default=None, compare=False, repr=False)
 
 
 @cache
@@ -86,15 +105,46 @@ def _perform(job: Job, start: float) -> Row:
         suffix = "." + o.render
         _atomic(out / job.video, lambda p: render_motion(motion, p, frames, o.fps), suffix)
     verdict = _verify(prepared, motion, avatar, loaded) if o.verify else ""
+    seen = None
+    if o.keypoints:
+        seen = keypoints(motion, job.value("camera", "front"), o.size)
+        _atomic(out / job.keypoints, lambda p: _write_keypoints(p, seen))
     return _row(
         job,
         start,
+        motion_data=motion if o.arrays else None,
+        keypoints_data=seen if o.arrays else None,
         duration_s=round(float(motion.t[-1] - motion.t[0]), 3) if len(motion.t) else 0.0,
         frames=len(motion.t),
         warnings=warnings,
         verify=verdict,
         status="ok",
     )
+
+
+def keypoints(motion: Motion, camera: str, size: tuple[int, int]) -> Keypoints:
+    """A motion's body points in the image of a camera preset (`visualizer.camera`)."""
+    from ..visualizer.camera import preset
+
+    width, height = size
+    cam = preset(camera, motion.height)
+    frames, n = motion.points.shape[:2]
+    flat = cam.project(motion.points.reshape(-1, 3), width, height).reshape(frames, n, 2)
+    f = cam.focal(height)
+    k = np.array([[f, 0.0, width / 2], [0.0, f, height / 2], [0.0, 0.0, 1.0]])
+    return Keypoints(motion.t, motion.point_names, flat, k, cam.extrinsic(), size)
+
+
+def _write_keypoints(path: Path, seen: Keypoints) -> None:
+    arrays = {
+        "t": seen.t,
+        "names": np.array(seen.names),
+        "points": seen.points,
+        "k": seen.k,
+        "extrinsic": seen.extrinsic,
+        "size": np.array(seen.size),
+    }
+    write_arrays(path, arrays)
 
 
 def _verify(prepared: object, motion: object, avatar: Avatar, loaded: Loaded) -> str:

@@ -50,6 +50,11 @@ def register(sub: Any) -> None:
     parser.add_argument("--fps", type=float, default=25.0)
     parser.add_argument("--rate", type=float, default=100.0, metavar="HZ")
     parser.add_argument("--verify", action="store_true", help="check each motion (verify)")
+    parser.add_argument(
+        "--keypoints",
+        action="store_true",
+        help="every body point in the camera's image too (.keypoints.npz)",
+    )
     parser.add_argument("--workers", type=int, metavar="N", help="local processes (every core)")
     parser.add_argument(
         "--ray",
@@ -80,14 +85,15 @@ def run(args: argparse.Namespace) -> int:
         print(f"failed: {len(loaded.errors)} errors in the sources", file=sys.stderr)
         return 1
     options = Options(
-        tuple(files) + tuple(folders),
-        tuple([*folders, *lexicons]),
-        str(out),
-        args.render,
-        args.size,
-        args.fps,
-        args.verify,
-        args.rate,
+        sources=tuple(files) + tuple(folders),
+        lexicons=tuple([*folders, *lexicons]),
+        out=str(out),
+        render=args.render,
+        size=args.size,
+        fps=args.fps,
+        verify=args.verify,
+        rate=args.rate,
+        keypoints=args.keypoints,
     )
     try:
         grid = parse_grid(args.vary)

@@ -9,6 +9,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pyarrow.parquet as pq
 import pytest
 
@@ -158,7 +159,7 @@ def test_an_interrupted_batch_leaves_a_consistent_manifest_and_resumes(tmp_path:
     ("args", "says"),
     [
         (["--vary", "tempo=5"], "outside 0.25 to 4"),
-        (["--vary", "camera=front"], "needs --render"),
+        (["--vary", "camera=front"], "needs --render or --keypoints"),
         (["--vary", "colour=red"], "the keys are"),
         (["--vary", "height=3"], "outside 1.0 to 2.5"),
         (["--play", "Nobody"], "no such description"),
@@ -167,3 +168,56 @@ def test_an_interrupted_batch_leaves_a_consistent_manifest_and_resumes(tmp_path:
 def test_bad_arguments_are_one_line_errors(tmp_path: Path, args: list[str], says: str) -> None:
     done = batch(tmp_path, str(THANKS), "-o", "out", *args)
     assert done.returncode == 2 and says in done.stderr and "Traceback" not in done.stderr
+
+
+def test_keypoints_are_the_body_points_in_the_camera_image(tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    done = batch(
+        tmp_path,
+        str(THANKS),
+        "-o",
+        str(out),
+        "--play",
+        "You",
+        "--keypoints",
+        "--vary",
+        "camera=front,side",
+        "--size",
+        "320x240",
+    )
+    assert done.returncode == 0, done.stderr
+    from reactive_gest.motion import read_motion
+
+    motion = read_motion(out / "You" / "camera-front.npz")
+    with np.load(out / "You" / "camera-front.keypoints.npz") as kp:
+        points, k, e = kp["points"], kp["k"], kp["extrinsic"]
+        assert list(kp["names"]) == list(motion.point_names)
+        assert points.shape == (len(motion.t), len(motion.point_names), 2)
+    # the file's own camera: x ~ K (R p + t)
+    world = motion.points[10]
+    cam = world @ e[:3, :3].T + e[:3, 3]
+    pix = (cam @ k.T)[:, :2] / cam[:, 2:3]
+    assert np.allclose(pix, points[10], atol=1e-6)
+    names = list(motion.point_names)
+    hands = points[:, [names.index("right_palm"), names.index("left_palm")]]
+    assert np.all((hands[..., 0] > 0) & (hands[..., 0] < 320))  # the frame shows the hands
+    assert np.all((hands[..., 1] > 0) & (hands[..., 1] < 240))
+    with np.load(out / "You" / "camera-side.keypoints.npz") as side:
+        assert not np.allclose(side["points"], points)  # another camera, another image
+
+
+def test_the_python_api_gives_rows_with_their_arrays(tmp_path: Path) -> None:
+    from reactive_gest.batch import LocalPool, Options, parse_grid, plan, run
+    from reactive_gest.qsl.loading import load_files
+
+    loaded = load_files([str(THANKS)])
+    options = Options((str(THANKS),), (), str(tmp_path / "out"), arrays=True, keypoints=True)
+    jobs = plan(loaded, options, ["You", "Me"], parse_grid(["height=1.6,1.9"]))
+    rows = list(run(jobs, LocalPool(2)))
+    assert sorted((r.description, r.variation) for r in rows) == sorted(
+        (d, (("height", h),)) for d in ("You", "Me") for h in ("1.6", "1.9")
+    )
+    for row in rows:
+        assert row.status == "ok" and row.motion_data is not None
+        assert row.keypoints_data is not None
+        assert row.keypoints_data.points.shape[0] == len(row.motion_data.t)
