@@ -27,13 +27,14 @@ from .assembly import Order, simulate, simulate_orders
 MODES = {"APPEND": "queue", "REPLACE": "now", "MERGE": "queue"}
 
 
-def performer(avatar: Avatar, rate: float = 100.0) -> Perform:
+def performer(avatar: Avatar, rate: float = 100.0, tempo: float = 1.0) -> Perform:
     """What a `Realizer` measures gestures with: the Score performed alone from rest on
     the virtual clock, on a thread of its own (the caller may be inside an event loop)."""
 
     def perform(score: Score) -> list[MotionEvent]:
         with ThreadPoolExecutor(1) as pool:
-            motion = pool.submit(asyncio.run, simulate(score, avatar, rate)).result()
+            job = simulate(score, avatar, rate, tempo=tempo)
+            motion = pool.submit(asyncio.run, job).result()
         return list(motion.events)
 
     return perform
@@ -80,7 +81,11 @@ class Performed:
 
 
 async def perform_blocks(
-    blocks: list[tuple[float, Block]], realizer: Realizer, avatar: Avatar, rate: float = 100.0
+    blocks: list[tuple[float, Block]],
+    realizer: Realizer,
+    avatar: Avatar,
+    rate: float = 100.0,
+    tempo: float = 1.0,
 ) -> Performed:
     """Perform ``(time, block)`` pairs (times on the virtual clock, s)."""
     lines: list[tuple[float, str]] = []
@@ -104,7 +109,7 @@ async def perform_blocks(
         orders.append(Order(t, done.score, MODES[block.composition], i + 1))
         realized.append(done)
         busy_until = start + done.duration
-    motion = await simulate_orders(orders, avatar, rate)
+    motion = await simulate_orders(orders, avatar, rate, tempo=tempo)
     progress = [feedback.Progress(r) for r in realized]
     for event in sorted(motion.events, key=lambda e: e.t):
         for p in progress:

@@ -56,6 +56,13 @@ class Job:
     motion: str
     video: str
     hash: str
+    #: a BML file whose block the job performs (its description is the block's id)
+    bml: str = ""
+
+    @property
+    def feedback(self) -> str:
+        """Where a BML job's feedback goes."""
+        return self.motion.removesuffix(".npz") + ".feedback.xml"
 
     @property
     def keypoints(self) -> str:
@@ -128,10 +135,17 @@ def _under(name: str, sources: set[str]) -> bool:
 
 
 def plan(
-    loaded: Loaded, options: Options, play: Sequence[str], grid: dict[str, list[str]]
+    loaded: Loaded,
+    options: Options,
+    play: Sequence[str],
+    grid: dict[str, list[str]],
+    blocks: Sequence[tuple[str, str, str]] = (),
 ) -> list[Job]:
-    """Every job of the batch, numbered in order (descriptions, then the grid)."""
-    ids = descriptions(loaded, options.sources, play)
+    """Every job of the batch, numbered in order (descriptions, then the grid): the
+    descriptions of the loaded sources, and ``blocks`` (BML files: path, block id,
+    text)."""
+    ids = [("", d, "") for d in descriptions(loaded, options.sources, play)]
+    ids += [(path, block_id, text) for path, block_id, text in blocks]
     keys = list(grid)
     combos = list(itertools.product(*(grid[k] for k in keys))) or [()]
     if len(ids) * len(combos) > MAX_JOBS:
@@ -140,14 +154,14 @@ def plan(
         raise PlanError("--vary camera needs --render or --keypoints")
     digest = _sources_digest(loaded)
     jobs: list[Job] = []
-    for description in ids:
+    for bml, description, text in ids:
         folder = safe_name(description)
         for combo in combos:
             variation = tuple(zip(keys, combo, strict=True))
             stem = "_".join(f"{k}-{v}" for k, v in variation) or "default"
             motion = f"{folder}/{stem}.npz"
             video = f"{folder}/{stem}.{options.render}" if options.render else ""
-            key = repr((digest, description, variation, _job_options(options), _version()))
+            key = repr((digest, text, description, variation, _job_options(options), _version()))
             jobs.append(
                 Job(
                     len(jobs),
@@ -157,6 +171,7 @@ def plan(
                     motion,
                     video,
                     hashlib.sha256(key.encode()).hexdigest()[:32],
+                    bml,
                 )
             )
     return jobs

@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from ..avatar import Avatar, load_avatar
+from ..bml.realize import Realizer
 from ..compiler.pipeline import prepare_loaded
 from ..motion import Motion, write_arrays
 from ..qsl.loading import Loaded, load_files
@@ -86,6 +87,8 @@ def _perform(job: Job, start: float) -> Row:
         return _row(job, start, status="failed", error=loaded.errors[0].message)
     avatar = _avatar(float(job.value("height", "1.75")), job.value("dominant", "right"))
     tempo = float(job.value("tempo", "1"))
+    if job.bml:
+        return _perform_bml(job, start, loaded, avatar, tempo)
     prepared = prepare_loaded(loaded, [], job.description, avatar, tempo)
     if prepared.score is None or prepared.errors:
         error = prepared.errors[0].message if prepared.errors else "it does not compile"
@@ -118,6 +121,70 @@ def _perform(job: Job, start: float) -> Row:
         frames=len(motion.t),
         warnings=warnings,
         verify=verdict,
+        status="ok",
+    )
+
+
+_REALIZERS: dict[tuple[int, int, float, float], Realizer] = {}
+
+
+def _realizer(avatar: Avatar, tempo: float, rate: float, loaded: Loaded) -> Realizer:
+    """A worker's realizer of one avatar at one tempo (its measurements kept)."""
+    key = (id(avatar), id(loaded), tempo, rate)
+    known = _REALIZERS.get(key)
+    if known is None:
+        from ..bml.lexicon import with_cospeech
+        from ..compiler.pipeline import planning_models
+        from ..modules.bml_offline import performer
+
+        models = planning_models(avatar, tempo)
+        made = performer(avatar, rate, tempo)
+        known = Realizer(avatar, with_cospeech(loaded), models, True, made)
+        _REALIZERS[key] = known
+    return known
+
+
+def _perform_bml(job: Job, start: float, loaded: Loaded, avatar: Avatar, tempo: float) -> Row:
+    """A BML file's block performed as `simulate` does, its feedback beside the motion."""
+    from ..bml.reader import read_bml
+    from ..modules.bml_offline import perform_blocks
+    from ..motion import write_motion
+
+    o = job.options
+    read = read_bml(job.bml)
+    if read.block is None:
+        return _row(job, start, status="failed", error=read.warnings[0].description)
+    realizer = _realizer(avatar, tempo, o.rate, loaded)
+    done = asyncio.run(perform_blocks([(0.0, read.block)], realizer, avatar, o.rate, tempo))
+    motion = done.motion
+    out = Path(o.out)
+    (out / job.motion).parent.mkdir(parents=True, exist_ok=True)
+    _atomic(out / job.motion, lambda p: write_motion(p, motion))
+    text = "".join(line + "\n" for line in done.feedback)
+    _atomic(out / job.feedback, lambda p: p.write_text(text, encoding="utf-8"))
+    if o.render is not None:
+        from ..visualizer.frames import FrameOptions
+        from ..visualizer.render import render_motion
+
+        frames = FrameOptions(o.size[0], o.size[1], job.value("camera", "front"))
+        sound = done.speech()
+
+        def video(path: Path) -> None:
+            result = render_motion(motion, path, frames, o.fps)
+            if sound is not None and result.kind == "mp4":
+                from ..visualizer.audio import add_audio
+
+                add_audio(path, *sound)
+
+        _atomic(out / job.video, video, "." + o.render)
+    warnings = sum(len(r.warnings) for r in done.realized)
+    return _row(
+        job,
+        start,
+        motion_data=motion if o.arrays else None,
+        duration_s=round(float(motion.t[-1] - motion.t[0]), 3) if len(motion.t) else 0.0,
+        frames=len(motion.t),
+        warnings=warnings,
         status="ok",
     )
 

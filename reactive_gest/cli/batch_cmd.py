@@ -77,6 +77,11 @@ def run(args: argparse.Namespace) -> int:
     out: Path = args.output.resolve()
     folders = [str(Path(s).resolve()) for s in args.sources if Path(s).is_dir()]
     files = [str(Path(s).resolve()) for s in args.sources if not Path(s).is_dir()]
+    bml_files = [f for f in files if f.endswith(".bml")]
+    files = [f for f in files if not f.endswith(".bml")]
+    blocks = _blocks(bml_files)
+    if blocks is None:
+        return 1
     lexicons = [str(Path(d).resolve()) if Path(d).is_dir() else d for d in args.lexicon]
     loaded = load_files(files, [*folders, *lexicons])
     for d in loaded.errors[:20]:
@@ -97,7 +102,7 @@ def run(args: argparse.Namespace) -> int:
     )
     try:
         grid = parse_grid(args.vary)
-        jobs = plan(loaded, options, args.play, grid)
+        jobs = plan(loaded, options, [] if blocks and not files else args.play, grid, blocks)
     except PlanError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
@@ -144,6 +149,26 @@ def run(args: argparse.Namespace) -> int:
         f"{failed} failed; manifest {out / manifest.PARQUET}"
     )
     return 1 if failed else 0
+
+
+def _blocks(paths: list[str]) -> list[tuple[str, str, str]] | None:
+    """The BML files' (path, block id, text); None, said, when one cannot be read."""
+    from ..bml.reader import read_bml
+
+    out = []
+    for path in paths:
+        read = read_bml(path)
+        if read.block is None:
+            for w in read.warnings:
+                print(f"{path}: error: {w.type}: {w.description}", file=sys.stderr)
+            return None
+        out.append((path, read.block.id, read.text))
+    ids = [block_id for _, block_id, _ in out]
+    twice = sorted({i for i in ids if ids.count(i) > 1})
+    if twice:
+        print(f"error: block id {twice[0]!r} is used by two BML files", file=sys.stderr)
+        return None
+    return out
 
 
 def _skipped(job: Any, record: dict[str, str]) -> Any:

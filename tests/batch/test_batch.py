@@ -221,3 +221,14 @@ def test_the_python_api_gives_rows_with_their_arrays(tmp_path: Path) -> None:
         assert row.status == "ok" and row.motion_data is not None
         assert row.keypoints_data is not None
         assert row.keypoints_data.points.shape[0] == len(row.motion_data.t)
+
+
+def test_a_bml_file_is_a_job_with_its_feedback(tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    greet = ROOT / "examples" / "greet.bml"
+    done = batch(tmp_path, str(greet), "-o", str(out), "--vary", "height=1.6,1.9")
+    assert done.returncode == 0, done.stderr
+    found = rows(out)
+    assert [(r["description"], r["status"]) for r in found] == [("greet", "ok")] * 2
+    feedback = (out / "greet" / "height-1.6.feedback.xml").read_text().splitlines()
+    assert feedback[0].startswith("<predictionFeedback") and 'id="greet:end"' in feedback[-1]
