@@ -40,6 +40,9 @@ def batch(sources: list[str], out: Path, *extra: str) -> float:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--signs", type=int, default=120, help="how many signs (0: all)")
+    parser.add_argument(
+        "--render-signs", type=int, default=16, help="how many of them also rendered (mp4)"
+    )
     parser.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "results" / "batch.json")
     args = parser.parse_args()
     files = sorted(str(p) for p in NGT.glob("*.qsl"))
@@ -60,6 +63,12 @@ def main() -> None:
             for p in (work / "one").rglob("*.npz")
         )
         jobs = len(list((work / "one").rglob("*.npz")))
+        shown = files[: args.render_signs]
+        video = ["--lexicon", "ngt", "--render", "mp4", "--size", "640x480"]
+        rendered = {
+            name: batch(shown, work / f"mp4-{name}", *video, "--workers", workers)
+            for name, workers in (("one", "1"), ("two", "2"))
+        }
     finally:
         shutil.rmtree(work, ignore_errors=True)
     children = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024  # MiB
@@ -72,6 +81,10 @@ def main() -> None:
         "ray_jobs_per_s": jobs / runs["ray"],
         "ray_over_pool": runs["two"] / runs["ray"],
         "outputs_identical": same,
+        "rendered_jobs": len(shown),
+        "mp4_one_worker_jobs_per_s": len(shown) / rendered["one"],
+        "mp4_two_workers_jobs_per_s": len(shown) / rendered["two"],
+        "mp4_scaling_efficiency": rendered["one"] / (2 * rendered["two"]),
         "peak_worker_mib": children,
         "machine": platform.machine(),
         "python": platform.python_version(),

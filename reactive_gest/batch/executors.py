@@ -5,13 +5,13 @@ rows as the jobs finish."""
 from __future__ import annotations
 
 import os
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from multiprocessing import get_context
 from typing import Any, Protocol
 
 from .jobs import Job
-from .perform import Row, perform_job
+from .perform import Row, failed_row, perform_job
 
 
 class Executor(Protocol):
@@ -32,14 +32,15 @@ class LocalPool:
             return
         pending = list(jobs)[::-1]
         with ProcessPoolExecutor(self.workers, mp_context=get_context("spawn")) as pool:
-            running: set[Future[Row]] = set()
+            running: dict[Future[Row], Job] = {}
             try:
                 while pending or running:
                     while pending and len(running) < 2 * self.workers:
-                        running.add(pool.submit(perform_job, pending.pop()))
-                    done, running = wait(running, return_when=FIRST_COMPLETED)
+                        job = pending.pop()
+                        running[pool.submit(perform_job, job)] = job
+                    done, _ = wait(running, return_when=FIRST_COMPLETED)
                     for future in done:
-                        yield future.result()
+                        yield _result(future.result, running.pop(future))
             finally:
                 for future in running:
                     future.cancel()
@@ -50,8 +51,11 @@ class RayExecutor:
     batch). Each task writes its job's files where it runs: the output folder must be one
     that every node sees (a shared folder), or the driver's machine for a local instance."""
 
-    def __init__(self, address: str | None = None, num_cpus: int | None = None) -> None:
-        self.address, self.num_cpus = address, num_cpus
+    def __init__(
+        self, address: str | None = None, num_cpus: int | None = None, chunk: int = 4
+    ) -> None:
+        """``chunk`` jobs go in one task: Ray's cost per task is paid once for them."""
+        self.address, self.num_cpus, self.chunk = address, num_cpus, max(1, chunk)
 
     def run(self, jobs: Sequence[Job]) -> Iterator[Row]:
         import ray
@@ -63,16 +67,48 @@ class RayExecutor:
                 ray.init(address=self.address, **kwargs)
             else:
                 ray.init(num_cpus=self.num_cpus, **kwargs)
-        task = ray.remote(perform_job)
+        task = ray.remote(perform_jobs)
         try:
-            running = [task.remote(job) for job in jobs]
+            chunks = [list(jobs[i : i + self.chunk]) for i in range(0, len(jobs), self.chunk)]
+            refs = {task.remote(chunk): chunk for chunk in chunks}
+            running = list(refs)
             while running:
                 done, running = ray.wait(running, num_returns=1)
                 for ref in done:
-                    yield ray.get(ref)
+                    yield from _results(_getter(ray, ref), refs[ref])
         finally:
             if started:
                 ray.shutdown()
+
+
+def perform_jobs(jobs: list[Job]) -> list[Row]:
+    """Several jobs in one task, in order."""
+    return [perform_job(job) for job in jobs]
+
+
+def _getter(ray: Any, ref: Any) -> Callable[[], list[Row]]:
+    def get() -> list[Row]:
+        rows: list[Row] = ray.get(ref)
+        return rows
+
+    return get
+
+
+def _results(get: Callable[[], list[Row]], jobs: list[Job]) -> list[Row]:
+    """A chunk's rows; a worker that died under it makes each of its jobs a failed row."""
+    try:
+        return get()
+    except Exception as exc:
+        return [failed_row(job, f"the worker stopped: {type(exc).__name__}: {exc}") for job in jobs]
+
+
+def _result(get: Callable[[], Row], job: Job) -> Row:
+    """A job's row; a worker that died under it (killed, out of memory) makes it a failed
+    row, and the batch goes on."""
+    try:
+        return get()
+    except Exception as exc:
+        return failed_row(job, f"the worker stopped: {type(exc).__name__}: {exc}")
 
 
 def run(jobs: Sequence[Job], executor: Executor | None = None) -> Iterator[Row]:

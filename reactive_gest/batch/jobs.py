@@ -121,7 +121,7 @@ def descriptions(loaded: Loaded, sources: Sequence[str], play: Sequence[str]) ->
         if missing:
             raise PlanError(f"--play {missing[0]!r}: no such description in the sources")
         return list(dict.fromkeys(play))
-    wanted = {str(Path(s)) for s in sources}
+    wanted = {Path(s).resolve() for s in sources}
     out = []
     for name, doc in loaded.documents.items():
         if _under(name, wanted):
@@ -129,9 +129,11 @@ def descriptions(loaded: Loaded, sources: Sequence[str], play: Sequence[str]) ->
     return list(dict.fromkeys(out))
 
 
-def _under(name: str, sources: set[str]) -> bool:
-    path = Path(name)
-    return str(path) in sources or any(str(p) in sources for p in path.parents)
+def _under(name: str, sources: set[Path]) -> bool:
+    """Whether a loaded text is one of the sources or in one of their folders (the same
+    file given as a source and found in a lexicon folder is read once, under either name)."""
+    path = Path(name).resolve()
+    return path in sources or any(p in sources for p in path.parents)
 
 
 def plan(

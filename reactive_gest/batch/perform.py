@@ -77,6 +77,11 @@ def perform_job(job: Job) -> Row:
         return _row(job, start, status="failed", error=f"{type(exc).__name__}: {exc}")
 
 
+def failed_row(job: Job, error: str) -> Row:
+    """The row of a job that could not run."""
+    return _row(job, time.perf_counter(), status="failed", error=error)
+
+
 def _perform(job: Job, start: float) -> Row:
     from ..modules.assembly import simulate
     from ..motion import write_motion

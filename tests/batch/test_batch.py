@@ -8,6 +8,7 @@ import subprocess
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pyarrow.parquet as pq
@@ -232,3 +233,20 @@ def test_a_bml_file_is_a_job_with_its_feedback(tmp_path: Path) -> None:
     assert [(r["description"], r["status"]) for r in found] == [("greet", "ok")] * 2
     feedback = (out / "greet" / "height-1.6.feedback.xml").read_text().splitlines()
     assert feedback[0].startswith("<predictionFeedback") and 'id="greet:end"' in feedback[-1]
+
+
+def test_a_worker_that_dies_under_a_job_makes_it_a_failed_row() -> None:
+    from concurrent.futures.process import BrokenProcessPool
+
+    from reactive_gest.batch import Options, plan
+    from reactive_gest.batch.executors import _result
+    from reactive_gest.qsl.loading import load_files
+
+    job = plan(load_files([str(THANKS)]), Options((str(THANKS),), (), "out"), ["You"], {})[0]
+
+    def died() -> Any:
+        raise BrokenProcessPool("a process in the pool was terminated abruptly")
+
+    row = _result(died, job)
+    assert row.status == "failed" and "terminated abruptly" in row.error
+    assert (row.job, row.hash) == (job.index, job.hash)
