@@ -103,24 +103,27 @@ def test_the_same_job_gives_the_same_bytes_in_the_pool_and_on_ray(tmp_path: Path
         "You",
         "--play",
         "Thank you",
+        "--play",
+        "Me",
         "--vary",
         "height=1.7,1.8",
         "tempo=0.8,1.25",
+        "dominant=right,left",
     ]
     pool = batch(tmp_path, *common, "-o", "pool", "--workers", "2")
     ray = batch(tmp_path, *common, "-o", "ray", "--ray")
     assert pool.returncode == 0 and ray.returncode == 0, ray.stderr
     files = sorted(p.relative_to(tmp_path / "pool") for p in (tmp_path / "pool").rglob("*.npz"))
-    assert len(files) == 8
+    assert len(files) == 24  # a few dozen jobs, on a real local Ray instance
     for f in files:
         assert (tmp_path / "pool" / f).read_bytes() == (tmp_path / "ray" / f).read_bytes()
     lasted = {
-        (r["description"], r["height"], r["tempo"]): float(r["duration_s"])
+        (r["description"], r["height"], r["dominant"], r["tempo"]): float(r["duration_s"])
         for r in rows(tmp_path / "pool")
     }
-    for (description, height, tempo), seconds in lasted.items():
+    for (description, height, hand, tempo), seconds in lasted.items():
         if tempo == "1.25":  # the faster tempo, the shorter performance
-            assert seconds < lasted[(description, height, "0.8")]
+            assert seconds < lasted[(description, height, hand, "0.8")]
 
 
 def test_an_interrupted_batch_leaves_a_consistent_manifest_and_resumes(tmp_path: Path) -> None:
