@@ -19,7 +19,7 @@ from itertools import pairwise
 from ..avatar import Avatar, Side
 from ..compiler.compile import Compiled, compile_loaded
 from ..compiler.compile import Models as CompilerModels
-from ..compiler.rest import rest_tracks
+from ..compiler.rest import rest_tracks, vec3
 from ..motion import MotionEvent
 from ..qsl.lexicon import Lexicon
 from ..qsl.loading import Loaded, load_texts
@@ -150,7 +150,7 @@ class Realizer:
         self.scene: dict[str, Vec3] = {}
         rest = avatar.frame_positions(avatar.rest_q)
         self.shoulders: dict[Side, Vec3] = {
-            side: _vec3(rest[avatar.frame_index(f"{side}_shoulder")]) for side in ("left", "right")
+            side: vec3(rest[avatar.frame_index(f"{side}_shoulder")]) for side in ("left", "right")
         }
         self._pairs: dict[tuple[tuple[str, Side, str], tuple[str, Side, str]], float] = {}
         self.lexicon = lexicon
@@ -570,11 +570,6 @@ class Realizer:
             track=Track(shape.chain, shape.targets),
             estimate=Estimate(round(end, 3), 0.0),
         )
-
-
-def _vec3(a: object) -> Vec3:
-    x, y, z = (float(v) for v in a)  # type: ignore[attr-defined]
-    return (x, y, z)
 
 
 def _sides(mode: str | None, dominant: Side) -> tuple[Side, ...]:

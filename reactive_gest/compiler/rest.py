@@ -43,7 +43,7 @@ def rest_tracks(avatar: Avatar) -> dict[Chain, Track]:
         # orientations are read
         frame = arm.fk(np.array([*reference, *np.asarray(arm.rest)[4:7]])).rotation
         palm, meta = palm_normal(frame), metacarpus_direction(frame)
-        turn = OrientationTarget(_vec(palm), _vec(meta), "relative", REST_ANGLE_ACCURACY)
+        turn = OrientationTarget(vec3(palm), vec3(meta), "relative", REST_ANGLE_ACCURACY)
         shape = ConfigurationTarget(rest.rest_hand(), REST_ANGLE_ACCURACY)
         out[arm_chain] = Track(arm_chain, (spot,))
         out[wrist_chain] = Track(wrist_chain, (turn,))
@@ -51,6 +51,7 @@ def rest_tracks(avatar: Avatar) -> dict[Chain, Track]:
     return out
 
 
-def _vec(a: object) -> tuple[float, float, float]:
+def vec3(a: object) -> tuple[float, float, float]:
+    """Any 3-vector (array, sequence) as a tuple of floats."""
     x, y, z = np.asarray(a, dtype=np.float64).reshape(3).tolist()
     return (x, y, z)
