@@ -19,6 +19,7 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -43,7 +44,7 @@ def rate(count: int, seconds: float) -> float:
     return count / seconds if seconds > 0 else float("inf")
 
 
-def filament_fps(character: Character, positions: np.ndarray, w: int, h: int) -> float:  # type: ignore[type-arg]
+def filament_fps(character: Character, positions: list[tuple[Any, Any]], w: int, h: int) -> float:
     import open3d as o3d
     import open3d.visualization.rendering as rendering
 
@@ -57,7 +58,7 @@ def filament_fps(character: Character, positions: np.ndarray, w: int, h: int) ->
     mesh.vertex_colors = o3d.utility.Vector3dVector(character.colors)
     start = time.perf_counter()
     for p in positions:
-        posed = character.pose(p)
+        posed = character.pose(*p)
         mesh.vertices = o3d.utility.Vector3dVector(posed.vertices)
         mesh.vertex_normals = o3d.utility.Vector3dVector(posed.normals)
         if renderer.scene.has_geometry("signer"):
@@ -81,7 +82,8 @@ def main() -> None:
         motion = phrase(Path(tmp))
         avatar = avatar_for(motion)
         times = np.linspace(motion.t[0], motion.t[-1], args.frames)
-        positions = avatar.frame_positions(sample_q(motion, times))
+        rot, pos = avatar.frame_poses(sample_q(motion, times))
+        positions = list(zip(rot, pos, strict=True))
         scene = Scene(avatar, FrameOptions(w, h, "three-quarter"))
         character = scene.character
         fig: dict[str, float | str | int] = {"size": args.size, "frames": args.frames}
@@ -89,15 +91,15 @@ def main() -> None:
 
         start = time.perf_counter()
         for p in positions:
-            character.pose(p)
+            character.pose(*p)
         fig["pose_ms"] = (time.perf_counter() - start) / len(positions) * 1e3
 
-        scene.draw(positions[0])  # warm-up
+        scene.draw(*positions[0])  # warm-up
         runs = []
         for _ in range(args.repeats):  # best of: the machine is shared and noisy
             start = time.perf_counter()
             for p in positions:
-                scene.draw(p)
+                scene.draw(*p)
             runs.append(rate(len(positions), time.perf_counter() - start))
         fig["frame_fps"], fig["frame_fps_median"] = max(runs), float(np.median(runs))
 

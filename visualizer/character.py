@@ -60,7 +60,6 @@ class Character:
         self._spheres: list[tuple[int, float, tuple[float, float, float]]] = []
         self._bones: list[tuple[int, int, float, tuple[float, float, float]]] = []
         self._plan()
-        self._sphere_at = np.array([i for i, _, _ in self._spheres])
         self._sphere_scale = np.eye(3) * np.array([r for _, r, _ in self._spheres])[:, None, None]
         self._bone_from = np.array([x[0] for x in self._bones])
         self._bone_to = np.array([x[1] for x in self._bones])
@@ -73,6 +72,26 @@ class Character:
             + [(self._sphere, SHIRT), (self._cyl, SKIN)]
         )
         self.parts = len(parts)
+        #: what each part is made of: its template and colour
+        self.part_shapes: tuple[tuple[shapes.Template, tuple[float, float, float]], ...] = tuple(
+            parts
+        )
+        lay, names = self.layout, avatar.frame_names
+        trunk = ("head", "torso", "shoulders", "hips", "neck")
+        #: the frame each part hangs on (index into the avatar's frames), and its name
+        self.part_frames = np.array(
+            [i for i, _, _ in self._spheres]
+            + [a for a, *_ in self._bones]
+            + [hand.wrist for hand in lay.hands]
+            + [lay.torso] * len(trunk),
+            dtype=np.intp,
+        )
+        self.part_names: tuple[str, ...] = (
+            *(f"{names[i]}:ball" for i, _, _ in self._spheres),
+            *(f"{names[a]}>{names[b]}" for a, b, *_ in self._bones),
+            *(f"{hand.side}_palm:palm" for hand in lay.hands),
+            *trunk,
+        )
         sizes = [len(t.vertices) for t, _ in parts]
         # runs of consecutive parts sharing a template: posed with one batched product each
         self._runs: list[tuple[int, int, shapes.Template]] = []
@@ -111,24 +130,38 @@ class Character:
 
     def pose_q(self, q: Arr) -> PosedMesh:
         """The mesh for joint angles ``q`` (J,) of the avatar."""
-        return self.pose(self.avatar.frame_positions(q))
+        rot, pos = self.avatar.frame_poses(np.asarray(q, dtype=np.float64)[None])
+        return self.pose(rot[0], pos[0])
 
-    def pose(self, p: Arr) -> PosedMesh:
-        """The mesh for the avatar's frame positions ``p`` (P, 3)."""
+    def pose(self, rot: Arr, pos: Arr) -> PosedMesh:
+        """The mesh for the avatar's frame rotations ``rot`` (P, 3, 3) and positions (P, 3)."""
+        return self._apply(*self.world_maps(rot, pos))
+
+    def world_maps(self, rot: Arr, pos: Arr) -> tuple[Arr, Arr]:
+        """Each part's affine map (K, 3, 3), (K, 3) in the avatar frame."""
+        a, b = self.local_maps(rot, pos)
+        r, o = rot[self.part_frames], pos[self.part_frames]
+        return r @ a, o + np.einsum("kij,kj->ki", r, b)
+
+    def local_maps(self, rot: Arr, pos: Arr) -> tuple[Arr, Arr]:
+        """Each part's affine map (K, 3, 3), (K, 3) in the frame it hangs on
+        (``part_frames``): a rotation times a scale, so a part that moves with its frame
+        has one map for every pose."""
         a = np.empty((self.parts, 3, 3))
         b = np.empty((self.parts, 3))
         k, m = len(self._spheres), len(self._bones)
-        a[:k] = self._sphere_scale
-        b[:k] = p[self._sphere_at]
-        a[k : k + m], b[k : k + m] = _segments(
-            p[self._bone_from], p[self._bone_to], self._bone_r, self._bone_r
-        )
+        a[:k], b[:k] = self._sphere_scale, 0.0
+        base = rot[self._bone_from]
+        to = np.einsum("kji,kj->ki", base, pos[self._bone_to] - pos[self._bone_from])
+        a[k : k + m], b[k : k + m] = _segments(np.zeros_like(to), to, self._bone_r, self._bone_r)
         k += m
         for hand in self.layout.hands:
-            a[k], b[k] = _palm_map(p, hand.wrist, hand.fingers, self.layout.scale)
+            local = (pos - pos[hand.wrist]) @ rot[hand.wrist]
+            a[k], b[k] = _palm_map(local, hand.wrist, hand.fingers, self.layout.scale)
             k += 1
-        a[k:], b[k:] = self._trunk(p)
-        return self._apply(a, b)
+        torso = self.layout.torso
+        a[k:], b[k:] = self._trunk((pos - pos[torso]) @ rot[torso])
+        return a, b
 
     def _trunk(self, p: Arr) -> tuple[Arr, Arr]:
         """Head ellipsoid, torso (cylinder, shoulder and hip caps), neck."""
@@ -198,9 +231,12 @@ def _segments(pa: Arr, pb: Arr, ra: Arr, rb: Arr) -> tuple[Arr, Arr]:
 def _palm_map(
     p: Arr, wrist: int, fingers: tuple[tuple[int, ...], ...], s: float
 ) -> tuple[Arr, Arr]:
-    """The affine map of the palm prism: s along little -> index knuckles, u wrist -> them."""
+    """The affine map of the palm prism: u from the wrist to the knuckles' midpoint, s
+    across them (little -> index, square to u)."""
     w, index, little = p[wrist], p[fingers[1][0]], p[fingers[4][0]]
-    across = index - little
     along = (index + little) / 2 - w
+    across = index - little
+    # across made square to along: the map is a rotation times a scale, as every part's is
+    across = across - along * (across @ along) / max(float(along @ along), 1e-18)
     normal = _unit(np.cross(across, along))
     return np.column_stack([across, along, normal * 0.013 * s]), w

@@ -84,11 +84,18 @@ class Scene:
         self.renderer = renderer or shared_renderer(options.width, options.height)
         self.renderer.set_camera(preset(options.camera, avatar.height))
 
-    def draw(self, positions: Arr, trail: dict[str, Arr] | None = None,
-             targets: Sequence[TargetSphere] = (), caption: str = "") -> Image:  # fmt: skip
-        """One frame: frame positions (P, 3); trail: per side the palm's recent path (K, 3)."""
+    def draw(
+        self,
+        rot: Arr,
+        pos: Arr,
+        trail: dict[str, Arr] | None = None,
+        targets: Sequence[TargetSphere] = (),
+        caption: str = "",
+    ) -> Image:
+        """One frame: the frames' rotations (P, 3, 3) and positions (P, 3); trail: per side
+        the palm's recent path (K, 3)."""
         ch = self.character
-        self.renderer.set_mesh(ch.pose(positions), ch.triangles, ch.colors)
+        self.renderer.set_mesh(ch.pose(rot, pos), ch.triangles, ch.colors)
         self.renderer.set_lines(*self._overlay(trail, targets))
         image = self.renderer.capture()
         return draw_caption(image, caption) if caption else image
@@ -146,9 +153,9 @@ def motion_frames(motion: Motion, times: Arr, options: FrameOptions) -> Iterator
     """The frames of ``motion`` at ``times``, drawn in the process's shared renderer."""
     avatar = avatar_for(motion)
     scene = Scene(avatar, options)
-    positions = avatar.frame_positions(sample_q(motion, times))
+    rot, pos = avatar.frame_poses(sample_q(motion, times))
     for k, t in enumerate(times):
         trail = palm_trails(motion, float(t)) if options.trail else None
         shown = [x for x in options.targets if x.start <= t <= x.end]
         caption = caption_at(motion.events, float(t)) if options.captions else ""
-        yield scene.draw(positions[k], trail, shown, caption)
+        yield scene.draw(rot[k], pos[k], trail, shown, caption)

@@ -1,4 +1,6 @@
-"""Render a Motion to a file a person opens: MP4, GIF, a PNG contact sheet, or PNG frames.
+"""Render a Motion to a file a person opens: MP4, GIF, a PNG contact sheet, PNG frames, or
+a glTF scene (.glb or .gltf: the character and its animation at the motion's own rate;
+size, camera and overlays are the viewer's then).
 
 `render_motion` is the public entry point (the `render` command calls it, and so can a
 caller that has a Motion in memory, such as one just simulated from QSL).
@@ -20,7 +22,7 @@ from .captions import active_ids, key_times
 from .contact_sheet import contact_sheet
 from .frames import FrameOptions, frame_times, motion_frames
 
-Kind = Literal["mp4", "gif", "sheet", "frames"]
+Kind = Literal["mp4", "gif", "sheet", "frames", "gltf"]
 MAX_FRAMES = 100_000  # a bound on what one command line can ask for
 SHEET_STILLS = 12
 
@@ -41,9 +43,11 @@ def output_kind(out: Path) -> Kind:
         return "mp4" if suffix == ".mp4" else "gif"
     if suffix == ".png":
         return "sheet"
+    if suffix in (".glb", ".gltf"):
+        return "gltf"
     if suffix:
         raise ValueError(
-            f"{out}: unknown output type {suffix!r} (use .mp4, .gif, .png or a folder)"
+            f"{out}: unknown output type {suffix!r} (use .mp4, .gif, .png, .glb, .gltf or a folder)"
         )
     return "frames"
 
@@ -56,10 +60,16 @@ def render_motion(
     progress: bool = False,
     stills: int = SHEET_STILLS,
 ) -> RenderResult:
-    """Render ``motion`` to ``out`` (.mp4, .gif, .png contact sheet, or a folder of PNGs)."""
+    """Render ``motion`` to ``out`` (.mp4, .gif, .png contact sheet, .glb or .gltf, or a
+    folder of PNGs)."""
     out = Path(out)
     options = options or FrameOptions()
     kind = output_kind(out)
+    if kind == "gltf":
+        from .gltf import write_gltf
+
+        write_gltf(out, motion)
+        return RenderResult(out, kind, motion.frames)
     if kind == "mp4" and (options.width % 2 or options.height % 2):
         raise ValueError(f"an MP4 needs an even size, got {options.width}x{options.height}")
     if kind == "sheet":

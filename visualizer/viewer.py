@@ -81,7 +81,8 @@ class PoseViewer:
                 f"pose {pose.seq} has {pose.q.shape} joint angles, "
                 f"the avatar has {len(self.avatar.joint_names)}"
             )
-        positions = self.avatar.frame_positions(pose.q)
+        rot, pos = self.avatar.frame_poses(pose.q[None])
+        positions = pos[0]
         if self.last is not None and pose.t < self.last.t:
             self._trail.clear()  # the engine restarted: its clock began again
         self._trail.append((pose.t, positions[list(self._palms.values())]))
@@ -93,7 +94,7 @@ class PoseViewer:
             trail = {side: palms[:, k] for k, side in enumerate(self._palms)}
         self.last = pose
         self.drawn += 1
-        return self.scene.draw(positions, trail, self.targets, self.caption)
+        return self.scene.draw(rot[0], positions, trail, self.targets, self.caption)
 
     def restart(self) -> None:
         """Forget the trail and the last pose: the next pose is from a new run of the engine."""

@@ -17,7 +17,7 @@ from ..qsl.loading import Loaded
 #: The keys a grid may vary, and the values each takes (checked before any job runs).
 KEYS = ("height", "dominant", "tempo", "camera")
 CAMERAS = ("front", "three-quarter", "side", "top")
-RENDERS = ("mp4", "gif", "png")
+RENDERS = ("mp4", "gif", "png", "glb")
 #: More jobs than this in one batch are refused before anything runs.
 MAX_JOBS = 1_000_000
 

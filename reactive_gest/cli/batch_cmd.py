@@ -9,6 +9,7 @@ import time
 from pathlib import Path
 from typing import Any
 
+from ..batch.jobs import RENDERS
 from .render_cmd import _size
 
 
@@ -45,7 +46,9 @@ def register(sub: Any) -> None:
         metavar="KEY=V1,V2",
         help="the grid: height=1.6,1.75 dominant=right,left camera=front,side",
     )
-    parser.add_argument("--render", choices=("mp4", "gif", "png"), help="a video per job too")
+    parser.add_argument(
+        "--render", choices=RENDERS, help="a video, contact sheet or glTF scene per job too"
+    )
     parser.add_argument("--size", type=_size, default=(640, 480), metavar="WxH")
     parser.add_argument("--fps", type=float, default=25.0)
     parser.add_argument("--rate", type=float, default=100.0, metavar="HZ")

@@ -40,10 +40,11 @@ CAMERAS = ("front", "three-quarter", "side", "top")
 def register(sub: Any) -> None:
     parser = sub.add_parser(
         "render",
-        help="render QSL or a motion to .mp4, .gif, .png (contact sheet) or PNG frames",
+        help="render QSL or a motion to .mp4, .gif, .png (contact sheet), .glb or PNG frames",
         description="Render offscreen what FILE performs (simulated first, as `simulate` "
         "does) or a motion file (MOTION.npz). OUT ending in .mp4 or .gif is a video, .png a "
-        "contact sheet of key frames labelled with sign names and times, anything else a "
+        "contact sheet of key frames labelled with sign names and times, .glb or .gltf a "
+        "glTF 2.0 scene (the character animated at the motion's own rate), anything else a "
         "folder of PNG frames; -o may be given several times.",
     )
     add_performance_args(parser, motion=True)

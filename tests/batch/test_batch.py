@@ -253,3 +253,24 @@ def test_a_worker_that_dies_under_a_job_makes_it_a_failed_row() -> None:
     row = _result(died, job)
     assert row.status == "failed" and "terminated abruptly" in row.error
     assert (row.job, row.hash) == (job.index, job.hash)
+
+
+def test_a_glb_per_job_is_the_jobs_motion_as_a_valid_gltf(tmp_path: Path) -> None:
+    from glb_reader import Gltf
+    from gltf_validator import validate
+
+    from reactive_gest.motion import read_motion
+
+    out = tmp_path / "out"
+    args = [str(THANKS), "-o", str(out), "--play", "Me", "--render", "glb", "--workers", "1"]
+    args += ["--vary", "height=1.6"]
+    done = batch(tmp_path, *args)
+    assert done.returncode == 0, done.stderr
+    (row,) = rows(out)
+    assert row["video"].endswith(".glb")
+    scene = out / row["video"]
+    assert validate(scene)["numErrors"] == 0
+    motion = read_motion(out / row["motion"])
+    gltf = Gltf.read(scene)
+    assert len(gltf.times()) == motion.frames
+    assert gltf.doc["scenes"][0]["extras"]["height"] == pytest.approx(1.6)

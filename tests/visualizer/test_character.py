@@ -52,3 +52,15 @@ def test_the_mesh_scales_with_the_avatar_height() -> None:
     tall = CHARACTER.pose_q(AVATAR.rest_q).vertices
     short = small.pose_q(small.avatar.rest_q).vertices
     assert abs(np.ptp(short[:, 2]) / np.ptp(tall[:, 2]) - 1.5 / 1.75) < 0.02
+
+
+@settings(max_examples=15, deadline=None)
+@given(st.lists(st.floats(0.0, 1.0), min_size=len(AVATAR.joint_names),
+                max_size=len(AVATAR.joint_names)))  # fmt: skip
+def test_every_part_is_a_rotation_times_a_scale_on_its_frame(fractions: list[float]) -> None:
+    rot, pos = AVATAR.frame_poses(_q(fractions)[None])
+    a, _ = CHARACTER.local_maps(rot[0], pos[0])
+    scale = np.linalg.norm(a, axis=1)
+    r = a / scale[:, None, :]
+    assert np.allclose(r.transpose(0, 2, 1) @ r, np.eye(3), atol=1e-9)  # what glTF's TRS holds
+    assert np.all(np.linalg.det(r) > 0)

@@ -69,8 +69,9 @@ def _hand_crop(shape: str, jitter: float = 0.0) -> Image:
     q = with_shape(avatar, raised_q(avatar), shape)
     q[list(avatar.hand_indices("right"))] += jitter
     scene = Scene(avatar, FrameOptions(W, H, "front", trail=False, captions=False))
-    image = scene.draw(avatar.frame_positions(q))
-    palm = avatar.frame_positions(q)[avatar.frame_index("right_palm")]
+    rot, pos = avatar.frame_poses(q[None])
+    image = scene.draw(rot[0], pos[0])
+    palm = pos[0][avatar.frame_index("right_palm")]
     x, y = preset("front").project(palm[None], W, H)[0].astype(int)
     return image[max(0, y - 110) : y + 40, max(0, x - 75) : x + 75].astype(np.int16)
 

@@ -1,0 +1,188 @@
+"""The character as a tree of nodes: the avatar's frames, and each part hanging on one.
+
+This is the one description of the signer outside the renderer, shared by the glTF export
+(`gltf.py`) and the web viewer's live stream (`web/`): node i < P is the avatar's frame i
+(named as it, under its parent frame), node P + k is the character's part k (its mesh),
+under the frame it hangs on. A node's transform is translation, rotation and scale in
+its parent's frame (glTF's TRS), in metres and the avatar's axes (z up, +y in front of
+the signer); the viewer of the file turns them to its own axes at the root.
+
+Which of those values the joints can change is read off the avatar once, by posing it
+at rest and in a few random postures within its limits (a seeded generator, so the same
+avatar always gives the same channels): a value that stays put across them moves with
+no joint, is stored once, and is neither animated nor streamed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+from reactive_gest.avatar import Avatar
+
+from .character import Character
+
+Arr = NDArray[np.float64]
+Path_ = Literal["translation", "rotation", "scale"]
+#: Width of each kind of value: a translation (x, y, z), a unit quaternion (x, y, z, w),
+#: a scale (x, y, z).
+WIDTH: dict[Path_, int] = {"translation": 3, "rotation": 4, "scale": 3}
+#: Postures besides rest that decide which values move; their values moving less than
+#: this (m, or in a rotation's matrix) count as still.
+_PROBES = 4
+_STILL = 1e-9
+#: Poses turned to node values at a time (bounds the memory of one step).
+_CHUNK = 2000
+
+
+@dataclass(frozen=True)
+class Channel:
+    """One value a pose changes: node index and which of its TRS."""
+
+    node: int
+    path: Path_
+
+
+@dataclass(frozen=True)
+class NodeValues:
+    """Every node's TRS for N poses: translation (N, M, 3), rotation (N, M, 4) as
+    (x, y, z, w) unit quaternions, scale (N, M, 3)."""
+
+    translation: Arr
+    rotation: Arr
+    scale: Arr
+
+    def of(self, channel: Channel) -> Arr:
+        """(N, width) values of one channel."""
+        return np.asarray(getattr(self, channel.path)[:, channel.node])
+
+
+class Rig:
+    """The node tree of one avatar's character, and its node values for any poses."""
+
+    def __init__(self, avatar: Avatar) -> None:
+        self.avatar = avatar
+        self.character = Character(avatar)
+        ch = self.character
+        self.frames = len(avatar.frame_names)
+        self.names: tuple[str, ...] = (*avatar.frame_names, *ch.part_names)
+        #: each node's parent node, -1 for the root frame
+        self.parents = np.concatenate(
+            [np.asarray(avatar.frame_parents, dtype=np.intp), ch.part_frames]
+        )
+        self.channels: tuple[Channel, ...] = self._moving()
+
+    @property
+    def nodes(self) -> int:
+        return len(self.names)
+
+    def values(self, q: Arr) -> NodeValues:
+        """Every node's TRS for joint angles ``q`` (N, J)."""
+        q = np.asarray(q, dtype=np.float64)
+        parts = []
+        for start in range(0, len(q), _CHUNK):
+            parts.append(self._values(q[start : start + _CHUNK]))
+        return NodeValues(*(np.concatenate([getattr(p, k) for p in parts]) for k in WIDTH))
+
+    def rest(self) -> NodeValues:
+        """The node values of the rest pose (one pose)."""
+        return self.values(self.avatar.rest_q[None])
+
+    def stream(self, q: Arr) -> NDArray[np.float32]:
+        """The moving values of poses ``q`` (N, J), channel after channel: (N, C)."""
+        values = self.values(q)
+        return np.concatenate([values.of(c) for c in self.channels], axis=1).astype(np.float32)
+
+    @property
+    def stream_width(self) -> int:
+        """Numbers per pose in `stream`."""
+        return sum(WIDTH[c.path] for c in self.channels)
+
+    def _values(self, q: Arr) -> NodeValues:
+        rot, pos = self.avatar.frame_poses(q)
+        n, p = len(q), self.frames
+        parent = np.asarray(self.avatar.frame_parents, dtype=np.intp)
+        root = parent < 0
+        up_rot = np.where(root[None, :, None, None], np.eye(3), rot[:, np.maximum(parent, 0)])
+        up_pos = np.where(root[None, :, None], 0.0, pos[:, np.maximum(parent, 0)])
+        frame_rot = np.swapaxes(up_rot, -1, -2) @ rot
+        frame_pos = np.einsum("npji,npj->npi", up_rot, pos - up_pos)
+        k = self.character.parts
+        part_rot, part_pos, part_scale = (
+            np.empty((n, k, 3, 3)),
+            np.empty((n, k, 3)),
+            np.empty((n, k, 3)),
+        )
+        for i in range(n):
+            a, b = self.character.local_maps(rot[i], pos[i])
+            scale = np.linalg.norm(a, axis=1)
+            part_rot[i], part_pos[i], part_scale[i] = a / scale[:, None, :], b, scale
+        return NodeValues(
+            translation=np.concatenate([frame_pos, part_pos], axis=1),
+            rotation=quaternions(np.concatenate([frame_rot, part_rot], axis=1)),
+            scale=np.concatenate([np.ones((n, p, 3)), part_scale], axis=1),
+        )
+
+    def _moving(self) -> tuple[Channel, ...]:
+        avatar = self.avatar
+        rng = np.random.default_rng(0)
+        lo, hi = avatar.q_min, avatar.q_max
+        probes = [avatar.apply_mimic(lo + rng.random(len(lo)) * (hi - lo)) for _ in range(_PROBES)]
+        values = self.values(np.stack([avatar.rest_q, *probes]))
+        rotation = matrices(values.rotation)
+        out: list[Channel] = []
+        for node in range(self.nodes):
+            for path in WIDTH:
+                v = rotation[:, node] if path == "rotation" else getattr(values, path)[:, node]
+                if np.abs(v - v[0]).max() > _STILL:
+                    out.append(Channel(node, path))
+        return tuple(out)
+
+
+def quaternions(r: Arr) -> Arr:
+    """Unit quaternions (..., 4) as (x, y, z, w), w >= 0, of rotation matrices (..., 3, 3)."""
+    m = r.reshape(-1, 3, 3)
+    t = np.einsum("kii->k", m)
+    diag = np.stack([m[:, 0, 0], m[:, 1, 1], m[:, 2, 2]], axis=1)
+    # from whichever of w, x, y, z is largest (Shepperd): no division by a small number
+    big = np.argmax(np.column_stack([t, diag]), axis=1)
+    q = np.empty((len(m), 4))
+    for case in range(4):
+        sel = big == case
+        if not sel.any():
+            continue
+        s = m[sel]
+        tt = t[sel]
+        if case == 0:
+            w = np.sqrt(np.maximum(1.0 + tt, 1e-30)) / 2
+            x, y, z = ((s[:, 2, 1] - s[:, 1, 2]), (s[:, 0, 2] - s[:, 2, 0]),
+                       (s[:, 1, 0] - s[:, 0, 1])) / (4 * w)  # fmt: skip
+        else:
+            i = case - 1
+            j, k = (i + 1) % 3, (i + 2) % 3
+            e = np.empty((int(sel.sum()), 3))
+            e[:, i] = np.sqrt(np.maximum(1.0 + 2 * s[:, i, i] - tt, 1e-30)) / 2
+            e[:, j] = (s[:, j, i] + s[:, i, j]) / (4 * e[:, i])
+            e[:, k] = (s[:, k, i] + s[:, i, k]) / (4 * e[:, i])
+            w = (s[:, k, j] - s[:, j, k]) / (4 * e[:, i])
+            x, y, z = e[:, 0], e[:, 1], e[:, 2]
+        q[sel] = np.column_stack([x, y, z, w])
+    q *= np.where(q[:, 3:4] < 0, -1.0, 1.0)
+    q /= np.linalg.norm(q, axis=1, keepdims=True)
+    return q.reshape(*r.shape[:-2], 4)
+
+
+def matrices(q: Arr) -> Arr:
+    """Rotation matrices (..., 3, 3) of unit quaternions (..., 4) as (x, y, z, w)."""
+    x, y, z, w = np.moveaxis(q, -1, 0)
+    return np.stack(
+        [
+            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)], -1),
+            np.stack([2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)], -1),
+            np.stack([2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)], -1),
+        ],
+        -2,
+    )
