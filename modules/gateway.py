@@ -297,6 +297,18 @@ class GatewayModule(Module):
                 await self._send(envelope, self._safely(command))
             await asyncio.sleep(0)  # the clock's tick before the next command, if it is due
 
+    async def request(self, body: bytes, client: bytes) -> Reply:
+        """One command as its client sent it (a msgpack map): decoded, budgeted per
+        ``client`` and answered as on the command socket (the web viewer's commands)."""
+        command = self._decode([memoryview(body)])
+        if isinstance(command, ErrorReply):
+            return command
+        if not self._budget.allows(client):
+            return self._too_fast(command.ref)
+        if not isinstance(command, Heavy) or self.virtual:
+            return self._safely(command)
+        return await self._answer_safely(command)
+
     def _too_fast(self, ref: str) -> ErrorReply:
         rate = self._budget.rate
         message = f"more than {rate:g} commands a second from this client: slow down"
@@ -315,11 +327,13 @@ class GatewayModule(Module):
             self._waiting.discard(task)
 
     async def _answer_later(self, envelope: list[bytes], command: Heavy) -> None:
+        await self._send(envelope, await self._answer_safely(command))
+
+    async def _answer_safely(self, command: Heavy) -> Reply:
         try:
-            reply = await self.answer(command)
+            return await self.answer(command)
         except Exception as exc:  # a bug must not stop the service: say it, keep going
-            reply = self._bad(f"internal error: {type(exc).__name__}: {exc}", command.ref)
-        await self._send(envelope, reply)
+            return self._bad(f"internal error: {type(exc).__name__}: {exc}", command.ref)
 
     async def _send(self, envelope: list[bytes], reply: Reply) -> None:
         assert self._router is not None
@@ -341,6 +355,10 @@ class GatewayModule(Module):
             return self.submit(command)
         except Exception as exc:  # a bug must not stop the service: say it, keep going
             return self._bad(f"internal error: {type(exc).__name__}: {exc}", command.ref)
+
+    def refuse(self, message: str, ref: str = "") -> ErrorReply:
+        """A ``protocol`` error for a command that could not be read (counted as dropped)."""
+        return self._bad(message, ref)
 
     def _bad(self, message: str, ref: str = "") -> ErrorReply:
         self.commands.dropped += 1

@@ -15,6 +15,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from types import TracebackType
+from typing import TYPE_CHECKING
 
 from ..avatar import Avatar
 from ..runtime.address import AddressError, BrokerAddress
@@ -25,6 +26,9 @@ from ..runtime.security import check_bind
 from .assembly import embedded_modules
 from .curve import Curve
 from .gateway import GatewayModule
+
+if TYPE_CHECKING:
+    from .web import WebModule
 
 DEFAULT_BIND = "tcp://127.0.0.1:5570"
 _TCP = re.compile(r"^tcp://(?P<host>[^:/]+|\[[0-9a-fA-F:]+\]):(?P<port>\d+)$")
@@ -39,6 +43,8 @@ class Addresses:
     commands: str
     streams: str
     broker: str
+    #: the web viewer's page (`serve --web`), or ""
+    web: str = ""
 
 
 def free_port(host: str) -> int:
@@ -80,7 +86,7 @@ class Service:
     """``async with Service(avatar) as s: await s.serve(stop_event)``.
 
     ``bus`` overrides the broker's address (an ``inproc://`` bus when nothing outside the
-    process needs it)."""
+    process needs it); ``web`` (``HOST:PORT``) serves the web viewer too."""
 
     def __init__(
         self,
@@ -91,6 +97,7 @@ class Service:
         curve_keys: str | Path | None = None,
         extra: Sequence[Module] = (),
         bus: str | None = None,
+        web: str | None = None,
     ) -> None:
         where = bind or "tcp://127.0.0.1:0"
         gateway_bind, broker = plan(where)
@@ -104,7 +111,13 @@ class Service:
         self.rtc = mods.rtc
         # the pose frame first (see EmbeddedModules), then commands, so that what the
         # gateway takes in reaches the RTC and the control loops in the same tick
-        local = [mods.pose, self.gateway, mods.rtc, *mods.sms]
+        local: list[Module] = [mods.pose, self.gateway, mods.rtc, *mods.sms]
+        self.web: WebModule | None = None
+        if web is not None:
+            from .web import WebModule  # aiohttp: only when a page is served
+
+            self.web = WebModule(avatar, web, self.gateway)
+            local.append(self.web)
         self.clock = clock or RealTimeClock(100.0)
         self.engine = Engine([*local, *extra], self.clock, broker=broker, security=self.security)
         self.addresses = Addresses("", "", "")
@@ -112,7 +125,8 @@ class Service:
     async def __aenter__(self) -> Service:
         await self.engine.__aenter__()
         bus = self.engine.address
-        self.addresses = Addresses(self.gateway.address, bus.subscribe, str(bus))
+        page = self.web.address if self.web is not None else ""
+        self.addresses = Addresses(self.gateway.address, bus.subscribe, str(bus), page)
         self.gateway.streams = bus.subscribe
         return self
 

@@ -32,6 +32,21 @@ def add_bind(parser: argparse.ArgumentParser, default: str = DEFAULT_BIND) -> No
     add_curve(parser)
 
 
+#: Where `--web` serves the page when given no address.
+DEFAULT_WEB = "127.0.0.1:8765"
+
+
+def add_web(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--web",
+        nargs="?",
+        const=DEFAULT_WEB,
+        metavar="HOST:PORT",
+        help=f"also serve the web viewer, a page and its WebSocket (default {DEFAULT_WEB}; "
+        "port 0: a free one; off loopback the page's address carries a token)",
+    )
+
+
 def add_curve(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--curve-keys",

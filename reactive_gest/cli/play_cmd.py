@@ -12,7 +12,7 @@ from ..modules.service import Service
 from ..protocols.messages import Accepted, Event, Feedback, SystemEvent
 from ..runtime.errors import RuntimeFailure
 from .common import has_display
-from .live_args import add_bind, add_rate, show_event, show_reply, stop_on_signals
+from .live_args import add_bind, add_rate, add_web, show_event, show_reply, stop_on_signals
 from .performing import add_performance_args, prepare_from
 from .serve_cmd import build, print_addresses
 from .viewer_process import ViewerProcess
@@ -32,6 +32,7 @@ def register(sub: Any) -> None:
     add_performance_args(parser)
     add_bind(parser, default="tcp://127.0.0.1:0")
     add_rate(parser)
+    add_web(parser)
     parser.add_argument("--no-view", action="store_true", help="do not start the viewer")
     parser.set_defaults(run=run)
 

@@ -18,7 +18,7 @@ from ..qsl.sources import read_source
 from ..runtime.address import AddressError
 from ..runtime.clock import RealTimeClock
 from ..runtime.errors import RuntimeFailure
-from .live_args import add_bind, add_rate, rate_ok, show_reply, stop_on_signals
+from .live_args import add_bind, add_rate, add_web, rate_ok, show_reply, stop_on_signals
 
 
 def register(sub: Any) -> None:
@@ -31,6 +31,7 @@ def register(sub: Any) -> None:
     )
     add_bind(parser)
     add_rate(parser)
+    add_web(parser)
     parser.add_argument(
         "--lexicon", action="append", default=[], metavar="DIR", help="load these QSL files"
     )
@@ -49,9 +50,14 @@ def build(args: argparse.Namespace) -> Service | None:
             args.bind,
             clock=RealTimeClock(args.rate),
             curve_keys=args.curve_keys,
+            web=args.web,
         )
     except (AddressError, CurveError, OSError, ValueError) as exc:
         print(f"error: {exc}", file=sys.stderr)
+        return None
+    except ImportError as exc:  # --web without the [web] extra
+        print(f"error: the web viewer needs {exc.name}: pip install 'reactive-gest[web]'",
+              file=sys.stderr)  # fmt: skip
         return None
 
 
@@ -74,6 +80,8 @@ def preload(service: Service, folders: list[str]) -> bool:
 def print_addresses(service: Service) -> None:
     a = service.addresses
     print(f"commands {a.commands}\nstreams  {a.streams}\nbroker   {a.broker}", flush=True)
+    if a.web:
+        print(f"web {a.web}", flush=True)
 
 
 async def _serve(service: Service, folders: list[str]) -> int:
