@@ -37,7 +37,7 @@ def web_address(proc: Any) -> str:
 
 
 async def _session(url: str, body: Any) -> Any:
-    async with aiohttp.ClientSession() as http:
+    async with aiohttp.ClientSession(connector=aiohttp.TCPConnector(limit=0)) as http:
         return await body(http, url)
 
 
@@ -200,3 +200,64 @@ def thanks_motion(tmp_path_factory: pytest.TempPathFactory) -> Path:
     subprocess.run(command("simulate", str(THANKS), "-o", str(out)), check=True,
                    capture_output=True, timeout=120)  # fmt: skip
     return out
+
+
+def test_off_loopback_every_request_needs_the_pages_token(tmp_path: Path) -> None:
+    with served(tmp_path, "--web", "0.0.0.0:0") as (proc, _, _):
+        line = proc.expect("web ")
+        assert "?token=" in line
+        page = line.split()[1]
+        bare = page.split("?")[0].replace("0.0.0.0", "127.0.0.1")
+        token = page.split("?token=")[1]
+
+        async def body(http: aiohttp.ClientSession, url: str) -> None:
+            async with http.get(bare) as r:
+                assert r.status == 403
+            async with http.get(bare + "character.glb", params={"token": "guess"}) as r:
+                assert r.status == 403
+            with pytest.raises(aiohttp.WSServerHandshakeError):
+                await http.ws_connect(bare + "ws")
+            async with http.get(bare, params={"token": token}) as r:
+                assert r.status == 200
+            async with http.ws_connect(bare + "ws", params={"token": token}) as ws:
+                await _hello(ws)
+
+        run(bare, body)
+
+
+def test_more_viewers_than_the_bound_are_refused_and_the_rest_keep_streaming(
+    tmp_path: Path,
+) -> None:
+    from reactive_gest.modules.web import MAX_VIEWERS
+
+    with served(tmp_path, "--web", "127.0.0.1:0") as (proc, _, _):
+        url = web_address(proc)
+
+        async def body(http: aiohttp.ClientSession, url: str) -> None:
+            sockets = [await http.ws_connect(url + "ws") for _ in range(MAX_VIEWERS)]
+            with pytest.raises(aiohttp.WSServerHandshakeError) as refused:
+                await http.ws_connect(url + "ws")
+            assert refused.value.status == 503
+            last = sockets[-1]
+            await _hello(last)
+            msg = await last.receive(timeout=10)
+            assert msg.type == aiohttp.WSMsgType.BINARY
+            for ws in sockets:
+                await ws.close()
+
+        run(url, body)
+
+
+def test_play_serves_the_page_too(tmp_path: Path) -> None:
+    from live_helpers import running
+
+    with running("play", str(THANKS), "--play", "You", "--no-view", "--web", "127.0.0.1:0",
+                 cwd=tmp_path) as proc:  # fmt: skip
+        url = web_address(proc)
+
+        async def body(http: aiohttp.ClientSession, url: str) -> None:
+            async with http.get(url) as r:
+                assert r.status == 200
+
+        run(url, body)
+        assert proc.proc.wait(timeout=60) == 0
