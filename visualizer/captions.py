@@ -97,8 +97,16 @@ def font(size: int) -> ImageFont.FreeTypeFont | ImageFont.ImageFont:
     return ImageFont.load_default(size=size)
 
 
-def draw_caption(image: NDArray[np.uint8], text: str, bottom: bool = True) -> NDArray[np.uint8]:
-    """The image with ``text`` on a light band at its bottom (or top)."""
+def caption_band(height: int) -> int:
+    """Pixels of an image ``height`` high that a caption's band covers at its foot: the
+    same for every caption (from the font's ascent and descent, not the text's letters)."""
+    size = max(10, height // 24)
+    ascent, descent = _metrics(font(size))
+    return ascent + descent + size // 2
+
+
+def draw_caption(image: NDArray[np.uint8], text: str) -> NDArray[np.uint8]:
+    """The image with ``text`` centred on a light band at its foot, `caption_band` high."""
     if not text:
         return image
     h, w = image.shape[:2]
@@ -106,9 +114,17 @@ def draw_caption(image: NDArray[np.uint8], text: str, bottom: bool = True) -> ND
     pil = Image.fromarray(image)
     draw = ImageDraw.Draw(pil)
     f = font(size)
-    box = draw.textbbox((0, 0), text, font=f)
-    tw, th = box[2] - box[0], box[3] - box[1]
-    y = h - th - size if bottom else size // 2
-    draw.rectangle((0, y - size // 3, w, y + th + size // 2), fill=(255, 255, 255))
-    draw.text(((w - tw) // 2, y - box[1]), text, fill=(20, 20, 20), font=f)
+    _, descent = _metrics(f)
+    top = h - caption_band(h)
+    draw.rectangle((0, top, w, h), fill=(255, 255, 255))
+    baseline = h - size // 4 - descent
+    draw.text((w / 2, baseline), text, fill=(20, 20, 20), font=f, anchor="ms")
     return np.asarray(pil)
+
+
+def _metrics(f: ImageFont.FreeTypeFont | ImageFont.ImageFont) -> tuple[int, int]:
+    if isinstance(f, ImageFont.FreeTypeFont):
+        ascent, descent = f.getmetrics()
+        return int(ascent), int(descent)
+    box = f.getbbox("Ag")
+    return int(box[3]), 0

@@ -15,8 +15,8 @@ from numpy.typing import NDArray
 from reactive_gest.avatar import Avatar, load_avatar
 
 from ..motion import Motion, MotionFileError
-from .camera import preset
-from .captions import caption_at, draw_caption
+from .camera import Camera, fit, preset
+from .captions import caption_at, caption_band, draw_caption
 from .character import Character
 from .renderer import Renderer, shared_renderer
 
@@ -75,14 +75,40 @@ def frame_times(motion: Motion, fps: float) -> Arr:
     return np.asarray(motion.t[0] + np.arange(count) / fps, dtype=np.float64)
 
 
-class Scene:
-    """The character of one avatar in one renderer; draws frames from frame positions."""
+#: Points of the motion file that are not drawn (the root at the floor, a reference point).
+_UNDRAWN = ("base", "sign_space_origin")
+#: At most this many ticks are looked at to fit the camera (evenly spread).
+_FIT_TICKS = 2000
 
-    def __init__(self, avatar: Avatar, options: FrameOptions, renderer: Renderer | None = None):
+
+def motion_camera(motion: Motion, options: FrameOptions) -> Camera:
+    """The options' camera preset, fitted to every drawn point of the whole motion (hands
+    included) and to the caption band at the foot, when there are captions."""
+    keep = [k for k, name in enumerate(motion.point_names) if name not in _UNDRAWN]
+    ticks = np.unique(np.linspace(0, max(motion.frames - 1, 0), _FIT_TICKS).astype(int))
+    points = motion.points[ticks][:, keep].reshape(-1, 3)
+    bottom = caption_band(options.height) if options.captions else 0
+    start = preset(options.camera, motion.height)
+    scale = motion.height / 1.75
+    return fit(start, points, options.width, options.height, bottom, scale)
+
+
+class Scene:
+    """The character of one avatar in one renderer; draws frames from frame positions,
+    through ``camera`` (the options' preset unless given)."""
+
+    def __init__(
+        self,
+        avatar: Avatar,
+        options: FrameOptions,
+        renderer: Renderer | None = None,
+        camera: Camera | None = None,
+    ) -> None:
         self.avatar, self.options = avatar, options
         self.character = Character(avatar)
         self.renderer = renderer or shared_renderer(options.width, options.height)
-        self.renderer.set_camera(preset(options.camera, avatar.height))
+        self.camera = camera or preset(options.camera, avatar.height)
+        self.renderer.set_camera(self.camera)
 
     def draw(
         self,
@@ -152,7 +178,7 @@ def palm_trails(motion: Motion, t: float, samples: int = 24) -> dict[str, Arr]:
 def motion_frames(motion: Motion, times: Arr, options: FrameOptions) -> Iterator[Image]:
     """The frames of ``motion`` at ``times``, drawn in the process's shared renderer."""
     avatar = avatar_for(motion)
-    scene = Scene(avatar, options)
+    scene = Scene(avatar, options, camera=motion_camera(motion, options))
     rot, pos = avatar.frame_poses(sample_q(motion, times))
     for k, t in enumerate(times):
         trail = palm_trails(motion, float(t)) if options.trail else None

@@ -195,11 +195,12 @@ def _perform_bml(job: Job, start: float, loaded: Loaded, avatar: Avatar, tempo: 
 
 
 def keypoints(motion: Motion, camera: str, size: tuple[int, int]) -> Keypoints:
-    """A motion's body points in the image of a camera preset (`visualizer.camera`)."""
-    from ..visualizer.camera import preset
+    """A motion's body points in the image of the camera its video is rendered through
+    (the preset fitted to the motion: `visualizer.frames.motion_camera`)."""
+    from ..visualizer.frames import FrameOptions, motion_camera
 
     width, height = size
-    cam = preset(camera, motion.height)
+    cam = motion_camera(motion, FrameOptions(width, height, camera))
     frames, n = motion.points.shape[:2]
     flat = cam.project(motion.points.reshape(-1, 3), width, height).reshape(frames, n, 2)
     f = cam.focal(height)

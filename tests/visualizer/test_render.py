@@ -13,7 +13,7 @@ from visualizer_motions import SHAPES, motion_from_q, phrase_motion, raised_q, w
 from reactive_gest.avatar import load_avatar
 from reactive_gest.motion import Motion
 from reactive_gest.visualizer.camera import preset
-from reactive_gest.visualizer.frames import FrameOptions, Scene, motion_frames
+from reactive_gest.visualizer.frames import FrameOptions, Scene, motion_camera, motion_frames
 from reactive_gest.visualizer.render import render_motion
 from reactive_gest.visualizer.renderer import BACKGROUND
 
@@ -50,15 +50,13 @@ def test_frames_are_not_blank_and_the_figure_fills_the_middle(frames: list[Image
 
 
 def test_hands_region_changes_while_the_phrase_plays(phrase: Motion, frames: list[Image]) -> None:
-    avatar = load_avatar()
-    camera = preset("front")
+    camera = motion_camera(phrase, FrameOptions(W, H, "front", trail=False, captions=False))
     changed = []
     for a, b, k in zip(frames[:-1], frames[1:], range(len(frames)), strict=False):
         palm = phrase.point("right_palm")[k]
         x, y = camera.project(palm[None], W, H)[0].astype(int)
         box = (slice(max(0, y - 50), y + 50), slice(max(0, x - 50), x + 50))
         changed.append(np.abs(a[box].astype(int) - b[box].astype(int)).mean())
-    assert avatar.height == phrase.height
     assert np.mean(np.array(changed) > 1.0) > 0.8  # the hand moves in most frames
     still = np.abs(frames[0].astype(int) - frames[0].astype(int)).mean()
     assert still == 0.0
@@ -147,7 +145,7 @@ def test_the_papers_phrase_moves_the_hand_between_its_signs(thanks: Motion) -> N
     assert len(times) == 4  # Thank you, You, Listen to, Me
     options = FrameOptions(W, H, "front", trail=False, captions=False)
     images = [im.astype(int) for im in motion_frames(thanks, times, options)]
-    camera = preset("front")
+    camera = motion_camera(thanks, options)
 
     def region(side: str, t: float) -> tuple[slice, slice]:
         track = thanks.point(f"{side}_palm")

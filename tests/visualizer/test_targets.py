@@ -7,8 +7,7 @@ import numpy as np
 import pytest
 
 from reactive_gest.motion import Motion
-from reactive_gest.visualizer.camera import preset
-from reactive_gest.visualizer.frames import FrameOptions, motion_frames
+from reactive_gest.visualizer.frames import FrameOptions, motion_camera, motion_frames
 from reactive_gest.visualizer.targets import motion_targets, spatial_tracks
 
 
@@ -30,7 +29,8 @@ def test_a_current_target_is_drawn_where_it_is(thanks: Motion) -> None:
     options = FrameOptions(320, 240, "front", trail=False, captions=False, targets=[sphere])
     with_target = next(motion_frames(thanks, t, options)).astype(int)
     without = next(motion_frames(thanks, t, FrameOptions(320, 240, "front", False, False)))
-    x, y = preset("front").project(np.array([sphere.center]), 320, 240)[0].astype(int)
+    camera = motion_camera(thanks, options)
+    x, y = camera.project(np.array([sphere.center]), 320, 240)[0].astype(int)
     changed = np.abs(with_target - without.astype(int)).max(axis=2) > 40
     ys, xs = np.nonzero(changed)
     assert len(xs) > 20
