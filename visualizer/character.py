@@ -143,24 +143,36 @@ class Character:
         r, o = rot[self.part_frames], pos[self.part_frames]
         return r @ a, o + np.einsum("kij,kj->ki", r, b)
 
-    def local_maps(self, rot: Arr, pos: Arr) -> tuple[Arr, Arr]:
+    def local_maps(
+        self, rot: Arr, pos: Arr, parts: NDArray[np.intp] | None = None
+    ) -> tuple[Arr, Arr]:
         """Each part's affine map (K, 3, 3), (K, 3) in the frame it hangs on
         (``part_frames``): a rotation times a scale, so a part that moves with its frame
-        has one map for every pose."""
-        a = np.empty((self.parts, 3, 3))
-        b = np.empty((self.parts, 3))
+        has one map for every pose. ``parts`` (indices) computes only those, in that order."""
+        want = np.arange(self.parts) if parts is None else np.asarray(parts, dtype=np.intp)
+        a = np.empty((len(want), 3, 3))
+        b = np.empty((len(want), 3))
         k, m = len(self._spheres), len(self._bones)
-        a[:k], b[:k] = self._sphere_scale, 0.0
-        base = rot[self._bone_from]
-        to = np.einsum("kji,kj->ki", base, pos[self._bone_to] - pos[self._bone_from])
-        a[k : k + m], b[k : k + m] = _segments(np.zeros_like(to), to, self._bone_r, self._bone_r)
-        k += m
-        for hand in self.layout.hands:
-            local = (pos - pos[hand.wrist]) @ rot[hand.wrist]
-            a[k], b[k] = _palm_map(local, hand.wrist, hand.fingers, self.layout.scale)
-            k += 1
-        torso = self.layout.torso
-        a[k:], b[k:] = self._trunk((pos - pos[torso]) @ rot[torso])
+        spheres = want < k
+        a[spheres], b[spheres] = self._sphere_scale[want[spheres]], 0.0
+        bones = (want >= k) & (want < k + m)
+        if bones.any():
+            j = want[bones] - k
+            base = rot[self._bone_from[j]]
+            to = np.einsum("kji,kj->ki", base, pos[self._bone_to[j]] - pos[self._bone_from[j]])
+            r = self._bone_r[j]
+            a[bones], b[bones] = _segments(np.zeros_like(to), to, r, r)
+        for side, hand in enumerate(self.layout.hands):
+            palm = want == k + m + side
+            if palm.any():
+                local = (pos - pos[hand.wrist]) @ rot[hand.wrist]
+                a[palm], b[palm] = _palm_map(local, hand.wrist, hand.fingers, self.layout.scale)
+        trunk = want >= k + m + len(self.layout.hands)
+        if trunk.any():
+            torso = self.layout.torso
+            ta, tb = self._trunk((pos - pos[torso]) @ rot[torso])
+            first = k + m + len(self.layout.hands)
+            a[trunk], b[trunk] = ta[want[trunk] - first], tb[want[trunk] - first]
         return a, b
 
     def _trunk(self, p: Arr) -> tuple[Arr, Arr]:

@@ -74,17 +74,19 @@ class Rig:
             [np.asarray(avatar.frame_parents, dtype=np.intp), ch.part_frames]
         )
         self.channels: tuple[Channel, ...] = self._moving()
+        #: the nodes that have a channel, ascending: all `stream` computes
+        self._streamed = np.unique([c.node for c in self.channels]).astype(np.intp)
 
     @property
     def nodes(self) -> int:
         return len(self.names)
 
-    def values(self, q: Arr) -> NodeValues:
-        """Every node's TRS for joint angles ``q`` (N, J)."""
+    def values(self, q: Arr, nodes: NDArray[np.intp] | None = None) -> NodeValues:
+        """The TRS of every node (or of ``nodes``, ascending indices, in that order) for
+        joint angles ``q`` (N, J)."""
         q = np.asarray(q, dtype=np.float64)
-        parts = []
-        for start in range(0, len(q), _CHUNK):
-            parts.append(self._values(q[start : start + _CHUNK]))
+        which = np.arange(self.nodes) if nodes is None else np.asarray(nodes, dtype=np.intp)
+        parts = [self._values(q[s : s + _CHUNK], which) for s in range(0, len(q), _CHUNK)]
         return NodeValues(*(np.concatenate([getattr(p, k) for p in parts]) for k in WIDTH))
 
     def rest(self) -> NodeValues:
@@ -93,37 +95,40 @@ class Rig:
 
     def stream(self, q: Arr) -> NDArray[np.float32]:
         """The moving values of poses ``q`` (N, J), channel after channel: (N, C)."""
-        values = self.values(q)
-        return np.concatenate([values.of(c) for c in self.channels], axis=1).astype(np.float32)
+        values = self.values(q, self._streamed)
+        at = {int(node): k for k, node in enumerate(self._streamed)}
+        columns = [getattr(values, c.path)[:, at[c.node]] for c in self.channels]
+        return np.concatenate(columns, axis=1).astype(np.float32)
 
     @property
     def stream_width(self) -> int:
         """Numbers per pose in `stream`."""
         return sum(WIDTH[c.path] for c in self.channels)
 
-    def _values(self, q: Arr) -> NodeValues:
+    def _values(self, q: Arr, nodes: NDArray[np.intp]) -> NodeValues:
         rot, pos = self.avatar.frame_poses(q)
-        n, p = len(q), self.frames
-        parent = np.asarray(self.avatar.frame_parents, dtype=np.intp)
+        p = self.frames
+        frames, parts = nodes[nodes < p], nodes[nodes >= p] - p
+        parent = np.asarray(self.avatar.frame_parents, dtype=np.intp)[frames]
         root = parent < 0
         up_rot = np.where(root[None, :, None, None], np.eye(3), rot[:, np.maximum(parent, 0)])
         up_pos = np.where(root[None, :, None], 0.0, pos[:, np.maximum(parent, 0)])
-        frame_rot = np.swapaxes(up_rot, -1, -2) @ rot
-        frame_pos = np.einsum("npji,npj->npi", up_rot, pos - up_pos)
-        k = self.character.parts
+        frame_rot = np.swapaxes(up_rot, -1, -2) @ rot[:, frames]
+        frame_pos = np.einsum("npji,npj->npi", up_rot, pos[:, frames] - up_pos)
+        n, k = len(q), len(parts)
         part_rot, part_pos, part_scale = (
             np.empty((n, k, 3, 3)),
             np.empty((n, k, 3)),
             np.empty((n, k, 3)),
         )
-        for i in range(n):
-            a, b = self.character.local_maps(rot[i], pos[i])
+        for i in range(n if k else 0):
+            a, b = self.character.local_maps(rot[i], pos[i], parts)
             scale = np.linalg.norm(a, axis=1)
             part_rot[i], part_pos[i], part_scale[i] = a / scale[:, None, :], b, scale
         return NodeValues(
             translation=np.concatenate([frame_pos, part_pos], axis=1),
             rotation=quaternions(np.concatenate([frame_rot, part_rot], axis=1)),
-            scale=np.concatenate([np.ones((n, p, 3)), part_scale], axis=1),
+            scale=np.concatenate([np.ones((n, len(frames), 3)), part_scale], axis=1),
         )
 
     def _moving(self) -> tuple[Channel, ...]:

@@ -65,7 +65,9 @@ class Clock(Protocol):
     async def wait(self, index: int) -> int:
         """Return when tick ``index`` is due; the index to run (later if ticks were missed)."""
 
-    def lateness(self) -> Lateness: ...
+    def lateness(self, last: int = ...) -> Lateness:
+        """How late the last ``last`` ticks started (at most the clock's window)."""
+        ...
 
     def close(self) -> None:
         """Release what the clock holds (a timer fd); it cannot wait afterwards."""
@@ -91,7 +93,7 @@ class VirtualClock:
     async def wait(self, index: int) -> int:
         return index
 
-    def lateness(self) -> Lateness:
+    def lateness(self, last: int = 0) -> Lateness:
         return Lateness(0, 0.0, 0.0, 0.0, 0)
 
     def close(self) -> None:
@@ -185,11 +187,11 @@ class RealTimeClock:
         self._closed = True
         self._waker.close()
 
-    def lateness(self) -> Lateness:
-        n = min(self._n, _WINDOW)
+    def lateness(self, last: int = _WINDOW) -> Lateness:
+        n = min(self._n, _WINDOW, max(last, 1))
         if n == 0:
             return Lateness(0, 0.0, 0.0, 0.0, self._skipped)
-        late = self._late[:n]
+        late = self._late[(self._n - 1 - np.arange(n)) % _WINDOW]
         return Lateness(
             self._n,
             float(np.percentile(late, 50)),

@@ -42,7 +42,7 @@ def wait_for(driver: Any, script: str, timeout: float = 30.0) -> Any:
 
 def canvas(driver: Any) -> np.ndarray:  # type: ignore[type-arg]
     """What the signer's canvas shows now (the drawing alone, no caption over it)."""
-    url = driver.execute_script("return document.getElementById('view').toDataURL('image/png')")
+    url = driver.execute_script("return window.reactiveGest.snapshot()")
     png = base64.b64decode(url.split(",", 1)[1])
     return np.asarray(Image.open(io.BytesIO(png)).convert("RGB")).astype(np.int16)
 

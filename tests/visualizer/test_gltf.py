@@ -131,3 +131,16 @@ def test_export_and_render_write_gltf_and_refuse_other_suffixes(
     bad = cli("export", str(motion_file), "-o", str(tmp_path / "m.obj"))
     assert bad.returncode != 0 and "Traceback" not in bad.stderr
     assert bad.stderr.strip().count("\n") == 0 and ".glb" in bad.stderr
+
+
+def test_the_live_stream_is_the_files_animation_values() -> None:
+    avatar = load_avatar()
+    rig = Rig(avatar)
+    rng = np.random.default_rng(7)
+    q = avatar.apply_mimic(
+        avatar.q_min + rng.random((12, len(avatar.q_min))) * (avatar.q_max - avatar.q_min)
+    )
+    every = rig.values(q)
+    expected = np.concatenate([every.of(c) for c in rig.channels], axis=1).astype(np.float32)
+    assert rig.stream(q).shape == (12, rig.stream_width)
+    assert np.array_equal(rig.stream(q), expected)

@@ -15,9 +15,16 @@ const $ = (id) => document.getElementById(id);
 const stats = { ready: false, drawn: 0, received: 0, latencies: [], caption: "", replies: [],
                 playing: "" };
 window.reactiveGest = stats;
+// the picture as a PNG data URL, drawn now (the canvas keeps no drawing buffer)
+stats.snapshot = () => {
+  renderer.render(scene, camera);
+  return canvas.toDataURL("image/png");
+};
 
 const canvas = $("view");
-const renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
+// no antialiasing and no kept drawing buffer: a software GL (no GPU) draws half again as
+// many frames a second without them
+const renderer = new THREE.WebGLRenderer({ canvas, antialias: false });
 renderer.setPixelRatio(window.devicePixelRatio);
 const scene = new THREE.Scene();
 scene.background = new THREE.Color(0xeceff2);
