@@ -147,7 +147,11 @@ def _character(rig: Rig) -> tuple[gl.GLTF2, _Builder]:
     colours: dict[tuple[float, float, float], int] = {}
     meshes: dict[tuple[int, tuple[float, float, float]], int] = {}
     geometry: dict[int, tuple[int, int, int]] = {}
-    doc.nodes.append(gl.Node(name="signer", rotation=list(TO_GLTF), children=[1]))
+    signer = gl.Node(name="signer", rotation=list(TO_GLTF), children=[1])
+    # for a reader comparing with the motion file: its points p are this node's
+    # frame, p -> (-x, z, y) in the scene; metres
+    signer.extras = {"avatar_to_gltf": [[-1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, 1.0, 0.0]]}
+    doc.nodes.append(signer)
     for i, name in enumerate(rig.names):
         doc.nodes.append(gl.Node(name=name, children=[]))
         parent = int(rig.parents[i])

@@ -47,6 +47,8 @@ def test_frames_sit_on_the_motion_files_points(
 ) -> None:
     motion = thanks
     gltf = Gltf.read(exported[suffix])
+    root = gltf.doc["nodes"][gltf.doc["scenes"][0]["nodes"][0]]
+    assert np.array_equal(root["extras"]["avatar_to_gltf"], TO_GLTF)  # said in the file
     times = gltf.times()
     assert len(times) == motion.frames
     assert np.allclose(times, motion.t - motion.t[0], atol=1e-5)  # the motion's own rate
