@@ -178,10 +178,12 @@ def test_strangers_are_refused(tmp_path: Path) -> None:
                 assert deep["reason"] == "protocol"
                 try:  # past the command socket's bound: the connection is cut
                     await ws.send_str(json.dumps({"type": "perform", "qsl": "x" * (5 << 20)}))
-                    closed = (await ws.receive(timeout=10)).type
+                    kind = aiohttp.WSMsgType.BINARY
+                    while kind in (aiohttp.WSMsgType.BINARY, aiohttp.WSMsgType.TEXT):
+                        kind = (await ws.receive(timeout=10)).type  # poses sent before it
                 except ConnectionError:
-                    closed = aiohttp.WSMsgType.CLOSED
-                assert closed in (aiohttp.WSMsgType.CLOSE, aiohttp.WSMsgType.CLOSED)
+                    kind = aiohttp.WSMsgType.CLOSED
+                assert kind in (aiohttp.WSMsgType.CLOSE, aiohttp.WSMsgType.CLOSED)
             async with http.ws_connect(url + "ws") as ws:  # the service is still up
                 await _hello(ws)
                 await ws.send_str(json.dumps({"type": "status"}))

@@ -56,7 +56,8 @@ def test_the_benchmark_lexicon_takes_the_fast_path() -> None:
 @given(documents)
 @_SETTINGS
 def test_formatted_random_trees_read_the_same_by_both(doc: ast.Document) -> None:
-    agree_or_decline(format_document(doc))
+    # canonical text is what the fast reader is for: it must take it, not leave it
+    assert agree_or_decline(format_document(doc))
 
 
 @given(st.data(), documents)
