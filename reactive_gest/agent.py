@@ -157,9 +157,12 @@ class Engine:
         curve_keys: str | Path | None = None,
         height: float = 1.75,
         dominant: Side = "right",
+        web: str | None = None,
     ) -> None:
         """`rate` (ticks per second, default 100) runs the real-time clock; `clock` gives
-        another (a `VirtualClock` in tests), which has its own rate: not both."""
+        another (a `VirtualClock` in tests), which has its own rate: not both. `web`
+        (``HOST:PORT``, port 0 for a free one) serves the web viewer too, at
+        ``addresses.web`` (docs/web.md)."""
         if clock is not None and rate is not None:
             raise ValueError("give the engine a rate or a clock, not both (a clock has a rate)")
         self._service = Service(
@@ -167,6 +170,7 @@ class Engine:
             bind,
             clock=clock or RealTimeClock(DEFAULT_RATE if rate is None else rate),
             curve_keys=curve_keys,
+            web=web,
         )
         self._lexicon = list(lexicon)
         self._handles: dict[int, Handle] = {}

@@ -221,3 +221,29 @@ def test_a_target_placed_in_the_scene_is_what_bml_pointing_aims_at() -> None:
     assert not any("warningFeedback" in m for m in placed)
     assert sum("<syncPointProgress" in m for m in placed) == 7
     assert any('type="NO_SUCH_TARGET"' in m for m in removed)
+
+
+def test_an_embedded_engine_serves_the_web_viewer_too() -> None:
+    import json
+
+    import aiohttp
+
+    async def go() -> None:
+        async with Engine([THANKS], web="127.0.0.1:0") as e:
+            page = e.addresses.web
+            assert page.startswith("http://127.0.0.1:") and page.endswith("/")
+            async with aiohttp.ClientSession() as http, http.ws_connect(page + "ws") as ws:
+                hello = json.loads((await ws.receive(timeout=10)).data)
+                assert hello["type"] == "hello"
+                h = await e.perform(id="You")
+                while True:
+                    msg = await ws.receive(timeout=10)
+                    if (
+                        msg.type == aiohttp.WSMsgType.TEXT
+                        and json.loads(msg.data)["type"] == "caption"
+                    ):
+                        assert json.loads(msg.data)["text"] == "You"
+                        break
+                await h.wait()
+
+    asyncio.run(go())
