@@ -27,6 +27,7 @@ import contextlib
 import ipaddress
 import itertools
 import json
+import math
 import secrets
 import tempfile
 import time
@@ -60,6 +61,10 @@ MAX_UPLOAD = 64 << 20
 MAX_QUEUED = 256
 #: Commands of one viewer being answered at once; more get `busy`.
 MAX_IN_FLIGHT = 8
+#: Poses a second sent to pages at most (every k-th tick: at 100 Hz, every other one). A
+#: browser draws at most at its display's rate, commonly 60 Hz, interpolating between
+#: poses; more would only cost the engine and the pages.
+MAX_POSE_RATE = 60.0
 _TYPES = {
     ".html": "text/html",
     ".js": "text/javascript",
@@ -172,9 +177,14 @@ class WebModule(Module):
     async def on_tick(self, tick: Tick) -> None:
         self._rate = tick.rate_hz
 
+    @property
+    def _every(self) -> int:
+        """Send the pose of one tick in this many."""
+        return max(1, math.ceil(self._rate / MAX_POSE_RATE - 1e-9))
+
     async def on_message(self, topic: str, message: Any) -> None:
         if isinstance(message, PoseFrame):
-            if self.viewers:
+            if self.viewers and message.seq % self._every == 0:
                 self._send_poses(message.seq, [message.t], message.q[None])
         elif isinstance(message, PoseBlock):
             if self.viewers:
@@ -219,7 +229,7 @@ class WebModule(Module):
             "type": "hello",
             "stream": [{"node": c.node + 1, "path": c.path} for c in self.rig.channels],
             "width": self.rig.stream_width,
-            "rate": self._rate,
+            "rate": self._rate / self._every,
             "caption": self.caption.text,
         }
 

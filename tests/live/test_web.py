@@ -93,6 +93,9 @@ def test_the_page_and_its_files_are_served_and_poses_stream(tmp_path: Path) -> N
                         values.append(np.frombuffer(msg.data, np.float32, offset=24))
                 assert all(len(v) == rig.stream_width for v in values)
                 assert all(b > a for a, b in pairwise(seqs))
+                # at most 60 poses a second to a page: every other tick at 100 Hz
+                assert hello["rate"] == 50.0
+                assert all((b - a) % 2 == 0 for a, b in pairwise(seqs))
                 rest = rig.stream(rig.avatar.rest_q[None])[0]
                 assert np.abs(values[-1] - rest).max() < 1e-3  # at rest, as the avatar is
 

@@ -65,9 +65,25 @@ function resize() {
   }
 }
 
+function matte(root) {
+  // the file's matte PBR materials as Lambert ones: the same colours, a fraction of the
+  // shading cost per pixel (what lets a machine without a GPU keep up)
+  const made = new Map();
+  root.traverse((o) => {
+    if (!o.isMesh) return;
+    const m = o.material;
+    if (!m.isMeshStandardMaterial || m.map) return; // a textured file keeps its own
+    if (!made.has(m)) {
+      made.set(m, new THREE.MeshLambertMaterial({ color: m.color.clone(), side: m.side }));
+    }
+    o.material = made.get(m);
+  });
+}
+
 async function loadCharacter() {
   const gltf = await loader.loadAsync(withToken("/character.glb"));
   const nodes = await gltf.parser.getDependencies("node");
+  matte(gltf.scene);
   live = { root: gltf.scene, nodes };
   scene.add(gltf.scene);
   const extras = gltf.parser.json.scenes[0].extras || {};
@@ -259,6 +275,7 @@ function backToLive() {
 async function play(buffer, name) {
   const gltf = await loader.parseAsync(buffer, "");
   if (!gltf.animations.length) throw new Error(`${name} holds no animation`);
+  matte(gltf.scene);
   backToLive();
   const mixer = new THREE.AnimationMixer(gltf.scene);
   const clip = gltf.animations[0];
