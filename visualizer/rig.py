@@ -73,6 +73,8 @@ class Rig:
         self.parents = np.concatenate(
             [np.asarray(avatar.frame_parents, dtype=np.intp), ch.part_frames]
         )
+        #: each frame's place in its parent's frame (the root's: the origin)
+        self._offsets = np.array([link.translation for link in avatar.tree.links])
         self.channels: tuple[Channel, ...] = self._moving()
         #: the nodes that have a channel, ascending: all `stream` computes
         self._streamed = np.unique([c.node for c in self.channels]).astype(np.intp)
@@ -106,25 +108,24 @@ class Rig:
         return sum(WIDTH[c.path] for c in self.channels)
 
     def _values(self, q: Arr, nodes: NDArray[np.intp]) -> NodeValues:
-        rot, pos = self.avatar.frame_poses(q)
+        tree = self.avatar.tree
         p = self.frames
         frames, parts = nodes[nodes < p], nodes[nodes >= p] - p
-        parent = np.asarray(self.avatar.frame_parents, dtype=np.intp)[frames]
-        root = parent < 0
-        up_rot = np.where(root[None, :, None, None], np.eye(3), rot[:, np.maximum(parent, 0)])
-        up_pos = np.where(root[None, :, None], 0.0, pos[:, np.maximum(parent, 0)])
-        frame_rot = np.swapaxes(up_rot, -1, -2) @ rot[:, frames]
-        frame_pos = np.einsum("npji,npj->npi", up_rot, pos[:, frames] - up_pos)
         n, k = len(q), len(parts)
+        # a frame in its parent's: its joint's turn, and where it sits (no joint slides)
+        frame_rot = tree.local_rotations(q)[:, frames]
+        frame_pos = np.broadcast_to(self._offsets[frames], (n, len(frames), 3))
         part_rot, part_pos, part_scale = (
             np.empty((n, k, 3, 3)),
             np.empty((n, k, 3)),
             np.empty((n, k, 3)),
         )
-        for i in range(n if k else 0):
-            a, b = self.character.local_maps(rot[i], pos[i], parts)
-            scale = np.linalg.norm(a, axis=1)
-            part_rot[i], part_pos[i], part_scale[i] = a / scale[:, None, :], b, scale
+        if k:
+            rot, pos = self.avatar.frame_poses(q)
+            for i in range(n):
+                a, b = self.character.local_maps(rot[i], pos[i], parts)
+                scale = np.linalg.norm(a, axis=1)
+                part_rot[i], part_pos[i], part_scale[i] = a / scale[:, None, :], b, scale
         return NodeValues(
             translation=np.concatenate([frame_pos, part_pos], axis=1),
             rotation=quaternions(np.concatenate([frame_rot, part_rot], axis=1)),

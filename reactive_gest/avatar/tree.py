@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import NDArray
@@ -142,6 +143,29 @@ class KinematicTree:
             pos[:, idx] = pos[:, parents] + np.einsum("nlij,lj->nli", r_parent, trans)
             rot[:, idx] = r_parent @ local
         return rot, pos
+
+    def local_rotations(self, q: Arr) -> Arr:
+        """Each link's rotation in its parent's frame (N, P, 3, 3) for q (N, J): the fixed
+        part of its joint turned by the joint's angle (the root's is the identity)."""
+        idx, fixed, fk, fk2, q_idx = self._every_link
+        qx = np.concatenate([q, np.zeros((q.shape[0], 1))], axis=1)
+        angles = qx[:, q_idx][:, :, None, None]
+        out = np.empty((q.shape[0], len(self.links), 3, 3))
+        out[:, 0] = np.eye(3)
+        out[:, idx] = fixed + np.sin(angles) * fk + (1.0 - np.cos(angles)) * fk2
+        return out
+
+    @cached_property
+    def _every_link(self) -> tuple[Index, Arr, Arr, Arr, Index]:
+        """The levels' stacked joints as one stack (every link but the root)."""
+        levels = self._stacked
+        return (
+            np.concatenate([lv[0] for lv in levels]),
+            np.concatenate([lv[2] for lv in levels]),
+            np.concatenate([lv[4] for lv in levels]),
+            np.concatenate([lv[5] for lv in levels]),
+            np.concatenate([lv[6] for lv in levels]),
+        )
 
     def points(self, q: Arr, rotations_of: Sequence[int] = ()) -> tuple[Arr, Arr]:
         """World positions (N, P, 3) of every link, and world rotations (N, K, 3, 3) of the

@@ -1,0 +1,22 @@
+"""Each link's rotation in its parent's frame, as the tree gives it, is what its world
+rotations say."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from reactive_gest.avatar import load_avatar
+
+
+def test_local_rotations_compose_into_the_world_rotations() -> None:
+    avatar = load_avatar(1.6)
+    rng = np.random.default_rng(3)
+    q = avatar.apply_mimic(
+        avatar.q_min + rng.random((6, len(avatar.q_min))) * (avatar.q_max - avatar.q_min)
+    )
+    rot, _ = avatar.frame_poses(q)
+    local = avatar.tree.local_rotations(q)
+    parents = np.array(avatar.frame_parents)
+    child = np.arange(1, len(parents))
+    assert np.allclose(rot[:, parents[child]] @ local[:, child], rot[:, child], atol=1e-12)
+    assert np.array_equal(local[:, 0], np.broadcast_to(np.eye(3), (6, 3, 3)))
