@@ -3,7 +3,7 @@ Chromium, bytes per second on one viewer's WebSocket, and the engine's extra CPU
 lateness with 1, 10 and 50 viewers connected.
 
 The service runs in this process with `--web` (as `reactive-gest serve --web` does) and
-the signer keeps moving (the paper's phrase, performed again every few seconds). The
+the signer keeps moving (the paper's phrase, queued again a second before it ends). The
 browser is Debian's Chromium, headless, driven by Selenium; its page records, for each
 pose, the wall-clock time from the pose leaving the engine to the first frame drawn with
 it (same machine, same clock). The viewers are real WebSocket clients (aiohttp) in
@@ -77,10 +77,12 @@ def viewers(url: str, count: int, seconds: float, out: Any) -> None:
 
 
 async def keep_moving(service: Service, stop: asyncio.Event) -> None:
+    """The phrase queued again a second before it ends: the signer never stops."""
     while not stop.is_set():
-        await service.gateway.answer(Perform(id="Thanks", mode="now"))
+        reply = await service.gateway.answer(Perform(id="Thanks", mode="queue"))
+        ends = max((e.start + e.duration for e in getattr(reply, "estimates", [])), default=3.0)
         with contextlib.suppress(TimeoutError):
-            await asyncio.wait_for(stop.wait(), 3.0)
+            await asyncio.wait_for(stop.wait(), max(ends - service.gateway.now - 1.0, 0.5))
 
 
 async def viewer_phase(service: Service, count: int, seconds: float) -> dict[str, float]:
@@ -182,7 +184,7 @@ async def measure(rate: float, seconds: float, counts: list[int]) -> dict[str, A
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--rate", type=float, default=100.0)
-    parser.add_argument("--seconds", type=float, default=6.0, help="each phase's length")
+    parser.add_argument("--seconds", type=float, default=12.0, help="each phase's length")
     parser.add_argument("--viewers", default="1,10,50")
     parser.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "results" / "web.json")
     args = parser.parse_args()
