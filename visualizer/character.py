@@ -86,6 +86,16 @@ class Character:
             + [lay.torso] * len(trunk),
             dtype=np.intp,
         )
+        head = lay.head
+        trunk_inputs = (lay.torso, *lay.shoulders, head["top_head"], head["chin"],
+                        head["cranium"], head["ear_left"], head["ear_right"])  # fmt: skip
+        #: the frames each part's map is made from (its own frame among them)
+        self.part_inputs: tuple[tuple[int, ...], ...] = (
+            *((i,) for i, _, _ in self._spheres),
+            *((a, b) for a, b, *_ in self._bones),
+            *((h.wrist, h.fingers[1][0], h.fingers[4][0]) for h in lay.hands),
+            *(trunk_inputs,) * len(trunk),
+        )
         self.part_names: tuple[str, ...] = (
             *(f"{names[i]}:ball" for i, _, _ in self._spheres),
             *(f"{names[a]}>{names[b]}" for a, b, *_ in self._bones),

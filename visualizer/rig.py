@@ -78,6 +78,8 @@ class Rig:
         self.channels: tuple[Channel, ...] = self._moving()
         #: the nodes that have a channel, ascending: all `stream` computes
         self._streamed = np.unique([c.node for c in self.channels]).astype(np.intp)
+        self._stream_batches = _batches(self._groups())
+        self._stream_columns = self._columns()
 
     @property
     def nodes(self) -> int:
@@ -97,10 +99,24 @@ class Rig:
 
     def stream(self, q: Arr) -> NDArray[np.float32]:
         """The moving values of poses ``q`` (N, J), channel after channel: (N, C)."""
-        values = self.values(q, self._streamed)
+        v = self._stream_values(np.asarray(q, dtype=np.float64))
+        n = len(v.rotation)
+        flat = np.concatenate(
+            [v.translation.reshape(n, -1), v.rotation.reshape(n, -1), v.scale.reshape(n, -1)],
+            axis=1,
+        )
+        return flat[:, self._stream_columns].astype(np.float32)
+
+    def _columns(self) -> NDArray[np.intp]:
+        """Where each channel's numbers sit in the streamed nodes' values laid flat
+        (translations, then rotations, then scales, node after node)."""
         at = {int(node): k for k, node in enumerate(self._streamed)}
-        columns = [getattr(values, c.path)[:, at[c.node]] for c in self.channels]
-        return np.concatenate(columns, axis=1).astype(np.float32)
+        m = len(self._streamed)
+        start = {"translation": 0, "rotation": 3 * m, "scale": 7 * m}
+        return np.concatenate(
+            [start[c.path] + at[c.node] * WIDTH[c.path] + np.arange(WIDTH[c.path])
+             for c in self.channels]
+        ).astype(np.intp)  # fmt: skip
 
     @property
     def stream_width(self) -> int:
@@ -132,6 +148,50 @@ class Rig:
             scale=np.concatenate([np.ones((n, len(frames), 3)), part_scale], axis=1),
         )
 
+    def _stream_values(self, q: Arr) -> NodeValues:
+        """`values` of the streamed nodes, a pose's way: each moving part made from its
+        inputs' places in its own frame (the few joints between them), not from the whole
+        body's forward kinematics."""
+        tree = self.avatar.tree
+        n, p = len(q), self.frames
+        frames = self._streamed[self._streamed < p]
+        local = tree.local_rotations(q)
+        rotations = [local[:, frames]]
+        translations = [np.broadcast_to(self._offsets[frames], (n, len(frames), 3))]
+        scales = [np.ones((n, len(frames), 3))]
+        here = np.broadcast_to(np.eye(3), (p, 3, 3))  # each group's own frame: identity
+        done: list[int] = []
+        for groups in self._stream_batches:
+            parts = np.concatenate([g[1] for g in groups])
+            done += parts.tolist()
+            pos = np.zeros((n, p, 3))
+            for base, _, inputs in groups:  # each in its own frame: no input is shared
+                pos[:, inputs] = tree.relative_points(q, base, inputs, local)
+            a, b = np.empty((n, len(parts), 3, 3)), np.empty((n, len(parts), 3))
+            for i in range(n):
+                a[i], b[i] = self.character.local_maps(here, pos[i], parts)
+            scale = np.linalg.norm(a, axis=2)
+            rotations.append(a / scale[:, :, None, :])
+            translations.append(b)
+            scales.append(scale)
+        order = np.concatenate([np.arange(len(frames)), len(frames) + np.argsort(done)])
+        return NodeValues(  # in the nodes' order: the frames, then the parts ascending
+            translation=np.concatenate(translations, axis=1)[:, order],
+            rotation=quaternions(np.concatenate(rotations, axis=1))[:, order],
+            scale=np.concatenate(scales, axis=1)[:, order],
+        )
+
+    def _groups(self) -> list[_Group]:
+        """The streamed parts by the frame they hang on: (frame, parts, their inputs)."""
+        ch = self.character
+        parts = self._streamed[self._streamed >= self.frames] - self.frames
+        out = []
+        for base in np.unique(ch.part_frames[parts]):
+            mine = parts[ch.part_frames[parts] == base]
+            inputs = sorted({int(base), *(i for k in mine for i in ch.part_inputs[k])})
+            out.append((int(base), mine, inputs))
+        return out
+
     def _moving(self) -> tuple[Channel, ...]:
         avatar = self.avatar
         rng = np.random.default_rng(0)
@@ -146,6 +206,26 @@ class Rig:
                 if np.abs(v - v[0]).max() > _STILL:
                     out.append(Channel(node, path))
         return tuple(out)
+
+
+_Group = tuple[int, NDArray[np.intp], list[int]]
+
+
+def _batches(groups: list[_Group]) -> list[list[_Group]]:
+    """Groups gathered into batches whose inputs are disjoint: a batch's parts are made
+    in one call, each group's inputs placed in its own frame."""
+    batches: list[list[_Group]] = []
+    used: list[set[int]] = []
+    for group in groups:
+        for batch, seen in zip(batches, used, strict=True):
+            if seen.isdisjoint(group[2]):
+                batch.append(group)
+                seen.update(group[2])
+                break
+        else:
+            batches.append([group])
+            used.append(set(group[2]))
+    return batches
 
 
 def quaternions(r: Arr) -> Arr:

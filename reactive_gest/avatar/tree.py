@@ -167,6 +167,35 @@ class KinematicTree:
             np.concatenate([lv[6] for lv in levels]),
         )
 
+    def relative_points(
+        self, q: Arr, base: int, links: Sequence[int], local: Arr | None = None
+    ) -> Arr:
+        """Positions (N, K, 3) of ``links`` in the frame of ``base`` (their ancestor, or
+        one of them), for q (N, J): the joints between them only, not the whole tree.
+        ``local``: `local_rotations(q)`, when the caller has it already."""
+        local = self.local_rotations(q) if local is None else local
+        out = np.zeros((q.shape[0], len(links), 3))
+        for k, link in enumerate(links):
+            path = self._path_below(base, link)
+            turn: Arr | None = None
+            for step, i in enumerate(path):
+                offset = self.links[i].translation
+                out[:, k] += offset if turn is None else turn @ offset
+                if step < len(path) - 1:
+                    turn = local[:, i] if turn is None else turn @ local[:, i]
+        return out
+
+    def _path_below(self, base: int, link: int) -> list[int]:
+        """The links from just below ``base`` down to ``link``; raises if ``base`` is not
+        ``link`` or an ancestor of it."""
+        path: list[int] = []
+        while link != base:
+            if link <= 0:
+                raise ValueError(f"link {base} is not an ancestor of the link asked for")
+            path.append(link)
+            link = self.links[link].parent
+        return path[::-1]
+
     def points(self, q: Arr, rotations_of: Sequence[int] = ()) -> tuple[Arr, Arr]:
         """World positions (N, P, 3) of every link, and world rotations (N, K, 3, 3) of the
         links ``rotations_of``, for q (N, J): what `poses` gives, bit for bit, for any N
