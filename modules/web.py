@@ -24,7 +24,6 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
-import ipaddress
 import itertools
 import json
 import math
@@ -46,6 +45,7 @@ from ..protocols.messages import Diagnostic, ErrorReply, Event, PoseBlock, PoseF
 from ..runtime.address import AddressError
 from ..runtime.clock import Tick
 from ..runtime.module import Module
+from ..runtime.security import is_loopback_host
 from ..visualizer.gltf import GltfTooLarge, character_gltf, glb_bytes, motion_gltf
 from ..visualizer.live_caption import LiveCaption
 from ..visualizer.rig import Rig
@@ -80,15 +80,6 @@ def parse_web_bind(text: str) -> tuple[str, int]:
     return host.strip("[]"), int(port)
 
 
-def is_loopback_host(host: str) -> bool:
-    if host == "localhost":
-        return True
-    try:
-        return ipaddress.ip_address(host).is_loopback
-    except ValueError:
-        return False
-
-
 class _Viewer:
     """One connected page: the newest pose waiting for it, and its text messages."""
 
@@ -113,7 +104,8 @@ class _Viewer:
         return True
 
     async def run(self) -> None:
-        """Send what is waiting, newest pose first skipped to, until the page goes."""
+        """Send what waits (its texts, then the newest pose) whenever there is some,
+        until the page goes."""
         while not self.ws.closed:
             await self.ready.wait()
             self.ready.clear()

@@ -21,7 +21,11 @@ def is_loopback(address: str) -> bool:
     """Whether a ZeroMQ address stays on this machine (ipc, inproc, 127/8, ::1, localhost)."""
     if not address.startswith("tcp://"):
         return address.startswith(("ipc://", "inproc://"))
-    host = address[len("tcp://") :].rpartition(":")[0].strip("[]")
+    return is_loopback_host(address[len("tcp://") :].rpartition(":")[0].strip("[]"))
+
+
+def is_loopback_host(host: str) -> bool:
+    """Whether a host name or address is this machine's loopback (127/8, ::1, localhost)."""
     if host == "localhost":
         return True
     try:
