@@ -5,9 +5,10 @@ event loop (aiohttp), beside the command socket.
 /character.glb`` the signer at rest (`visualizer/gltf.character_gltf`), ``POST /motion``
 a motion file turned into a .glb for the page to play, ``GET /ws`` the WebSocket:
 
-- to the page: a ``hello`` (the streamed channels, the rate, the caption), each pose as
-  one binary message (float64 ``seq``, ``t`` (s, engine time), ``sent`` (ms, wall clock,
-  when it left), then float32 values, channel after channel: `Rig.stream`), a
+- to the page: a ``hello`` (the streamed channels, the poses' rate, the caption), each
+  pose (at most `MAX_POSE_RATE` a second) as one binary message (float64 ``seq``, ``t``
+  (s, engine time), ``sent`` (ms, wall clock, when it left), then float32 values, channel
+  after channel: `Rig.stream`), a
   ``caption`` when the signs running change, and the ``reply`` to each of its commands;
 - from the page: commands as JSON maps with the fields of the command socket's msgpack
   maps (protocols/PROTOCOL.md), turned into msgpack and answered by the gateway exactly
@@ -89,7 +90,6 @@ class _Viewer:
         self.texts: list[str] = []
         self.ready = asyncio.Event()
         self.in_flight = 0
-        self.sent = 0
 
     def offer_pose(self, frame: bytes) -> None:
         self.pose = frame
@@ -115,7 +115,6 @@ class _Viewer:
             pose, self.pose = self.pose, None
             if pose is not None:
                 await self.ws.send_bytes(pose)
-                self.sent += 1
 
 
 class WebModule(Module):
