@@ -88,9 +88,8 @@ def motion_gltf(motion: Motion, rig: Rig | None = None) -> gl.GLTF2:
         )
     doc, build = _character(rig)
     values = rig.values(motion.q)
-    first = rig.values(motion.q[:1])
     for i, node in enumerate(doc.nodes[1:]):
-        _set_static(node, first, i)
+        _set_static(node, values, i)  # the first tick's, for what is not animated
     times = (motion.t - motion.t[0]).astype(np.float32)
     time_accessor = build.add(times, "SCALAR", bounds=True)
     animation = gl.Animation(name="performance", samplers=[], channels=[])
@@ -183,9 +182,6 @@ def _character(rig: Rig) -> tuple[gl.GLTF2, _Builder]:
                 )
             )
         doc.nodes[rig.frames + k + 1].mesh = meshes[key]
-    for node in doc.nodes:
-        if not node.children:
-            node.children = []
     doc.scenes.append(gl.Scene(name="signer", nodes=[0]))
     doc.scene = 0
     return doc, build

@@ -124,29 +124,14 @@ class Rig:
         return sum(WIDTH[c.path] for c in self.channels)
 
     def _values(self, q: Arr, nodes: NDArray[np.intp]) -> NodeValues:
-        tree = self.avatar.tree
         p = self.frames
         frames, parts = nodes[nodes < p], nodes[nodes >= p] - p
-        n, k = len(q), len(parts)
-        # a frame in its parent's: its joint's turn, and where it sits (no joint slides)
-        frame_rot = tree.local_rotations(q)[:, frames]
-        frame_pos = np.broadcast_to(self._offsets[frames], (n, len(frames), 3))
-        part_rot, part_pos, part_scale = (
-            np.empty((n, k, 3, 3)),
-            np.empty((n, k, 3)),
-            np.empty((n, k, 3)),
-        )
-        if k:
+        a, b = np.empty((len(q), len(parts), 3, 3)), np.empty((len(q), len(parts), 3))
+        if len(parts):
             rot, pos = self.avatar.frame_poses(q)
-            for i in range(n):
-                a, b = self.character.local_maps(rot[i], pos[i], parts)
-                scale = np.linalg.norm(a, axis=1)
-                part_rot[i], part_pos[i], part_scale[i] = a / scale[:, None, :], b, scale
-        return NodeValues(
-            translation=np.concatenate([frame_pos, part_pos], axis=1),
-            rotation=quaternions(np.concatenate([frame_rot, part_rot], axis=1)),
-            scale=np.concatenate([np.ones((n, len(frames), 3)), part_scale], axis=1),
-        )
+            for i in range(len(q)):
+                a[i], b[i] = self.character.local_maps(rot[i], pos[i], parts)
+        return self._node_values(q, frames, self.avatar.tree.local_rotations(q), a, b)
 
     def _stream_values(self, q: Arr) -> NodeValues:
         """`values` of the streamed nodes, a pose's way: each moving part made from its
@@ -154,13 +139,9 @@ class Rig:
         body's forward kinematics."""
         tree = self.avatar.tree
         n, p = len(q), self.frames
-        frames = self._streamed[self._streamed < p]
         local = tree.local_rotations(q)
-        rotations = [local[:, frames]]
-        translations = [np.broadcast_to(self._offsets[frames], (n, len(frames), 3))]
-        scales = [np.ones((n, len(frames), 3))]
         here = np.broadcast_to(np.eye(3), (p, 3, 3))  # each group's own frame: identity
-        done: list[int] = []
+        done, maps, offsets = [], [], []
         for groups in self._stream_batches:
             parts = np.concatenate([g[1] for g in groups])
             done += parts.tolist()
@@ -170,15 +151,29 @@ class Rig:
             a, b = np.empty((n, len(parts), 3, 3)), np.empty((n, len(parts), 3))
             for i in range(n):
                 a[i], b[i] = self.character.local_maps(here, pos[i], parts)
-            scale = np.linalg.norm(a, axis=2)
-            rotations.append(a / scale[:, :, None, :])
-            translations.append(b)
-            scales.append(scale)
-        order = np.concatenate([np.arange(len(frames)), len(frames) + np.argsort(done)])
-        return NodeValues(  # in the nodes' order: the frames, then the parts ascending
-            translation=np.concatenate(translations, axis=1)[:, order],
-            rotation=quaternions(np.concatenate(rotations, axis=1))[:, order],
-            scale=np.concatenate(scales, axis=1)[:, order],
+            maps.append(a)
+            offsets.append(b)
+        order = np.argsort(done)  # the parts ascending, as the nodes are
+        a = np.concatenate(maps, axis=1)[:, order] if maps else np.empty((n, 0, 3, 3))
+        b = np.concatenate(offsets, axis=1)[:, order] if offsets else np.empty((n, 0, 3))
+        return self._node_values(q, self._streamed[self._streamed < p], local, a, b)
+
+    def _node_values(
+        self, q: Arr, frames: NDArray[np.intp], local: Arr, a: Arr, b: Arr
+    ) -> NodeValues:
+        """The TRS of ``frames`` (from the tree's local rotations ``local``) and then of
+        parts whose local maps are ``a`` (N, K, 3, 3), ``b`` (N, K, 3)."""
+        n = len(q)
+        scale = np.linalg.norm(a, axis=2)  # each map is a rotation times a scale
+        return NodeValues(
+            # a frame in its parent's: its joint's turn, and where it sits (no joint slides)
+            translation=np.concatenate(
+                [np.broadcast_to(self._offsets[frames], (n, len(frames), 3)), b], axis=1
+            ),
+            rotation=quaternions(
+                np.concatenate([local[:, frames], a / scale[:, :, None, :]], axis=1)
+            ),
+            scale=np.concatenate([np.ones((n, len(frames), 3)), scale], axis=1),
         )
 
     def _groups(self) -> list[_Group]:
