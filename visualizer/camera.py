@@ -81,6 +81,8 @@ def preset(name: str, height: float = 1.75) -> Camera:
 PAD = 0.045
 #: The image's edge kept clear (a fraction of its height).
 MARGIN = 0.03
+#: The nearest a fitted camera comes to any point, and to the centre it looks at (m).
+NEAR = 0.05
 
 
 def fit(camera: Camera, points: Arr, width: int, height: int, bottom: int = 0,
@@ -119,7 +121,8 @@ def fit(camera: Camera, points: Arr, width: int, height: int, bottom: int = 0,
 
     def fits(d: float) -> bool:
         lo_r, hi_r, lo_u, hi_u = shifts(d)
-        return bool(np.min(d - a_d) > pad * 2) and lo_r <= hi_r and lo_u <= hi_u
+        in_front = d >= NEAR and float(np.min(d - a_d)) >= max(pad * 2, NEAR)
+        return in_front and lo_r <= hi_r and lo_u <= hi_u
 
     near, far = 0.0, float(np.linalg.norm(camera.eye - camera.center))
     while not fits(far):

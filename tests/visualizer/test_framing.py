@@ -5,12 +5,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import assume, given, settings
+from hypothesis import assume, example, given, settings
 from hypothesis import strategies as st
 
 from reactive_gest.avatar import load_avatar
 from reactive_gest.motion import Motion
-from reactive_gest.visualizer.camera import CAMERAS, MARGIN, Camera, fit, preset
+from reactive_gest.visualizer.camera import CAMERAS, MARGIN, NEAR, Camera, fit, preset
 from reactive_gest.visualizer.captions import caption_band, draw_caption
 from reactive_gest.visualizer.frames import FrameOptions, motion_camera
 
@@ -46,6 +46,7 @@ def test_the_rest_pose_fits_each_default_view_above_a_caption(name: str) -> None
 @settings(max_examples=40, deadline=None)
 @given(st.lists(st.tuples(st.floats(-1, 1), st.floats(-0.5, 1.5), st.floats(0.2, 2.4)),
                 min_size=2, max_size=30))  # fmt: skip
+@example([(0.0, 0.0, 1.0), (0.0, -0.5, 1.0)])  # in a line along the view: the nearest limit
 def test_a_fitted_camera_sees_every_point_and_comes_as_near_as_it_can(
     raw: list[tuple[float, float, float]],
 ) -> None:
@@ -57,7 +58,9 @@ def test_a_fitted_camera_sees_every_point_and_comes_as_near_as_it_can(
     back = camera.eye - camera.center
     closer = Camera(camera.center + back * 0.97, camera.center, camera.up, camera.fov_deg)
     depth = (closer.eye - points) @ (back / np.linalg.norm(back))
-    assert not _inside(closer, points, 40, edge + 0.5) or depth.min() < 1e-3
+    # unless the camera is as near as it may be: to a point, or to the centre it looks at
+    at_the_nearest = depth.min() < NEAR or np.linalg.norm(back) * 0.97 < NEAR
+    assert not _inside(closer, points, 40, edge + 0.5) or at_the_nearest
 
 
 def test_caption_bands_are_one_height_whatever_the_letters() -> None:
