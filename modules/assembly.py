@@ -11,6 +11,8 @@ import math
 from dataclasses import dataclass
 
 from ..avatar import Avatar
+from ..avatar.arm_chain import SIDES
+from ..avatar.body import HandSolid
 from ..compiler.rest import rest_tracks
 from ..control.avatar_sms import AvatarParams
 from ..motion import Motion
@@ -59,11 +61,9 @@ def embedded_modules(avatar: Avatar, *, block: int = 1, tempo: float = 1.0) -> E
     """The modules; ``block`` ticks per state and pose message under the virtual clock;
     the loops at ``tempo`` (`AvatarParams.at_tempo`)."""
     p = AvatarParams().at_tempo(tempo)
-    sms: list[Module] = [
-        ArmModule(avatar, "left", p, block=block),
-        ArmModule(avatar, "right", p, block=block),
-    ]
-    sms += [HandModule(avatar, "left", p, block=block), HandModule(avatar, "right", p, block=block)]
+    shapes = {side: HandSolid(avatar, side) for side in SIDES}  # each hand's, for its arm
+    sms: list[Module] = [ArmModule(avatar, s, p, block=block, shape=shapes[s]) for s in SIDES]
+    sms += [HandModule(avatar, s, p, block=block, shape=shapes[s]) for s in SIDES]
     return EmbeddedModules(
         RtcModule(rest_tracks(avatar)),
         RecorderModule(avatar),

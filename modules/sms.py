@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from ..avatar import Avatar, Side, metacarpus_direction, palm_normal
+from ..avatar.body import HandSolid
 from ..control.avatar_sms import AvatarParams, hand_chain
 from ..control.hand import Hands, HandSms
 from ..control.limb import Limb
@@ -166,28 +167,56 @@ class _SmsModule(Module):
 
 
 class ArmModule(_SmsModule):
-    """`{side}-arm`: the arm's position loop and the wrist's orientation loop (a `Limb`)."""
+    """`{side}-arm`: the arm's position loop and the wrist's orientation loop (a `Limb`),
+    feeling the body with the hand (`control/guard.py`). The hand's shape is `shape`,
+    shared with the side's hand task where both run in one process (it sets the angles
+    as it steps them; the arm reads them a tick later, as it comes first); otherwise the
+    task follows the hand's `state.<side>-hand` stream."""
 
     def __init__(
-        self, avatar: Avatar, side: Side, params: AvatarParams | None = None, *, block: int = 1
+        self,
+        avatar: Avatar,
+        side: Side,
+        params: AvatarParams | None = None,
+        *,
+        block: int = 1,
+        shape: HandSolid | None = None,
     ) -> None:
         super().__init__(f"{side}-arm", side, f"{side}-arm", block)
         p = params or AvatarParams()
         q0 = np.asarray(avatar.rest_q)[list(avatar.arm_indices(side))]
-        self.limb = Limb(avatar.arm(side), palm_normal, metacarpus_direction, p.arm, p.wrist, q0)
+        self._follows_hand = shape is None
+        self.shape = HandSolid(avatar, side) if shape is None else shape
+        self.limb = Limb(
+            avatar.arm(side),
+            palm_normal,
+            metacarpus_direction,
+            p.arm,
+            p.wrist,
+            q0,
+            avatar.body,
+            self.shape,
+        )
         self._arm_name, self._wrist_name = f"{side}-arm", f"{side}-wrist"
         self._arm_feeder = Feeder(self.limb.set_arm_targets)
         self._wrist_feeder = Feeder(self.limb.set_wrist_targets)
         self.feeders = {self._arm_name: self._arm_feeder, self._wrist_name: self._wrist_feeder}
 
     def topics(self) -> tuple[str, ...]:
-        return (topics.target(f"{self.side}-arm"), topics.target(f"{self.side}-wrist"))
+        own = (topics.target(f"{self.side}-arm"), topics.target(f"{self.side}-wrist"))
+        return (*own, topics.state(f"{self.side}-hand")) if self._follows_hand else own
 
     def _still(self, chain: str) -> bool:
         v = self.limb.arm.v if chain == self._arm_name else self.limb.wrist.v
         return max(map(abs, v)) < REST_STILL
 
     async def on_message(self, topic: str, message: Any) -> None:
+        if isinstance(message, ChainState | StateBlock):  # the hand's, when followed
+            if message.chain == f"{self.side}-hand" and len(message.q):
+                last = message.q if isinstance(message, ChainState) else message.q[-1]
+                if len(last) == len(self.shape.angles):
+                    self.shape.angles = [float(a) for a in last]
+            return
         self._take(message, self.feeders)
 
     async def on_tick(self, tick: Tick) -> None:
@@ -210,13 +239,21 @@ class HandModule(_SmsModule):
     """`{side}-hand`: the five finger loops of one hand (20 angles)."""
 
     def __init__(
-        self, avatar: Avatar, side: Side, params: AvatarParams | None = None, *, block: int = 1
+        self,
+        avatar: Avatar,
+        side: Side,
+        params: AvatarParams | None = None,
+        *,
+        block: int = 1,
+        shape: HandSolid | None = None,
     ) -> None:
         super().__init__(f"{side}-hand", side, f"{side}-hand", block)
         p = params or AvatarParams()
         chain = hand_chain(avatar, side)
         q0 = np.asarray(avatar.rest_q)[list(avatar.hand_indices(side))]
         self.hand = HandSms(chain, p.hand, q0)
+        #: the hand's shape shared with the side's arm task, set as the fingers move
+        self.shape = shape
         self._hands = Hands([self.hand])
         self.feeder = Feeder(self.hand.set_targets)
 
@@ -235,5 +272,8 @@ class HandModule(_SmsModule):
             (events,) = self._hands.step(t, dt)
             end = t + dt
             self._publish_events(self.state_chain, self.feeder.events(events, end), end)
-            self._state(self.hand.q.tolist(), end)
+            q = self.hand.q.tolist()
+            if self.shape is not None:
+                self.shape.angles = q
+            self._state(q, end)
         self._end_tick(self.hand.settled)

@@ -8,13 +8,19 @@ out of and what `verify` measures.
 
 from __future__ import annotations
 
+import math
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
 import numpy as np
 from numpy.typing import NDArray
 
 from .arm_chain import Side
 from .errors import AvatarError
 from .hand import FINGERS
-from .model import Avatar
+
+if TYPE_CHECKING:  # the avatar holds its body
+    from .model import Avatar
 
 Arr = NDArray[np.float64]
 #: The frames of a finger that stand for its solid parts, base to tip.
@@ -40,6 +46,11 @@ class Body:
         self.torso_half: Arr = np.asarray(avatar.boxes["torso"], dtype=np.float64) / 2.0
         self.head_centre: Arr = positions[0, cranium]
         self.head_radius = float(avatar.spheres["cranium"])
+        # the same in plain floats, for `clear_of`
+        self._centre: list[float] = self.torso_centre.tolist()
+        self._rotation: list[list[float]] = self.torso_rotation.tolist()
+        self._half: list[float] = self.torso_half.tolist()
+        self._head: list[float] = self.head_centre.tolist()
 
     def distance(self, points: Arr) -> Arr:
         """How far points (..., 3) are from the body (m; 0 inside)."""
@@ -49,26 +60,50 @@ class Body:
         to_head = np.maximum(np.linalg.norm(p - self.head_centre, axis=-1) - self.head_radius, 0.0)
         return np.asarray(np.minimum(to_box, to_head))
 
+    def _inside(self, p: Arr) -> tuple[Arr, Arr, Arr, Arr]:
+        """For points (..., 3): their coordinates in the torso's frame, the room left to
+        each pair of the box's faces, their offset from the head's centre and how deep
+        they are in the head."""
+        local = (p - self.torso_centre) @ self.torso_rotation  # in the torso's frame
+        room = self.torso_half - np.abs(local)
+        radial = p - self.head_centre
+        into_head = self.head_radius - np.linalg.norm(radial, axis=-1)
+        return local, room, radial, into_head
+
+    def depths(self, points: Arr) -> Arr:
+        """How deep points (..., 3) are inside the body (m; negative outside: minus the
+        distance to the box's nearest face plane or to the sphere)."""
+        _, room, _, into_head = self._inside(np.asarray(points, dtype=np.float64))
+        return np.asarray(np.maximum(np.min(room, axis=-1), into_head))
+
     def depth(self, points: Arr) -> tuple[Arr, Arr, Arr]:
         """For points (..., 3): how deep each is inside the body (m, negative outside),
         the outward direction (..., 3) that takes it out fastest, and whether that is the
         head (True) or the torso."""
-        p = np.asarray(points, dtype=np.float64)
-        local = (p - self.torso_centre) @ self.torso_rotation  # in the torso's frame
-        room = self.torso_half - np.abs(local)
+        local, room, radial, into_head = self._inside(np.asarray(points, dtype=np.float64))
         axis = np.argmin(room, axis=-1)
         into_box = np.take_along_axis(room, axis[..., None], axis=-1)[..., 0]
         sign = np.sign(np.take_along_axis(local, axis[..., None], axis=-1)[..., 0])
         sign = np.where(sign == 0.0, 1.0, sign)
         box_out = np.moveaxis(self.torso_rotation[:, axis], 0, -1) * sign[..., None]
-        radial = p - self.head_centre
-        distance = np.linalg.norm(radial, axis=-1)
-        into_head = self.head_radius - distance
+        distance = self.head_radius - into_head
         head_out = radial / np.maximum(distance, 1e-12)[..., None]
         head = into_head > into_box
         depth = np.where(head, into_head, into_box)
         out = np.where(head[..., None], head_out, box_out)
         return np.asarray(depth), np.asarray(out), np.asarray(head)
+
+    def clear_of(self, p: Sequence[float]) -> float:
+        """A lower bound of how far one point (3 floats) is from the body (m; 0 inside):
+        the least of its distances to the box's face planes and to the sphere, in plain
+        floats (the test the arm loop makes every step)."""
+        c, r, half = self._centre, self._rotation, self._half
+        dx, dy, dz = p[0] - c[0], p[1] - c[1], p[2] - c[2]
+        out_of_box = max(
+            abs(r[0][k] * dx + r[1][k] * dy + r[2][k] * dz) - half[k] for k in range(3)
+        )
+        to_head = math.dist(p, self._head) - self.head_radius
+        return max(min(out_of_box, to_head), 0.0)
 
 
 def hand_surface(points: Arr, palm_normal: Arr, half_thickness: float) -> Arr:
@@ -79,3 +114,52 @@ def hand_surface(points: Arr, palm_normal: Arr, half_thickness: float) -> Arr:
     n = np.asarray(palm_normal, dtype=np.float64)[..., None, :] * half_thickness
     centre = p[..., :1, :]
     return np.concatenate([centre + n, centre - n, p[..., 1:, :]], axis=-2)
+
+
+#: How far a finger joint may move (rad) before the hand's points are placed again: a
+#: fingertip moves under 5 mm.
+_SHAPE_STEP = 0.05
+
+
+class HandSolid:
+    """One hand's solid points in its hand frame (the palm centre's frame, the arm chain's
+    end), as `hand_surface` makes them, for the finger angles set in `angles` (the hand
+    chain's 20, in its order). Placed again only once a finger joint has moved by
+    `_SHAPE_STEP` since they were last placed."""
+
+    def __init__(self, avatar: Avatar, side: Side) -> None:
+        tree = avatar.tree
+        names = hand_point_names(side)
+        palm = tree.index[names[0]]
+        self._tree, self._base = tree, tree.links[palm].parent
+        self._links = [tree.index[n] for n in names]
+        self._palm_rotation = tree.links[palm].rotation  # the palm's frame in its parent's
+        self._q = np.array(avatar.rest_q, dtype=np.float64)[None]
+        self._hand = list(avatar.hand_indices(side))
+        self._mimic = avatar.apply_mimic
+        self._half = float(avatar.boxes[f"{side}_palm"][2]) / 2.0
+        self.angles: Sequence[float] = self._q[0, self._hand].tolist()
+        self._placed: list[float] = []
+        self._points: Arr = np.zeros((0, 3))
+        stretched = np.clip(
+            np.zeros(len(self._hand)), avatar.q_min[self._hand], avatar.q_max[self._hand]
+        )
+        #: how far from the palm centre a point of the hand can be (m): the stretched
+        #: hand's furthest
+        self.reach = float(np.max(np.linalg.norm(self._place(stretched), axis=1)))
+
+    def points(self) -> Arr:
+        """The solid points (K, 3) for `angles`."""
+        angles = list(self.angles)
+        placed = self._placed
+        if not placed or max(abs(a - b) for a, b in zip(angles, placed, strict=True)) > _SHAPE_STEP:
+            self._points = self._place(angles)
+            self._placed = angles
+        return self._points
+
+    def _place(self, angles: Sequence[float] | Arr) -> Arr:
+        q = self._q.copy()
+        q[0, self._hand] = angles
+        frames = self._tree.relative_points(self._mimic(q), self._base, self._links)[0]
+        local = (frames - frames[0]) @ self._palm_rotation  # into the palm's frame
+        return hand_surface(local, np.array([0.0, 0.0, 1.0]), self._half)

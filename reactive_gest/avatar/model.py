@@ -19,6 +19,7 @@ from numpy.typing import NDArray
 
 from .arm import ArmChain
 from .arm_chain import SIDES, Side, arm_geometry
+from .body import Body
 from .errors import AvatarError
 from .readonly import ReadOnly
 from .tree import KinematicTree
@@ -92,6 +93,11 @@ class Avatar(ReadOnly):
         return ArmChain(arm_geometry(self.tree, side, self.source), np.array(REST_ARM))
 
     # ---- joints ---------------------------------------------------------------------
+
+    @cached_property
+    def body(self) -> Body:
+        """The solid body: the torso's box and the cranium's sphere."""
+        return Body(self)
 
     def arm(self, side: Side) -> ArmChain:
         """The 7-joint chain of one arm."""

@@ -175,14 +175,19 @@ class KinematicTree:
         ``local``: `local_rotations(q)`, when the caller has it already."""
         local = self.local_rotations(q) if local is None else local
         out = np.zeros((q.shape[0], len(links), 3))
+        # each link's position and rotation in base's frame, once, however many of the
+        # links asked for lie below it
+        placed: dict[int, tuple[Arr, Arr | None]] = {base: (np.zeros((q.shape[0], 3)), None)}
         for k, link in enumerate(links):
             path = self._path_below(base, link)
-            turn: Arr | None = None
-            for step, i in enumerate(path):
+            for i in path:
+                if i in placed:
+                    continue
+                at, turn = placed[self.links[i].parent]
                 offset = self.links[i].translation
-                out[:, k] += offset if turn is None else turn @ offset
-                if step < len(path) - 1:
-                    turn = local[:, i] if turn is None else turn @ local[:, i]
+                here = at + (offset if turn is None else turn @ offset)
+                placed[i] = (here, local[:, i] if turn is None else turn @ local[:, i])
+            out[:, k] = placed[link][0]
         return out
 
     def _path_below(self, base: int, link: int) -> list[int]:

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import numpy as np
 import numpy.typing as npt
@@ -108,6 +108,20 @@ class ArmSms:
         self._seq.load(np.zeros((0, 3)), [], [], False, np.array(self._x), self._dist, 0.0)
 
     @property
+    def params(self) -> ArmParams:
+        return self._p
+
+    @property
+    def lower(self) -> list[float]:
+        """The lower limits of joints 0-3."""
+        return self._lower
+
+    @property
+    def upper(self) -> list[float]:
+        """The upper limits of joints 0-3."""
+        return self._upper
+
+    @property
     def idle(self) -> bool:
         """True once every target of the sequence is reached or reported out of reach."""
         return self._seq.done
@@ -142,7 +156,13 @@ class ArmSms:
         self._still = self._settled = False
 
     def step(
-        self, t: float, dt: float, x: Floats, jp: Rows, wrist: Sequence[float]
+        self,
+        t: float,
+        dt: float,
+        x: Floats,
+        jp: Rows,
+        wrist: Sequence[float],
+        guard: Callable[[list[float]], list[float]] | None = None,
     ) -> list[SmsEvent]:
         """Advance the loop from time t to t + dt, from the posture whose palm centre is x
         (3) and whose position Jacobian's rows are jp (at least the 4 columns of joints
@@ -172,6 +192,8 @@ class ArmSms:
                 done,
             )
             cmd, _ = arm_command(inputs, None, self._bell, p, self._lower, self._upper)
+        if guard is not None:  # the body felt by the hand (`guard`)
+            cmd = guard(cmd)
         state = self._filter.step_floats(
             (self.q, self.v, self.a), cmd, dt, self._lower, self._upper, p.loop.max_speed
         )

@@ -4,7 +4,8 @@ the wrist SMS (the hand's orientation, joints 4-6), stepped on one forward kinem
 Both loops read the posture the whole arm has at the start of the step: the palm centre
 and position Jacobian for the arm, the hand frame and angular Jacobian for the wrist, all
 from one `kinematics_floats` call. Whatever steps an arm (the whole-body stepper of the
-experiments, the runtime's arm task) steps a `Limb`.
+experiments, the runtime's arm task) steps a `Limb`. Given the solid body and the hand's
+solid points, the arm loop feels the body with the hand (`guard`).
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ import numpy.typing as npt
 
 from .arm import ArmSms
 from .chain import ArmLike, kinematics_floats_of
+from .guard import HandShape, SolidLike, guarded
 from .params import ArmParams, WristParams
 from .rotation import DirectionOf
 from .targets import OrientationTarget, PositionTarget, SmsEvent
@@ -35,8 +37,13 @@ class Limb:
         arm: ArmParams | None = None,
         wrist: WristParams | None = None,
         q0: Array | None = None,
+        body: SolidLike | None = None,
+        hand: HandShape | None = None,
     ) -> None:
         self.chain = chain
+        #: the solid body the hand feels and the hand's shape (`guard`; without both the
+        #: hand passes through)
+        self.body, self.hand = body, hand
         self.arm = ArmSms(chain, arm, q0)
         self.wrist = WristSms(chain, palm_normal, metacarpus, wrist, q0)
         self._kinematics = kinematics_floats_of(chain)  # looked up once, used each step
@@ -80,6 +87,27 @@ class Limb:
         # the arm's joint goal is solved for the wrist's own goal where it has one (a
         # relative frame: the angles it is heading to), else for its angles now
         heading = self.wrist.heading
-        arm_events = self.arm.step(t, dt, x, jp, q[4:7] if heading is None else heading)
+        body, hand = self.body, self.hand
+        guard = None
+        if body is not None and hand is not None:
+            arm, lead = self.arm, self.arm.params.loop.lead
+
+            def guard(command: list[float]) -> list[float]:
+                return guarded(
+                    command,
+                    body,
+                    hand,
+                    x,
+                    rotation,
+                    jp,
+                    jw,
+                    arm.q,
+                    arm.v,
+                    arm.lower,
+                    arm.upper,
+                    lead,
+                )
+
+        arm_events = self.arm.step(t, dt, x, jp, q[4:7] if heading is None else heading, guard)
         wrist_events = self.wrist.step(t, dt, q[0:4], rotation, jw)
         return arm_events, wrist_events

@@ -1,0 +1,40 @@
+"""The arm task knows the hand's shape: shared with the hand task in one process, from the
+hand's state stream when it runs alone."""
+
+from __future__ import annotations
+
+import asyncio
+
+import numpy as np
+
+from reactive_gest.avatar import load_avatar
+from reactive_gest.modules.assembly import embedded_modules
+from reactive_gest.modules.sms import ArmModule, HandModule
+from reactive_gest.protocols import topics
+from reactive_gest.protocols.messages import ChainState, StateBlock
+
+AVATAR = load_avatar()
+
+
+def test_in_one_process_the_arm_and_hand_tasks_share_the_shape() -> None:
+    sms = embedded_modules(AVATAR).sms
+    arms = {m.side: m for m in sms if isinstance(m, ArmModule)}
+    hands = {m.side: m for m in sms if isinstance(m, HandModule)}
+    for side in ("left", "right"):
+        assert arms[side].shape is hands[side].shape
+        assert topics.state(f"{side}-hand") not in arms[side].topics()
+
+
+def test_alone_the_arm_task_follows_the_hand_state_stream() -> None:
+    arm = ArmModule(AVATAR, "right")
+    assert topics.state("right-hand") in arm.topics()
+    fist = np.linspace(0.1, 1.5, 20)
+    asyncio.run(arm.on_message("", ChainState(chain="right-hand", t=0.0, seq=0, q=fist)))
+    assert np.allclose(arm.shape.angles, fist)
+    rows = np.stack([fist * 0.5, fist * 0.25])
+    block = StateBlock(chain="right-hand", seq=1, ticks=[3, 4], t=[0.03, 0.04], q=rows)
+    asyncio.run(arm.on_message("", block))
+    assert np.allclose(arm.shape.angles, rows[-1])  # the latest row
+    other = ChainState(chain="left-hand", t=0.0, seq=0, q=np.zeros(20))
+    asyncio.run(arm.on_message("", other))
+    assert np.allclose(arm.shape.angles, rows[-1])  # another hand's is not this arm's
