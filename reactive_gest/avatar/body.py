@@ -93,6 +93,25 @@ class Body:
         out = np.where(head[..., None], head_out, box_out)
         return np.asarray(depth), np.asarray(out), np.asarray(head)
 
+    def way_out(self, p: Sequence[float]) -> tuple[float, float, float]:
+        """`depth`'s way out for one point (3 floats), in plain floats (the arm loop's
+        damper asks it of a few points every step)."""
+        c, r, half = self._centre, self._rotation, self._half
+        dx, dy, dz = p[0] - c[0], p[1] - c[1], p[2] - c[2]
+        best, axis, sign = math.inf, 0, 1.0
+        for k in range(3):  # the box's k-th axis is the rotation's k-th column
+            local = r[0][k] * dx + r[1][k] * dy + r[2][k] * dz
+            room = half[k] - abs(local)
+            if room < best:
+                best, axis, sign = room, k, (-1.0 if local < 0.0 else 1.0)
+        h = self._head
+        hx, hy, hz = p[0] - h[0], p[1] - h[1], p[2] - h[2]
+        distance = math.sqrt(hx * hx + hy * hy + hz * hz)
+        if self.head_radius - distance > best:
+            s = 1.0 / max(distance, 1e-12)
+            return (hx * s, hy * s, hz * s)
+        return (r[0][axis] * sign, r[1][axis] * sign, r[2][axis] * sign)
+
     def clear_of(self, p: Sequence[float]) -> float:
         """A lower bound of how far one point (3 floats) is from the body (m; 0 inside):
         the least of its distances to the box's face planes and to the sphere, in plain

@@ -81,6 +81,9 @@ class KinematicTree:
         self.joint_by_name = {j.name: j for j in self.joints}
         self._stacked = self._levels()
         self._pruned: dict[tuple[int, ...], list[_PrunedLevel]] = {}
+        self._below_cache: dict[
+            tuple[int, tuple[int, ...]], tuple[list[tuple[Index, Index, Index, Arr]], int, Index]
+        ] = {}
         #: (L, J) 0/1: whether joint j is on link l's path from the root (moves it).
         self._moved_by = np.zeros((len(self.links), len(self.joints)), dtype=np.int64)
         for i, link in enumerate(self.links[1:], start=1):
@@ -174,21 +177,43 @@ class KinematicTree:
         one of them), for q (N, J): the joints between them only, not the whole tree.
         ``local``: `local_rotations(q)`, when the caller has it already."""
         local = self.local_rotations(q) if local is None else local
-        out = np.zeros((q.shape[0], len(links), 3))
-        # each link's position and rotation in base's frame, once, however many of the
-        # links asked for lie below it
-        placed: dict[int, tuple[Arr, Arr | None]] = {base: (np.zeros((q.shape[0], 3)), None)}
-        for k, link in enumerate(links):
-            path = self._path_below(base, link)
-            for i in path:
-                if i in placed:
-                    continue
-                at, turn = placed[self.links[i].parent]
-                offset = self.links[i].translation
-                here = at + (offset if turn is None else turn @ offset)
-                placed[i] = (here, local[:, i] if turn is None else turn @ local[:, i])
-            out[:, k] = placed[link][0]
-        return out
+        n = q.shape[0]
+        steps, slots, at = self._below(base, tuple(links))
+        pos = np.zeros((n, slots, 3))
+        rot = np.empty((n, slots, 3, 3))
+        rot[:, 0] = np.eye(3)
+        for here, parents, idx, trans in steps:  # a level of the links below base at a time
+            turn = rot[:, parents]
+            pos[:, here] = pos[:, parents] + np.einsum("nlij,lj->nli", turn, trans)
+            rot[:, here] = turn @ local[:, idx]
+        return pos[:, at]
+
+    def _below(
+        self, base: int, links: tuple[int, ...]
+    ) -> tuple[list[tuple[Index, Index, Index, Arr]], int, Index]:
+        """The links between ``base`` and ``links`` by their depth below base, each level
+        as (its slots, its parents' slots, its link indices, its translations); the number
+        of slots (base is slot 0); and each of ``links``' slot. Kept per question."""
+        key = (base, links)
+        if key not in self._below_cache:
+            slot = {base: 0}
+            levels: dict[int, list[int]] = {}
+            for link in links:
+                for depth, i in enumerate(self._path_below(base, link)):
+                    if i not in slot:
+                        slot[i] = len(slot)
+                        levels.setdefault(depth, []).append(i)
+            steps = [
+                (
+                    np.array([slot[i] for i in level]),
+                    np.array([slot[self.links[i].parent] for i in level]),
+                    np.array(level),
+                    np.array([self.links[i].translation for i in level]),
+                )
+                for _, level in sorted(levels.items())
+            ]
+            self._below_cache[key] = (steps, len(slot), np.array([slot[i] for i in links]))
+        return self._below_cache[key]
 
     def _path_below(self, base: int, link: int) -> list[int]:
         """The links from just below ``base`` down to ``link``; raises if ``base`` is not

@@ -50,12 +50,12 @@ class SolidLike(Protocol):
         """How deep points (K, 3) are inside (m; negative outside)."""
         ...
 
-    def depth(self, points: Array) -> tuple[Array, Array, Array]:
-        """How deep, the way out and whether in the head, for points (..., 3)."""
-        ...
-
     def clear_of(self, p: Sequence[float]) -> float:
         """A lower bound of one point's distance from the body (m)."""
+        ...
+
+    def way_out(self, p: Sequence[float]) -> tuple[float, float, float]:
+        """The outward direction that takes one point out fastest."""
         ...
 
 
@@ -93,19 +93,44 @@ def guarded(
     carries it that much later, as the filter follows a new command only so fast."""
     if body.clear_of(x) > hand.reach + WATCH:
         return command
-    levers = hand.points() @ np.array(rotation).T  # the points about the palm, in the world
-    # where the arm's velocity carries each point `lead` later: the palm's speed and the
-    # hand's turn about it
-    jv = np.array([[row[k] for k in range(4)] for row in (*jp, *jw)]) @ np.asarray(v[:4])
-    ahead = levers + np.asarray(x) + lead * (jv[:3] + np.cross(jv[3:], levers))
+    # each point where the arm's velocity carries it `lead` later: the palm moving at
+    # jp v, the hand turning at jw v about it; in one product, (R + lead W R) p for the
+    # points p in the hand frame, W the turn's cross-product matrix
+    v0, v1, v2, v3 = v[0], v[1], v[2], v[3]
+    s0, s1, s2 = (r[0] * v0 + r[1] * v1 + r[2] * v2 + r[3] * v3 for r in jp)
+    w0, w1, w2 = (r[0] * v0 + r[1] * v1 + r[2] * v2 + r[3] * v3 for r in jw)
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = rotation
+    turn = [
+        [
+            r00 + lead * (w1 * r20 - w2 * r10),
+            r01 + lead * (w1 * r21 - w2 * r11),
+            r02 + lead * (w1 * r22 - w2 * r12),
+        ],
+        [
+            r10 + lead * (w2 * r00 - w0 * r20),
+            r11 + lead * (w2 * r01 - w0 * r21),
+            r12 + lead * (w2 * r02 - w0 * r22),
+        ],
+        [
+            r20 + lead * (w0 * r10 - w1 * r00),
+            r21 + lead * (w0 * r11 - w1 * r01),
+            r22 + lead * (w0 * r12 - w1 * r02),
+        ],
+    ]
+    points = hand.points()
+    shift = (x[0] + lead * s0, x[1] + lead * s1, x[2] + lead * s2)
+    ahead = points @ np.array(turn).T + shift
     depths = body.depths(ahead)
-    for i in np.argsort(-depths)[:POINTS].tolist():
-        if depths[i] < -WATCH:
-            break
-        out = body.depth(ahead[i])[1].tolist()
-        command = _damped(
-            command, float(depths[i]), out, levers[i].tolist(), jp, jw, q, lower, upper
+    near = [i for i in np.argsort(-depths)[:POINTS].tolist() if depths[i] >= -WATCH]
+    for i in near:
+        a, b, c = points[i].tolist()
+        lever = (
+            r00 * a + r01 * b + r02 * c,
+            r10 * a + r11 * b + r12 * c,
+            r20 * a + r21 * b + r22 * c,
         )
+        normal = body.way_out(ahead[i].tolist())
+        command = _damped(command, float(depths[i]), normal, lever, jp, jw, q, lower, upper)
     return command
 
 
@@ -122,6 +147,20 @@ def _damped(
 ) -> list[float]:
     """The command with one point's damper applied: the point `depth` deep (m, negative
     outside) where its way out is `normal`, `lever` from the palm centre."""
+    n0, n1, n2 = normal
+    l0, l1, l2 = lever
+    # the point's speed along the normal per joint: n . (jp_k + jw_k x lever), that is
+    # n . jp_k + (lever x n) . jw_k
+    m0, m1, m2 = l1 * n2 - l2 * n1, l2 * n0 - l0 * n2, l0 * n1 - l1 * n0
+    (p0, p1, p2), (w0, w1, w2) = jp, jw
+    along = 0.0
+    for k, c in enumerate(command):
+        if (q[k] <= lower[k] and c < 0.0) or (q[k] >= upper[k] and c > 0.0):
+            continue  # a joint on its limit does not move past it
+        along += (n0 * p0[k] + n1 * p1[k] + n2 * p2[k] + m0 * w0[k] + m1 * w1[k] + m2 * w2[k]) * c
+    need = GAIN * (depth - PRESS)  # the least normal speed: an approach the distance allows
+    if along >= need:
+        return command
     # the point's velocity per joint: the palm's plus the hand's turn about it
     j = [
         [
@@ -132,16 +171,6 @@ def _damped(
         ]
         for i in range(3)
     ]
-    n0, n1, n2 = normal
-    # the command as the joints will follow it: one on its limit does not move past it
-    moving = [
-        0.0 if (q[k] <= lower[k] and c < 0.0) or (q[k] >= upper[k] and c > 0.0) else c
-        for k, c in enumerate(command)
-    ]
-    along = sum((n0 * j[0][k] + n1 * j[1][k] + n2 * j[2][k]) * moving[k] for k in range(4))
-    need = GAIN * (depth - PRESS)  # the least normal speed: an approach the distance allows
-    if along >= need:
-        return command
     lack = need - along
     # the missing normal speed from the joints that can give it: a joint on its limit
     # that the correction would push further is left out and the rest solved again

@@ -26,11 +26,12 @@ def test_the_depths_the_damper_reads_are_the_body_s(
     points: list[tuple[float, float, float]],
 ) -> None:
     p = np.array(points)
-    depth, _, _ = SOLID.depth(p)
+    depth, out, _ = SOLID.depth(p)
     assert np.allclose(SOLID.depths(p), depth, atol=1e-12)
     distance = SOLID.distance(p)
     for k in range(len(p)):  # the step's cheap test never claims a point further than it is
         assert SOLID.clear_of(p[k].tolist()) <= distance[k] + 1e-12
+        assert np.allclose(SOLID.way_out(p[k].tolist()), out[k], atol=1e-12)
 
 
 @pytest.mark.parametrize("side", ["left", "right"])
