@@ -10,9 +10,10 @@ import json
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 from ..avatar import Avatar
 from ..avatar.arm_chain import SIDES
-from ..avatar.body import HandSolid
 from ..compiler.rest import rest_tracks
 from ..control.avatar_sms import AvatarParams
 from ..motion import Motion
@@ -27,7 +28,7 @@ from ..score.printer import format_score
 from .pose import PoseModule
 from .recorder import RecorderModule
 from .rtc import RtcModule
-from .sms import ArmModule, HandModule
+from .sms import ArmModule, FingerAngles, HandModule
 
 #: Seconds of rest recorded after the avatar is back at rest.
 HOLD_AFTER_REST = 0.2
@@ -61,9 +62,11 @@ def embedded_modules(avatar: Avatar, *, block: int = 1, tempo: float = 1.0) -> E
     """The modules; ``block`` ticks per state and pose message under the virtual clock;
     the loops at ``tempo`` (`AvatarParams.at_tempo`)."""
     p = AvatarParams().at_tempo(tempo)
-    shapes = {side: HandSolid(avatar, side) for side in SIDES}  # each hand's, for its arm
-    sms: list[Module] = [ArmModule(avatar, s, p, block=block, shape=shapes[s]) for s in SIDES]
-    sms += [HandModule(avatar, s, p, block=block, shape=shapes[s]) for s in SIDES]
+    rest = np.asarray(avatar.rest_q)
+    # each hand's angles, for its arm
+    fingers = {s: FingerAngles(rest[list(avatar.hand_indices(s))].tolist()) for s in SIDES}
+    sms: list[Module] = [ArmModule(avatar, s, p, block=block, fingers=fingers[s]) for s in SIDES]
+    sms += [HandModule(avatar, s, p, block=block, fingers=fingers[s]) for s in SIDES]
     return EmbeddedModules(
         RtcModule(rest_tracks(avatar)),
         RecorderModule(avatar),

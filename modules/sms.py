@@ -166,12 +166,34 @@ class _SmsModule(Module):
         self._rows, self._row_ticks, self._row_t = [], [], []
 
 
+class FingerAngles:
+    """One hand's finger angles as its task moves them, for the side's arm task in the same
+    process: the arm reads those of the ticks before its own, whichever of the two tasks
+    steps first in a tick (so the motion is the same under every driver)."""
+
+    def __init__(self, rest: list[float]) -> None:
+        self._latest: tuple[int, list[float]] = (-1, rest)
+        self._before = rest
+
+    def set(self, tick: int, q: list[float]) -> None:
+        """The angles after the hand's step of tick `tick`."""
+        last, angles = self._latest
+        if tick > last:
+            self._before = angles
+        self._latest = (tick, q)
+
+    def before(self, tick: int) -> list[float]:
+        """The angles as the ticks before `tick` left them."""
+        last, angles = self._latest
+        return angles if last < tick else self._before
+
+
 class ArmModule(_SmsModule):
     """`{side}-arm`: the arm's position loop and the wrist's orientation loop (a `Limb`),
-    feeling the body with the hand (`control/guard.py`). The hand's shape is `shape`,
-    shared with the side's hand task where both run in one process (it sets the angles
-    as it steps them; the arm reads them a tick later, as it comes first); otherwise the
-    task follows the hand's `state.<side>-hand` stream."""
+    feeling the body with the hand (`control/guard.py`). The fingers' angles come from
+    `fingers`, shared with the side's hand task where both run in one process (the arm
+    reads those of the ticks before its own); otherwise the task follows the hand's
+    `state.<side>-hand` stream."""
 
     def __init__(
         self,
@@ -180,13 +202,13 @@ class ArmModule(_SmsModule):
         params: AvatarParams | None = None,
         *,
         block: int = 1,
-        shape: HandSolid | None = None,
+        fingers: FingerAngles | None = None,
     ) -> None:
         super().__init__(f"{side}-arm", side, f"{side}-arm", block)
         p = params or AvatarParams()
         q0 = np.asarray(avatar.rest_q)[list(avatar.arm_indices(side))]
-        self._follows_hand = shape is None
-        self.shape = HandSolid(avatar, side) if shape is None else shape
+        self.fingers = fingers
+        self.shape = HandSolid(avatar, side)
         self.limb = Limb(
             avatar.arm(side),
             palm_normal,
@@ -204,7 +226,7 @@ class ArmModule(_SmsModule):
 
     def topics(self) -> tuple[str, ...]:
         own = (topics.target(f"{self.side}-arm"), topics.target(f"{self.side}-wrist"))
-        return (*own, topics.state(f"{self.side}-hand")) if self._follows_hand else own
+        return own if self.fingers is not None else (*own, topics.state(f"{self.side}-hand"))
 
     def _still(self, chain: str) -> bool:
         v = self.limb.arm.v if chain == self._arm_name else self.limb.wrist.v
@@ -222,6 +244,8 @@ class ArmModule(_SmsModule):
     async def on_tick(self, tick: Tick) -> None:
         limb = self.limb
         if not limb.settled:
+            if self.fingers is not None:
+                self.shape.angles = self.fingers.before(tick.index)
             t, dt = tick.t, tick.dt
             arm_events, wrist_events = limb.step(t, dt)
             end = t + dt
@@ -245,15 +269,15 @@ class HandModule(_SmsModule):
         params: AvatarParams | None = None,
         *,
         block: int = 1,
-        shape: HandSolid | None = None,
+        fingers: FingerAngles | None = None,
     ) -> None:
         super().__init__(f"{side}-hand", side, f"{side}-hand", block)
         p = params or AvatarParams()
         chain = hand_chain(avatar, side)
         q0 = np.asarray(avatar.rest_q)[list(avatar.hand_indices(side))]
         self.hand = HandSms(chain, p.hand, q0)
-        #: the hand's shape shared with the side's arm task, set as the fingers move
-        self.shape = shape
+        #: the fingers' angles shared with the side's arm task, set as they move
+        self.fingers = fingers
         self._hands = Hands([self.hand])
         self.feeder = Feeder(self.hand.set_targets)
 
@@ -273,7 +297,7 @@ class HandModule(_SmsModule):
             end = t + dt
             self._publish_events(self.state_chain, self.feeder.events(events, end), end)
             q = self.hand.q.tolist()
-            if self.shape is not None:
-                self.shape.angles = q
+            if self.fingers is not None:
+                self.fingers.set(tick.index, q)
             self._state(q, end)
         self._end_tick(self.hand.settled)

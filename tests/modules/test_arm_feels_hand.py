@@ -9,20 +9,32 @@ import numpy as np
 
 from reactive_gest.avatar import load_avatar
 from reactive_gest.modules.assembly import embedded_modules
-from reactive_gest.modules.sms import ArmModule, HandModule
+from reactive_gest.modules.sms import ArmModule, FingerAngles, HandModule
 from reactive_gest.protocols import topics
 from reactive_gest.protocols.messages import ChainState, StateBlock
 
 AVATAR = load_avatar()
 
 
-def test_in_one_process_the_arm_and_hand_tasks_share_the_shape() -> None:
+def test_in_one_process_the_arm_and_hand_tasks_share_the_fingers() -> None:
     sms = embedded_modules(AVATAR).sms
     arms = {m.side: m for m in sms if isinstance(m, ArmModule)}
     hands = {m.side: m for m in sms if isinstance(m, HandModule)}
     for side in ("left", "right"):
-        assert arms[side].shape is hands[side].shape
+        assert arms[side].fingers is hands[side].fingers is not None
         assert topics.state(f"{side}-hand") not in arms[side].topics()
+
+
+def test_the_arm_reads_the_fingers_of_the_ticks_before_its_own() -> None:
+    """Whichever task steps first in a tick, the arm sees the same angles."""
+    fingers = FingerAngles([0.0])
+    fingers.set(4, [4.0])
+    assert fingers.before(5) == [4.0]  # the arm first at tick 5
+    fingers.set(5, [5.0])
+    assert fingers.before(5) == [4.0]  # the hand first at tick 5
+    assert fingers.before(6) == [5.0]
+    fingers.set(9, [9.0])  # the hand rested from tick 6 to 8
+    assert fingers.before(9) == [5.0]
 
 
 def test_alone_the_arm_task_follows_the_hand_state_stream() -> None:
