@@ -4,13 +4,14 @@ The compiler keeps the hand out of the body where it settles (`compiler/clearanc
 on the way between targets the arm's joint-space line can still carry a finger through
 the head or the torso. So the arm loop feels the body (the paper's sensory feedback, as
 a constraint on the command): each step, the hand's solid points (the palm's faces, the
-finger joints and tips) are placed with the arm's posture, and the one deepest towards
-the body gives a velocity damper. Along the body's outward normal there, that point may
-approach no faster than `GAIN` times its distance from the skin, and a point inside
-moves out at `GAIN` times its depth. Where the arm's command would break that, the
-missing normal speed is added through the point's own Jacobian on the arm's four
-joints (a damped solve); the rest of the command is left as it was. A hand away from
-the body costs one distance test.
+finger joints and tips) are placed where the arm's velocity carries them a filter's lag
+later, and the `POINTS` deepest towards the body each give a velocity damper. Along the
+body's outward normal there, a point may approach no faster than `GAIN` times its
+distance from the skin, and a point inside moves out at `GAIN` times its depth. Where
+the arm's command would break that, the missing normal speed is added through the
+point's own Jacobian on the arm's four joints (a damped solve that leaves out a joint
+on its limit); the rest of the command is left as it was. A hand away from the body
+costs one distance test.
 """
 
 from __future__ import annotations
