@@ -27,7 +27,24 @@ def connect(address: str, socket_type: str) -> socket.socket:
     kind = socket_type.encode()
     ready = b"\x05READY" + b"\x0bSocket-Type" + struct.pack(">I", len(kind)) + kind
     s.sendall(bytes([0x04, len(ready)]) + ready)
+    # libzmq takes what arrives before its own READY has gone out for more handshake
+    # (and drops the connection): wait for the other side's greeting and READY first
+    _read_exactly(s, 64)
+    flags, size = _read_exactly(s, 2)
+    if flags & LONG:
+        size = struct.unpack(">Q", bytes([size]) + _read_exactly(s, 7))[0]
+    _read_exactly(s, size)
     return s
+
+
+def _read_exactly(s: socket.socket, n: int) -> bytes:
+    data = b""
+    while len(data) < n:
+        part = s.recv(n - len(data))
+        if not part:
+            raise ConnectionError("the peer closed during the handshake")
+        data += part
+    return data
 
 
 def send_message(s: socket.socket, frames: list[bytes], last: bool = True) -> None:

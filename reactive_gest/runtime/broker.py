@@ -1,6 +1,7 @@
 """The broker: an XSUB/XPUB proxy where every publisher and subscriber meets.
 
-It runs libzmq's proxy in a thread (no Python per message). Its XSUB side subscribes to
+It runs in a thread: messages forwarded down a batch at a time, the subscriptions taken
+by hand (`subscriptions.SubscriptionGate`, which bounds them). Its XSUB side subscribes to
 everything, so each publisher sends all its messages to the broker and filtering happens
 at the XPUB side, which holds the subscriptions of every subscriber: a module whose probe
 comes back through the broker therefore knows that its subscriptions are in place.
@@ -16,8 +17,10 @@ from typing import Any
 import zmq
 
 from .address import BrokerAddress
+from .forward import forward
 from .ipc_claim import IpcClaim, PathInUse
 from .security import PublicBindError, SocketSecurity, check_bind
+from .subscriptions import SubscriptionGate
 
 DEFAULT_HWM = 10_000
 #: The largest message a subscriber may send. A subscription is one flag byte and a topic
@@ -58,6 +61,7 @@ class Broker:
         self._xsub.setsockopt(zmq.MAXMSGSIZE, max_message_bytes)
         self._xpub.setsockopt(zmq.SNDHWM, hwm)
         bound_subscriptions(self._xpub, secured=security is not None)
+        self._gate = SubscriptionGate(self._xpub, context)
         if security is not None:
             security.server(self._xsub)
             security.server(self._xpub)
@@ -87,8 +91,20 @@ class Broker:
         self._thread.start()
 
     def _run(self) -> None:
+        """Forward messages down and subscriptions (through the gate) up until told to
+        stop."""
+        poller = zmq.Poller()
+        for s in (self._xsub, self._xpub, self._ctl_in):
+            poller.register(s, zmq.POLLIN)
         with contextlib.suppress(zmq.ContextTerminated):
-            zmq.proxy_steerable(self._xsub, self._xpub, None, self._ctl_in)
+            while True:
+                ready = dict(poller.poll())
+                if self._ctl_in in ready and self._ctl_in.recv() == b"TERMINATE":
+                    return
+                if self._xsub in ready:
+                    forward(self._xsub, self._xpub)
+                if self._xpub in ready:
+                    self._gate.pump()
 
     def stop(self) -> None:
         """End the proxy thread and close the broker's sockets (linger 0)."""
@@ -98,6 +114,7 @@ class Broker:
         self._close()
 
     def _close(self) -> None:
+        self._gate.close()
         for s in (self._xsub, self._xpub, self._ctl_in, self._ctl_out):
             s.close(linger=0)
         for claim in self._claims:

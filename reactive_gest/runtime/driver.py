@@ -79,6 +79,8 @@ class LocalDriver:
         self.stepped = self.names
         if broker is not None:
             broker.pump()
+        elif self.broker is not None:
+            self.broker.subscriptions()  # what the modules' sends left unread
         if not self.virtual and self.runners:
             # the first runner leads the next tick (the pose frame): what it will need is
             # taken in now, off the path from the next deadline to its publication

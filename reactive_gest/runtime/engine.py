@@ -57,7 +57,7 @@ class Engine:
             raise ValueError(f"module names must be unique: {', '.join(duplicates)}")
         self.modules, self.clock = list(modules), clock
         # with no module of its own (the `broker` command) the engine gains nothing from a
-        # broker on its loop, and libzmq's proxy forwards without Python per message
+        # broker on its loop, and a broker thread keeps forwarding off the engine's loop
         self._on_loop = bool(modules) if broker_on_loop is None else broker_on_loop
         self._base = broker or f"inproc://bus-{uuid.uuid4().hex}"
         self._members = set(names)
@@ -183,8 +183,8 @@ class Engine:
     def _make_broker(self, ctx: zmq.asyncio.Context) -> Broker | LoopBroker:
         """On the engine's loop (the local modules then meet on a private inproc address,
         other processes at ``broker``), unless ``broker_on_loop`` is False (the default
-        without local modules) or CURVE is on: then libzmq's proxy in a thread (where CURVE
-        applies to every connection)."""
+        without local modules) or CURVE is on: then `Broker`, in a thread of its own (where
+        CURVE applies to every connection)."""
         address = BrokerAddress.parse(self._base)
         if self._on_loop and self._security is None:
             local = None

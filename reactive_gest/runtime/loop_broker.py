@@ -19,22 +19,19 @@ from __future__ import annotations
 import asyncio
 import contextlib
 from collections.abc import Callable
-from typing import cast
 
 import zmq
 import zmq.asyncio
 
 from .address import BrokerAddress
 from .broker import DEFAULT_HWM, bound_subscriptions
+from .forward import MAX_BATCH, MORE, NOBLOCK, forward, readable
 from .ipc_claim import IpcClaim, PathInUse
 from .security import PublicBindError, check_bind
+from .subscriptions import SubscriptionGate
 
-MAX_BATCH = 512
-_NOBLOCK = int(zmq.NOBLOCK)
-_MORE = int(zmq.NOBLOCK | zmq.SNDMORE)
-_EVENTS, _POLLIN = int(zmq.EVENTS), int(zmq.POLLIN)
-#: getsockopt without pyzmq's wrapper, which turns `EVENTS` into an enum
-_get = zmq.backend.Socket.get
+#: How often (s) subscriptions left unread are looked for when no tick runs.
+SUBSCRIPTION_WATCH = 0.02
 #: A message from another process: its frames -> whether to forward it.
 Admit = Callable[[list[zmq.Frame]], bool]
 #: Frames a bus message has at most ([topic, header, payload, stamp]).
@@ -62,6 +59,8 @@ class LoopBroker:
         self._xsub.setsockopt(zmq.MAXMSGSIZE, max_message_bytes)
         self._xpub.setsockopt(zmq.SNDHWM, hwm)
         bound_subscriptions(self._xpub)
+        self._out: zmq.Socket[bytes] = zmq.Socket.shadow(self._xpub.underlying)
+        self._gate = SubscriptionGate(self._out, zmq.Context.shadow(context.underlying))
         self._claims: list[IpcClaim] = []
         try:
             for socket, endpoint in (
@@ -87,11 +86,11 @@ class LoopBroker:
         #: Where the engine's own modules connect (the same as `address` unless given).
         self.local = local or self.address
         self._in: zmq.Socket[bytes] = zmq.Socket.shadow(self._xsub.underlying)
-        self._out: zmq.Socket[bytes] = zmq.Socket.shadow(self._xpub.underlying)
         self._admit = admit
         self.refused = 0
         self._in.send(b"\x01")  # subscribe to everything, upstream
         self._task = asyncio.ensure_future(self._run())
+        self._watch = asyncio.ensure_future(self._watch_subscriptions())
 
     async def _run(self) -> None:
         poller = zmq.asyncio.Poller()
@@ -100,7 +99,14 @@ class LoopBroker:
         while True:
             await poller.poll()
             self._messages()
-            _forward(self._out, self._in)  # subscriptions, upstream
+            self._gate.pump()  # subscriptions, applied
+
+    async def _watch_subscriptions(self) -> None:
+        """`subscriptions` every `SUBSCRIPTION_WATCH` s, for an engine that is not
+        ticking (the driver calls it after each tick)."""
+        while True:
+            await asyncio.sleep(SUBSCRIPTION_WATCH)
+            self.subscriptions()
 
     @property
     def publisher(self) -> zmq.Socket[bytes]:
@@ -113,42 +119,35 @@ class LoopBroker:
     def pump(self) -> None:
         """Forward what is queued now, from the calling task (the virtual clock's fast
         path): on one thread, inproc delivery is then complete when this returns."""
-        while self._messages() + _forward(self._out, self._in) >= MAX_BATCH:
+        while self._messages() + self._gate.pump() >= MAX_BATCH:
             pass
+
+    def subscriptions(self) -> int:
+        """Take the subscriptions queued now (`SubscriptionGate.pump`). The engine's
+        modules publish on the XPUB from this thread, and a send takes the XPUB's wake-up
+        with it: subscriptions that came in meanwhile would wait unread for the next
+        message from outside, so the driver calls this after every tick (and a watch
+        every `SUBSCRIPTION_WATCH` s when none runs)."""
+        return self._gate.pump() if readable(self._out) else 0
 
     def _messages(self) -> int:
         """Forward what other processes published (what ``admit`` lets through)."""
         if self._admit is None:
-            return _forward(self._in, self._out)
+            return forward(self._in, self._out)
         return _forward_admitted(self._in, self._out, self._admit, self)
 
     def stop(self) -> None:
         """Cancel the forwarding task and close the sockets (linger 0)."""
         self._task.cancel()
+        self._watch.cancel()
         self._close()
 
     def _close(self) -> None:
+        self._gate.close()
         self._xsub.close(linger=0)
         self._xpub.close(linger=0)
         for claim in self._claims:
             claim.release()
-
-
-def _forward(src: zmq.Socket[bytes], dst: zmq.Socket[bytes]) -> int:
-    """Move what is queued (at most a batch, so that the loop stays responsive); how many.
-
-    Frame by frame with int flags and options, and no raised `zmq.Again` at the end."""
-    recv, send = src.recv, dst.send
-    for n in range(MAX_BATCH):
-        if not cast(int, _get(src, _EVENTS)) & _POLLIN:
-            return n
-        more = True
-        while more:
-            frame = recv(_NOBLOCK, copy=False)
-            more = frame.more
-            with contextlib.suppress(zmq.Again):
-                send(frame, _MORE if more else _NOBLOCK, copy=False)
-    return MAX_BATCH
 
 
 def _forward_admitted(src: zmq.Socket[bytes], dst: zmq.Socket[bytes], admit: Admit,
@@ -157,12 +156,12 @@ def _forward_admitted(src: zmq.Socket[bytes], dst: zmq.Socket[bytes], admit: Adm
     more than `MAX_FRAMES` frames is not a bus message: refused)."""
     recv, send = src.recv, dst.send
     for n in range(MAX_BATCH):
-        if not cast(int, _get(src, _EVENTS)) & _POLLIN:
+        if not readable(src):
             return n
-        frame = recv(_NOBLOCK, copy=False)
+        frame = recv(NOBLOCK, copy=False)
         frames, more = [frame], frame.more
         while more:
-            frame = recv(_NOBLOCK, copy=False)
+            frame = recv(NOBLOCK, copy=False)
             more = frame.more
             if len(frames) <= MAX_FRAMES:  # one past the bound is kept, to refuse it
                 frames.append(frame)
@@ -172,5 +171,5 @@ def _forward_admitted(src: zmq.Socket[bytes], dst: zmq.Socket[bytes], admit: Adm
         last = len(frames) - 1
         with contextlib.suppress(zmq.Again):
             for i, frame in enumerate(frames):
-                send(frame, _MORE if i < last else _NOBLOCK, copy=False)
+                send(frame, MORE if i < last else NOBLOCK, copy=False)
     return MAX_BATCH
