@@ -50,9 +50,11 @@ from ..protocols.messages import (
 )
 from ..runtime.address import wants_ipv6
 from ..runtime.clock import Lateness, Tick
-from ..runtime.ipc_claim import IpcClaim, PathInUse
+from ..runtime.front_door import Listening, listen
+from ..runtime.ipc_claim import PathInUse
 from ..runtime.module import Module
-from ..runtime.security import PublicBindError, check_bind
+from ..runtime.security import PublicBindError
+from ..runtime.zmtp_frames import MessageBound
 from ..score.model import Score
 from .client_budget import ClientBudget
 from .commands import Commands, Heavy, Order, Outcome
@@ -65,6 +67,9 @@ Listener = Callable[[Event | SystemEvent | Feedback], None]
 ALIVE_FOR = 2.0
 #: Heavy commands (perform, estimate, load) that may wait for the worker process.
 MAX_WAITING_WORK = 64
+#: The most one command may be on the wire, all its frames together (a client sends one
+#: frame, or an empty one and the command): past it its connection is closed.
+COMMAND_BOUND = MessageBound(bytes=2 * codec.MAX_MESSAGE_BYTES, frames=8)
 
 
 class GatewayModule(Module):
@@ -103,7 +108,7 @@ class GatewayModule(Module):
         self._router: zmq.asyncio.Socket | None = None
         self._task: asyncio.Task[None] | None = None
         self._worker: CompileWorker | None = None
-        self._claim = IpcClaim()
+        self._listening: Listening | None = None
         self._work_lock = asyncio.Lock()
         self._waiting: set[asyncio.Task[None]] = set()
         self._budget = ClientBudget()
@@ -215,18 +220,17 @@ class GatewayModule(Module):
         if self.curve is not None:
             self.curve.server(router)
         try:
-            check_bind(self.bind, self.curve is not None)
-            self._claim = IpcClaim.take(self.bind)
-            router.bind(self.bind)
+            self._listening = listen(
+                router, self.bind, secured=self.curve is not None, bound=COMMAND_BOUND
+            )
         except (PublicBindError, PathInUse):
             router.close(linger=0)
             raise
-        except zmq.ZMQError as exc:
+        except OSError as exc:
             router.close(linger=0)
-            self._claim.release()
-            raise OSError(f"the gateway cannot listen on {self.bind}: {exc}") from None
+            raise OSError(f"the gateway {exc}") from None
         self._router = router
-        self.address = router.getsockopt_string(zmq.LAST_ENDPOINT)
+        self.address = self._listening.address
         self._task = asyncio.create_task(self._serve(), name="gateway")
 
     async def on_tick(self, tick: Tick) -> None:
@@ -376,12 +380,13 @@ class GatewayModule(Module):
         self._stop_worker()
         if self._router is not None:
             self._router.close(linger=0)
-        self._claim.release()
+        if self._listening is not None:
+            self._listening.close()
         if self.curve is not None:
             self.curve.close()
         if self._ctx is not None:
             self._ctx.term()
-        self._task = self._router = self._ctx = None
+        self._task = self._router = self._ctx = self._listening = None
 
 
 def _ref_of(header: memoryview) -> str:

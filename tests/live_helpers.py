@@ -14,6 +14,9 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import msgspec.msgpack as msgpack
+import zmq
+
 ROOT = Path(__file__).resolve().parent.parent
 THANKS = ROOT / "examples" / "thanks.qsl"
 
@@ -111,3 +114,19 @@ def served(cwd: Path, *extra: str) -> Iterator[tuple[Process, str, str]]:
         commands, streams = p.address("commands"), p.address("streams")
         p.expect("serving")
         yield p, commands, streams
+
+
+def rss_bytes(pid: int) -> int:
+    with open(f"/proc/{pid}/status") as f:
+        line = next(line for line in f if line.startswith("VmRSS"))
+    return int(line.split()[1]) * 1024
+
+
+def status_ok(ctx: zmq.Context[zmq.Socket[bytes]], to: str) -> bool:
+    dealer = ctx.socket(zmq.DEALER)
+    dealer.linger = 0
+    dealer.connect(to)
+    dealer.send(msgpack.encode({"v": 1, "type": "status"}))
+    answered = bool(dealer.poll(5000))
+    dealer.close()
+    return answered

@@ -47,10 +47,12 @@ def _read_exactly(s: socket.socket, n: int) -> bytes:
     return data
 
 
-def send_message(s: socket.socket, frames: list[bytes], last: bool = True) -> None:
-    """Send ``frames`` as one message (``last=False`` leaves it open: every frame MORE)."""
-    for i, body in enumerate(frames):
-        s.sendall(_frame(body, more=(not last) or i < len(frames) - 1))
+def frames(bodies: list[bytes], last: bool = False) -> bytes:
+    """``bodies`` as the frames of one message on the wire (``last=False`` leaves it open:
+    every frame MORE)."""
+    return b"".join(
+        _frame(body, more=(not last) or i < len(bodies) - 1) for i, body in enumerate(bodies)
+    )
 
 
 def subscribe(s: socket.socket, topic: bytes) -> None:

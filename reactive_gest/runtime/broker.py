@@ -18,9 +18,10 @@ import zmq
 
 from .address import BrokerAddress
 from .forward import forward
-from .ipc_claim import IpcClaim, PathInUse
-from .security import PublicBindError, SocketSecurity, check_bind
+from .front_door import Listening, listen
+from .security import PublicBindError, SocketSecurity
 from .subscriptions import SubscriptionGate
+from .zmtp_frames import MessageBound
 
 DEFAULT_HWM = 10_000
 #: The largest message a subscriber may send. A subscription is one flag byte and a topic
@@ -35,6 +36,34 @@ MAX_SUBSCRIBER_MESSAGE = {"null": 512, "curve": 1024}
 def bound_subscriptions(xpub: zmq.Socket[Any], secured: bool = False) -> None:
     """Make ``xpub`` (before it binds) cut off a subscriber that sends a long message."""
     xpub.setsockopt(zmq.MAXMSGSIZE, MAX_SUBSCRIBER_MESSAGE["curve" if secured else "null"])
+
+
+def listen_at(
+    xsub: zmq.Socket[Any],
+    xpub: zmq.Socket[Any],
+    address: BrokerAddress,
+    *,
+    secured: bool,
+    max_message_bytes: int,
+) -> list[Listening]:
+    """Bind a broker's two sockets at ``address`` (`front_door.listen`). A publisher's
+    message holds at most 16 frames and twice ``max_message_bytes`` in all (a bus message
+    is 4 frames); a subscriber sends single frames (subscriptions) only."""
+    bounds = (
+        MessageBound(bytes=2 * max_message_bytes, frames=16),
+        MessageBound(bytes=MAX_SUBSCRIBER_MESSAGE["null"], frames=1),
+    )
+    listening: list[Listening] = []
+    try:
+        for socket, endpoint, bound in zip(
+            (xsub, xpub), (address.publish, address.subscribe), bounds, strict=True
+        ):
+            listening.append(listen(socket, endpoint, secured=secured, bound=bound))
+    except BaseException:
+        for done in listening:
+            done.close()
+        raise
+    return listening
 
 
 class Broker:
@@ -65,25 +94,19 @@ class Broker:
         if security is not None:
             security.server(self._xsub)
             security.server(self._xpub)
-        self._claims: list[IpcClaim] = []
         try:
-            for socket, endpoint in (
-                (self._xsub, address.publish),
-                (self._xpub, address.subscribe),
-            ):
-                check_bind(endpoint, security is not None)
-                self._claims.append(IpcClaim.take(endpoint))
-                socket.bind(endpoint)
-        except (PublicBindError, PathInUse):
+            self._listening = listen_at(
+                self._xsub,
+                self._xpub,
+                address,
+                secured=security is not None,
+                max_message_bytes=max_message_bytes,
+            )
+        except (PublicBindError, OSError):
+            self._listening = []
             self._close()
             raise
-        except zmq.ZMQError as exc:
-            self._close()
-            raise OSError(f"broker cannot listen on {address}: {exc}") from None
-        self.address = BrokerAddress(
-            self._xsub.getsockopt_string(zmq.LAST_ENDPOINT),
-            self._xpub.getsockopt_string(zmq.LAST_ENDPOINT),
-        )
+        self.address = BrokerAddress(*(done.address for done in self._listening))
         self._ctl_in.bind(self._control)
         self._ctl_out.connect(self._control)
         self._xsub.send(b"\x01")  # subscribe to everything, upstream
@@ -117,5 +140,5 @@ class Broker:
         self._gate.close()
         for s in (self._xsub, self._xpub, self._ctl_in, self._ctl_out):
             s.close(linger=0)
-        for claim in self._claims:
-            claim.release()
+        for done in self._listening:
+            done.close()

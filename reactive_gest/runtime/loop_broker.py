@@ -24,10 +24,10 @@ import zmq
 import zmq.asyncio
 
 from .address import BrokerAddress
-from .broker import DEFAULT_HWM, bound_subscriptions
+from .broker import DEFAULT_HWM, bound_subscriptions, listen_at
 from .forward import MAX_BATCH, MORE, NOBLOCK, forward, readable
-from .ipc_claim import IpcClaim, PathInUse
-from .security import PublicBindError, check_bind
+from .front_door import Listening
+from .security import PublicBindError
 from .subscriptions import SubscriptionGate
 
 #: How often (s) subscriptions left unread are looked for when no tick runs.
@@ -61,28 +61,21 @@ class LoopBroker:
         bound_subscriptions(self._xpub)
         self._out: zmq.Socket[bytes] = zmq.Socket.shadow(self._xpub.underlying)
         self._gate = SubscriptionGate(self._out, zmq.Context.shadow(context.underlying))
-        self._claims: list[IpcClaim] = []
+        self._listening: list[Listening] = []
         try:
-            for socket, endpoint in (
-                (self._xsub, address.publish),
-                (self._xpub, address.subscribe),
-            ):
-                check_bind(endpoint, secured=False)
-                self._claims.append(IpcClaim.take(endpoint))
-                socket.bind(endpoint)
-            self.address = BrokerAddress(
-                self._xsub.getsockopt_string(zmq.LAST_ENDPOINT),
-                self._xpub.getsockopt_string(zmq.LAST_ENDPOINT),
+            self._listening = listen_at(
+                self._xsub, self._xpub, address, secured=False, max_message_bytes=max_message_bytes
             )
             if local is not None:
                 self._xsub.bind(local.publish)
                 self._xpub.bind(local.subscribe)
-        except (PublicBindError, PathInUse):
+        except (PublicBindError, OSError):
             self._close()
             raise
         except zmq.ZMQError as exc:
             self._close()
-            raise OSError(f"broker cannot listen on {address}: {exc}") from None
+            raise OSError(f"broker cannot listen on {local}: {exc}") from None
+        self.address = BrokerAddress(*(done.address for done in self._listening))
         #: Where the engine's own modules connect (the same as `address` unless given).
         self.local = local or self.address
         self._in: zmq.Socket[bytes] = zmq.Socket.shadow(self._xsub.underlying)
@@ -146,8 +139,8 @@ class LoopBroker:
         self._gate.close()
         self._xsub.close(linger=0)
         self._xpub.close(linger=0)
-        for claim in self._claims:
-            claim.release()
+        for done in self._listening:
+            done.close()
 
 
 def _forward_admitted(src: zmq.Socket[bytes], dst: zmq.Socket[bytes], admit: Admit,

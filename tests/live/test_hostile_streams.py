@@ -8,27 +8,10 @@ import socket
 import time
 from pathlib import Path
 
-import msgspec.msgpack as msgpack
 import pytest
 import zmq
 import zmtp_raw
-from live_helpers import running, served
-
-
-def rss_bytes(pid: int) -> int:
-    with open(f"/proc/{pid}/status") as f:
-        line = next(line for line in f if line.startswith("VmRSS"))
-    return int(line.split()[1]) * 1024
-
-
-def status_ok(ctx: zmq.Context[zmq.Socket[bytes]], to: str) -> bool:
-    dealer = ctx.socket(zmq.DEALER)
-    dealer.linger = 0
-    dealer.connect(to)
-    dealer.send(msgpack.encode({"v": 1, "type": "status"}))
-    answered = bool(dealer.poll(5000))
-    dealer.close()
-    return answered
+from live_helpers import rss_bytes, running, served, status_ok
 
 
 def bomb(streams: str, sizes: list[int]) -> None:
