@@ -47,6 +47,12 @@ def _serve(conn: multiprocessing.connection.Connection, height: float, dominant:
         conn.send(_slim(commands.run(command)))
 
 
+def _exchange(conn: multiprocessing.connection.Connection, order: Any) -> Any:
+    """Send ``order`` to the worker and wait for its answer (on a thread)."""
+    conn.send(order)
+    return conn.recv()
+
+
 def _slim(work: Work) -> Work:
     """What the engine needs of a load: the ids (the parsed lexicon stays here); of a
     BML block, its realization without the speech's audio (the live service plays none)."""
@@ -90,8 +96,11 @@ class CompileWorker:
         assert conn is not None
         loop = asyncio.get_running_loop()
         try:
-            conn.send((command, dict(scene or {})))
-            result: Work = await loop.run_in_executor(None, conn.recv)
+            # sent off the loop too: a large load fills the pipe and the send waits for
+            # the worker to read (for as long as its start takes, the first time)
+            result: Work = await loop.run_in_executor(
+                None, _exchange, conn, (command, dict(scene or {}))
+            )
         except (EOFError, OSError) as exc:
             self._reap()
             raise WorkerDied(f"the compiler process stopped ({type(exc).__name__})") from None

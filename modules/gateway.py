@@ -34,6 +34,7 @@ import zmq.asyncio
 from ..avatar import Avatar
 from ..bml import feedback
 from ..bml.realize import Realized
+from ..doors.frames import MessageBound
 from ..protocols import codec, topics
 from ..protocols.messages import (
     Accepted,
@@ -54,7 +55,6 @@ from ..runtime.front_door import Listening, listen
 from ..runtime.ipc_claim import PathInUse
 from ..runtime.module import Module
 from ..runtime.security import PublicBindError
-from ..runtime.zmtp_frames import MessageBound
 from ..score.model import Score
 from .client_budget import ClientBudget
 from .commands import Commands, Heavy, Order, Outcome

@@ -16,12 +16,12 @@ from typing import Any
 
 import zmq
 
+from ..doors.frames import MessageBound
 from .address import BrokerAddress
 from .forward import forward
 from .front_door import Listening, listen
-from .security import PublicBindError, SocketSecurity
+from .security import PublicBindError, SocketSecurity, check_bind
 from .subscriptions import SubscriptionGate
-from .zmtp_frames import MessageBound
 
 DEFAULT_HWM = 10_000
 #: The largest message a subscriber may send. A subscription is one flag byte and a topic
@@ -53,6 +53,8 @@ def listen_at(
         MessageBound(bytes=2 * max_message_bytes, frames=16),
         MessageBound(bytes=MAX_SUBSCRIBER_MESSAGE["null"], frames=1),
     )
+    for endpoint in (address.publish, address.subscribe):  # both, before either listens
+        check_bind(endpoint, secured)
     listening: list[Listening] = []
     try:
         for socket, endpoint, bound in zip(

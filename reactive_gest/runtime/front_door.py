@@ -6,7 +6,7 @@ ports): the endpoint passes `check_bind` (off loopback only with CURVE) and, for
 path, an `IpcClaim`. Without CURVE the ZeroMQ socket itself binds a private ipc path (in
 a directory only this user may enter) and a `FrontDoor` listens on the public endpoint
 instead. The door passes every byte both ways unchanged and reads the frame headers of
-what each peer sends (`zmtp_frames.FrameCounter`): a message past its `MessageBound`
+what each peer sends (`doors.frames.FrameCounter`): a message past its `MessageBound`
 (bytes or frames), a command past its bound, or a stream that is not ZMTP 3 with NULL
 closes that connection, and libzmq drops what it held of it. libzmq bounds only frames,
 and keeps every frame of a message until the last: without the door, frames marked
@@ -15,33 +15,38 @@ and keeps every frame of a message until the last: without the door, frames mark
 With CURVE (the only way off loopback) the frames are sealed and the socket binds the
 public endpoint itself: its peers are the holders of authorised keys.
 
-Every door of a process runs on one thread of its own with its own event loop, so the
-bytes it moves never wait for a tick of the engine, nor delay one.
+The doors run in a process of their own (`reactive_gest.doors.server`), started with
+the first door and ended with this one: on the engine's event loop, a door forwarded
+each pose to a subscriber only after the rest of the tick's work (1.9 ms at the median
+instead of 0.6), and on a thread of the engine's process it waited for the interpreter's
+lock as long. The listening socket is bound here (its errors raised here) and handed
+over; a connection that comes before the doors' process takes it waits in the kernel's
+backlog.
 """
 
 from __future__ import annotations
 
-import asyncio
-import concurrent.futures
 import contextlib
+import json
 import os
 import shutil
+import socket
+import stat
+import subprocess
+import sys
 import tempfile
 import threading
-from collections.abc import Coroutine
-from typing import Any, TypeVar
+import time
+from typing import Any
 
 import zmq
 
+from ..doors.frames import MessageBound
 from .ipc_claim import IpcClaim, PathInUse
 from .security import PublicBindError, check_bind
-from .zmtp_frames import Cut, FrameCounter, MessageBound
 
-#: Connections one door holds at once; past it a new one is closed at once.
-MAX_CONNECTIONS = 1024
-#: Bytes queued for one side before the other side is no longer read (flow control).
-HIGH_WATER = 1 << 20
-_T = TypeVar("_T")
+#: Connections the kernel may hold for a door before the loop takes them.
+BACKLOG = 128
 
 
 class Listening:
@@ -59,19 +64,19 @@ class Listening:
 
 
 def listen(
-    socket: zmq.Socket[Any], endpoint: str, *, secured: bool, bound: MessageBound
+    zsocket: zmq.Socket[Any], endpoint: str, *, secured: bool, bound: MessageBound
 ) -> Listening:
-    """Bind ``socket`` for peers at ``endpoint``: behind a `FrontDoor` unless ``secured``
+    """Bind ``zsocket`` for peers at ``endpoint``: behind a `FrontDoor` unless ``secured``
     or in-process. Raises `PublicBindError`, `PathInUse`, or `OSError` with the endpoint."""
     check_bind(endpoint, secured)
     claim = IpcClaim.take(endpoint)
     try:
         if secured or endpoint.startswith("inproc://"):
-            socket.bind(endpoint)
-            return Listening(socket.getsockopt_string(zmq.LAST_ENDPOINT), claim, None)
+            zsocket.bind(endpoint)
+            return Listening(zsocket.getsockopt_string(zmq.LAST_ENDPOINT), claim, None)
         door = FrontDoor(endpoint, bound)
         try:
-            socket.bind(door.inside)
+            zsocket.bind(door.inside)
         except zmq.ZMQError:
             door.close()
             raise
@@ -89,172 +94,133 @@ class FrontDoor:
     the private ipc path `inside`, within ``bound``."""
 
     def __init__(self, endpoint: str, bound: MessageBound) -> None:
-        self.bound = bound
         self._dir = tempfile.mkdtemp(prefix="rg-door-")  # mode 0700: this user only
-        self._inner_path = os.path.join(self._dir, "socket")
         #: where the ZeroMQ socket binds
-        self.inside = f"ipc://{self._inner_path}"
-        #: connections closed for what they sent, and the last reason
-        self.cut = 0
-        self.last_cut = ""
-        self._connections: set[_Outer] = set()
-        self._server: asyncio.AbstractServer | None = None
+        self.inside = f"ipc://{os.path.join(self._dir, 'socket')}"
         try:
-            self.address = _DOOR_LOOP.run(self._open(endpoint))
+            listening, self.address = _bind(endpoint, self._dir)
+            try:
+                self._key = _DOORS.open(listening, self.inside.removeprefix("ipc://"), bound)
+            finally:
+                listening.close()  # the doors' process holds it now
         except BaseException:
             shutil.rmtree(self._dir, ignore_errors=True)
             raise
 
-    async def _open(self, endpoint: str) -> str:
-        loop = asyncio.get_running_loop()
-        if endpoint.startswith("ipc://"):
-            path = endpoint.removeprefix("ipc://")
-            if path == "*":
-                path = os.path.join(self._dir, "public")
-            where = "\0" + path[1:] if path.startswith("@") else path
-            self._server = await loop.create_unix_server(lambda: _Outer(self), where)
-            return f"ipc://{path}"
-        host, _, port = endpoint.removeprefix("tcp://").rpartition(":")
-        host = host.strip("[]")
-        host = "127.0.0.1" if host == "localhost" else host
-        self._server = await loop.create_server(
-            lambda: _Outer(self), host, 0 if port in ("*", "0") else int(port)
-        )
-        bound_port = self._server.sockets[0].getsockname()[1]
-        return f"tcp://[{host}]:{bound_port}" if ":" in host else f"tcp://{host}:{bound_port}"
-
     def close(self) -> None:
-        """Stop listening and close every connection."""
-        with contextlib.suppress(RuntimeError, concurrent.futures.TimeoutError):
-            _DOOR_LOOP.run(self._close())
+        """Stop listening and close every connection (once the doors' process says so)."""
+        _DOORS.close(self._key)
         shutil.rmtree(self._dir, ignore_errors=True)
 
-    async def _close(self) -> None:
-        if self._server is not None:
-            self._server.close()
-        for connection in list(self._connections):
-            connection.abort()
 
-    def _refuse(self, reason: str) -> None:
-        self.cut += 1
-        self.last_cut = reason
-
-
-class _Outer(asyncio.Protocol):
-    """A peer's connection at the door; its bytes go on to an `_Inner` connection."""
-
-    def __init__(self, door: FrontDoor) -> None:
-        self.door = door
-        self.counter = FrameCounter(door.bound)
-        self.transport: asyncio.Transport | None = None
-        self.inner: _Inner | None = None
-
-    def connection_made(self, transport: asyncio.BaseTransport) -> None:
-        assert isinstance(transport, asyncio.Transport)
-        self.transport = transport
-        if len(self.door._connections) >= MAX_CONNECTIONS:
-            self.door._refuse(f"more than {MAX_CONNECTIONS} connections")
-            transport.abort()
-            return
-        self.door._connections.add(self)
-        transport.set_write_buffer_limits(high=HIGH_WATER)
-        transport.pause_reading()  # until the inner connection is up
-        self._connecting = asyncio.ensure_future(self._connect_inside())
-
-    async def _connect_inside(self) -> None:
-        loop = asyncio.get_running_loop()
+def _bind(endpoint: str, private_dir: str) -> tuple[socket.socket, str]:
+    """A listening socket at ``endpoint`` and its address as a ZeroMQ endpoint."""
+    if endpoint.startswith("ipc://"):
+        path = endpoint.removeprefix("ipc://")
+        if path == "*":
+            path = os.path.join(private_dir, "public")
+        listening = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
         try:
-            _, inner = await loop.create_unix_connection(
-                lambda: _Inner(self), self.door._inner_path
-            )
+            if path.startswith("@"):
+                listening.bind("\0" + path[1:])
+            else:
+                with contextlib.suppress(FileNotFoundError):  # left behind (the path is claimed)
+                    if stat.S_ISSOCK(os.stat(path).st_mode):
+                        os.unlink(path)
+                listening.bind(path)
+            listening.listen(BACKLOG)
         except OSError:
-            self.abort()
-            return
-        self.inner = inner
-        if self.transport is not None and not self.transport.is_closing():
-            self.transport.resume_reading()
-
-    def data_received(self, data: bytes) -> None:
-        try:
-            self.counter.feed(data)
-        except Cut as cut:
-            self.door._refuse(str(cut))
-            self.abort()
-            return
-        if self.inner is not None and self.inner.transport is not None:
-            self.inner.transport.write(data)
-
-    def pause_writing(self) -> None:  # the peer reads slowly: stop reading inside
-        if self.inner is not None and self.inner.transport is not None:
-            self.inner.transport.pause_reading()
-
-    def resume_writing(self) -> None:
-        if self.inner is not None and self.inner.transport is not None:
-            self.inner.transport.resume_reading()
-
-    def connection_lost(self, exc: Exception | None) -> None:
-        self.door._connections.discard(self)
-        if self.inner is not None and self.inner.transport is not None:
-            self.inner.transport.close()
-
-    def abort(self) -> None:
-        self.door._connections.discard(self)
-        if self.transport is not None:
-            self.transport.abort()
-        if self.inner is not None and self.inner.transport is not None:
-            self.inner.transport.abort()
+            listening.close()
+            raise
+        return listening, f"ipc://{path}"
+    host, _, port = endpoint.removeprefix("tcp://").rpartition(":")
+    host = host.strip("[]")
+    host = "127.0.0.1" if host == "localhost" else host
+    family = socket.AF_INET6 if ":" in host else socket.AF_INET
+    listening = socket.socket(family, socket.SOCK_STREAM)
+    try:
+        listening.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        listening.bind((host, 0 if port in ("*", "0") else int(port)))
+        listening.listen(BACKLOG)
+    except (OSError, ValueError):
+        listening.close()
+        raise
+    listening.setblocking(False)
+    bound_port = listening.getsockname()[1]
+    return listening, (
+        f"tcp://[{host}]:{bound_port}" if ":" in host else f"tcp://{host}:{bound_port}"
+    )
 
 
-class _Inner(asyncio.Protocol):
-    """The door's connection to the ZeroMQ socket inside, for one `_Outer`."""
-
-    def __init__(self, outer: _Outer) -> None:
-        self.outer = outer
-        self.transport: asyncio.Transport | None = None
-
-    def connection_made(self, transport: asyncio.BaseTransport) -> None:
-        assert isinstance(transport, asyncio.Transport)
-        self.transport = transport
-        transport.set_write_buffer_limits(high=HIGH_WATER)
-
-    def data_received(self, data: bytes) -> None:
-        outer = self.outer.transport
-        if outer is not None and not outer.is_closing():
-            outer.write(data)
-
-    def pause_writing(self) -> None:  # the socket inside is behind: stop reading the peer
-        if self.outer.transport is not None:
-            self.outer.transport.pause_reading()
-
-    def resume_writing(self) -> None:
-        if self.outer.transport is not None and not self.outer.transport.is_closing():
-            self.outer.transport.resume_reading()
-
-    def connection_lost(self, exc: Exception | None) -> None:
-        if self.outer.transport is not None:
-            self.outer.transport.close()
-
-
-class _DoorLoop:
-    """The thread every door of this process runs on (started with the first door)."""
+class _DoorsProcess:
+    """The doors' process of this one (started with the first door, again after a fork
+    or if it died), and the orders sent to it."""
 
     def __init__(self) -> None:
         self._lock = threading.Lock()
-        self._loop: asyncio.AbstractEventLoop | None = None
+        self._orders: socket.socket | None = None
+        self._proc: subprocess.Popen[bytes] | None = None
         self._pid = 0
+        self._next = 0
 
-    def run(self, coro: Coroutine[Any, Any, _T], timeout: float = 10.0) -> _T:
-        """Run ``coro`` on the doors' loop and wait for its result."""
-        return asyncio.run_coroutine_threadsafe(coro, self._running()).result(timeout)
-
-    def _running(self) -> asyncio.AbstractEventLoop:
+    def open(self, listening: socket.socket, inside: str, bound: MessageBound) -> int:
+        """Hand ``listening`` over as a new door, and wait until it serves; its key.
+        (So an address that is printed or returned is served, not only listened at.)"""
         with self._lock:
-            if self._loop is None or self._pid != os.getpid():  # none yet, or forked
-                loop = asyncio.new_event_loop()
-                thread = threading.Thread(target=loop.run_forever, name="front-doors", daemon=True)
-                thread.start()
-                self._loop, self._pid = loop, os.getpid()
-            return self._loop
+            orders = self._running()
+            key = self._next = self._next + 1
+            order = {"open": key, "inside": inside, "bytes": bound.bytes, "frames": bound.frames}
+            socket.send_fds(orders, [json.dumps(order).encode()], [listening.fileno()])
+            if not _answered(orders, "opened", key, OPEN_WAIT):
+                raise OSError(f"the doors' process did not take the door within {OPEN_WAIT:g} s")
+            return key
+
+    def close(self, key: int) -> None:
+        """Close door ``key`` and wait (a while) until the process has."""
+        with self._lock:
+            orders = self._orders
+            if orders is None or self._pid != os.getpid():
+                return
+            with contextlib.suppress(OSError):
+                orders.send(json.dumps({"close": key}).encode())
+                _answered(orders, "closed", key, CLOSE_WAIT)
+
+    def _running(self) -> socket.socket:
+        alive = self._proc is not None and self._proc.poll() is None
+        if self._orders is not None and alive and self._pid == os.getpid():
+            return self._orders
+        ours, theirs = socket.socketpair(socket.AF_UNIX, socket.SOCK_SEQPACKET)
+        self._proc = subprocess.Popen(
+            [sys.executable, "-m", "reactive_gest.doors.server", str(theirs.fileno())],
+            pass_fds=[theirs.fileno()],
+            stdin=subprocess.DEVNULL,
+            stdout=subprocess.DEVNULL,
+        )
+        theirs.close()
+        self._orders, self._pid = ours, os.getpid()
+        return ours
 
 
-_DOOR_LOOP = _DoorLoop()
+def _answered(orders: socket.socket, what: str, key: int, timeout: float) -> bool:
+    """Whether the doors' process answers ``{what: key}`` within ``timeout`` s (records
+    left from an earlier wait that gave up are skipped)."""
+    deadline = time.monotonic() + timeout
+    try:
+        while (left := deadline - time.monotonic()) > 0:
+            orders.settimeout(left)
+            record = orders.recv(MAX_ORDER)
+            if not record:
+                return False
+            if json.loads(record).get(what) == key:
+                return True
+    except (OSError, ValueError):
+        pass
+    return False
+
+
+#: Seconds a new door waits for the doors' process to serve it (it may be starting).
+OPEN_WAIT = 30.0
+#: Seconds a door's close waits for the doors' process to confirm it.
+CLOSE_WAIT = 2.0
+MAX_ORDER = 4096
+_DOORS = _DoorsProcess()

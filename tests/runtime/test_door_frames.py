@@ -1,4 +1,4 @@
-"""Reading ZMTP frame headers to bound whole messages (`runtime/zmtp_frames.py`): the
+"""Reading ZMTP frame headers to bound whole messages (`doors/frames.py`): the
 outcome does not depend on how the stream is cut into chunks, and matches the bounds
 counted on the frames themselves."""
 
@@ -10,7 +10,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from reactive_gest.runtime.zmtp_frames import (
+from reactive_gest.doors.frames import (
     COMMAND,
     LONG,
     MAX_COMMAND_BYTES,
