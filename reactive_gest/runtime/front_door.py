@@ -42,6 +42,7 @@ from typing import Any
 import zmq
 
 from ..doors.frames import MessageBound
+from ..doors.server import MAX_ORDER
 from .ipc_claim import IpcClaim, PathInUse
 from .security import PublicBindError, check_bind
 
@@ -222,5 +223,4 @@ def _answered(orders: socket.socket, what: str, key: int, timeout: float) -> boo
 OPEN_WAIT = 30.0
 #: Seconds a door's close waits for the doors' process to confirm it.
 CLOSE_WAIT = 2.0
-MAX_ORDER = 4096
 _DOORS = _DoorsProcess()

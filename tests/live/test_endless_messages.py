@@ -5,6 +5,7 @@ connection is closed when the message passes its bound, and the service answers 
 
 from __future__ import annotations
 
+import socket
 import time
 from pathlib import Path
 
@@ -91,3 +92,34 @@ def test_a_long_message_within_the_bound_still_arrives(tmp_path: Path) -> None:
             dealer.close()
         finally:
             ctx.term()
+
+
+def _children(pid: int) -> list[int]:
+    with open(f"/proc/{pid}/task/{pid}/children") as f:
+        return [int(c) for c in f.read().split()]
+
+
+def _cmdline(pid: int) -> str:
+    try:
+        with open(f"/proc/{pid}/cmdline", "rb") as f:
+            return f.read().replace(b"\0", b" ").decode()
+    except FileNotFoundError:
+        return ""
+
+
+def test_the_doors_end_with_a_service_that_is_killed(tmp_path: Path) -> None:
+    """The doors' process holds the public ports: killed without a word, the service
+    must not leave it listening (it sees the end of its orders socket and leaves)."""
+    with served(tmp_path) as (proc, to, _streams):
+        doors = [c for c in _children(proc.proc.pid) if "reactive_gest.doors" in _cmdline(c)]
+        assert len(doors) == 1, [_cmdline(c) for c in _children(proc.proc.pid)]
+        proc.proc.kill()
+        proc.proc.wait(10)
+        deadline = time.monotonic() + 10
+        while _cmdline(doors[0]) and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert not _cmdline(doors[0]), "the doors' process outlived the service"
+        host, _, port = to.removeprefix("tcp://").rpartition(":")
+        with socket.socket() as again:  # the port is free
+            again.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+            again.bind((host, int(port)))
