@@ -43,10 +43,10 @@ import zmq
 
 from ..doors.frames import MessageBound
 from ..doors.server import MAX_ORDER
-from .ipc_claim import IpcClaim, PathInUse
-from .security import PublicBindError, check_bind
+from .ipc_claim import IpcClaim
+from .security import check_bind
 
-#: Connections the kernel may hold for a door before the loop takes them.
+#: Connections the kernel may hold for a door before the doors' process takes them.
 BACKLOG = 128
 
 
@@ -68,7 +68,8 @@ def listen(
     zsocket: zmq.Socket[Any], endpoint: str, *, secured: bool, bound: MessageBound
 ) -> Listening:
     """Bind ``zsocket`` for peers at ``endpoint``: behind a `FrontDoor` unless ``secured``
-    or in-process. Raises `PublicBindError`, `PathInUse`, or `OSError` with the endpoint."""
+    or in-process. Raises `PublicBindError`, `PathInUse` (before anything is bound), or
+    `OSError` with the endpoint."""
     check_bind(endpoint, secured)
     claim = IpcClaim.take(endpoint)
     try:
@@ -82,9 +83,6 @@ def listen(
             door.close()
             raise
         return Listening(door.address, claim, door)
-    except (PublicBindError, PathInUse):
-        claim.release()
-        raise
     except (zmq.ZMQError, OSError) as exc:
         claim.release()
         raise OSError(f"cannot listen on {endpoint}: {exc}") from None
